@@ -1,0 +1,15 @@
+"""ann_core: the generic ANN framework of "A Neural Network Controller for Webots".
+
+Networks come from YAML script files, training and testing from YAML case files;
+backpropagation, Hebbian and Oja learning; recurrent settling; safe serialization.
+No ROS here: the controller nodes build on this package.
+"""
+from .case import Case, Task, load_case
+from .errors import AnnInputError
+from .network import Ann, generate
+from .script import ScriptSpec, parse_script
+from .serialize import load, save
+from .training import TaskResult, run_case
+
+__all__ = ["Ann", "AnnInputError", "Case", "ScriptSpec", "Task", "TaskResult", "generate",
+           "load", "load_case", "parse_script", "run_case", "save"]

@@ -1,0 +1,197 @@
+"""Case files: which script to use and the tasks to run on it (the report's appendix A).
+
+    class: text | webot | ...     free label, kept as metadata
+    script: learn_xor             resolved as described in `resolve_script`
+    tasks:
+      - mode: training-backpropagation | training-hebbian | testing
+        epochs: 3000              training only
+        error_threshold: 0.01     a testing task without one uses the last training task's
+        input:  ['0 0', '0 1']    rows of numbers as strings, '#' starts a comment
+        output: ['0', '1']        needed for backpropagation and testing
+
+The error of a task (printed, and compared with its threshold) is the *total squared
+error* over the task's rows: E = sum_rows sum_outputs (target - actual)^2.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import fields as F
+from .defaults import defaults
+from .errors import AnnInputError
+from .script import ScriptSpec, parse_script, with_input_size
+from .yamlfile import Source, parse_yaml, read_yaml
+
+MODES = ("training-backpropagation", "training-hebbian", "testing")
+
+
+@dataclass(frozen=True)
+class Task:
+    index: int
+    mode: str
+    epochs: int
+    error_threshold: float
+    inputs: np.ndarray                 # (rows, input width)
+    outputs: np.ndarray | None         # (rows, output width) or None
+    labels: tuple[str, ...]            # each row's '#' comment, '' if none
+
+    @property
+    def training(self) -> bool:
+        return self.mode.startswith("training")
+
+
+@dataclass(frozen=True)
+class Case:
+    file: str
+    cls: str
+    script_name: str
+    script: ScriptSpec
+    tasks: tuple[Task, ...]
+
+    @property
+    def name(self) -> str:
+        return Path(self.file).name.split(".")[0]
+
+
+def parse_row(src: Source, path: str, raw: Any) -> tuple[np.ndarray, str]:
+    """'1 -.3  # comment' (or a bare number, or a list) -> (array([1., -0.3]), 'comment')."""
+    label = ""
+    if isinstance(raw, str):
+        body, _, label = raw.partition("#")
+        tokens = body.replace(",", " ").split()
+        if not tokens:
+            raise src.error(path, f"empty row '{raw}'")
+        values = []
+        for tok in tokens:
+            try:
+                v = float(tok)
+            except ValueError:
+                raise src.error(path, f"'{tok}' is not a number (row '{raw.strip()}')") from None
+            if not math.isfinite(v):
+                raise src.error(path, f"'{tok}' is not a finite number (row '{raw.strip()}')")
+            values.append(v)
+    elif isinstance(raw, list):
+        if not raw:
+            raise src.error(path, "empty row")
+        values = [F.number(src, f"{path}.{i}", v) for i, v in enumerate(raw)]
+    else:
+        values = [F.number(src, path, raw)]
+    return np.array(values), label.strip()
+
+
+def _rows(src: Source, path: str, raw: Any, width: int | None, what: str) -> tuple[np.ndarray, tuple[str, ...]]:
+    if not isinstance(raw, list) or not raw:
+        raise src.error(path, f"expected a non-empty list of {what} rows")
+    rows, labels = [], []
+    for i, item in enumerate(raw):
+        row, label = parse_row(src, f"{path}.{i}", item)
+        if width is not None and len(row) != width:
+            raise src.error(f"{path}.{i}", f"row has {len(row)} values, expected {width} ({what})")
+        width = len(row)
+        rows.append(row)
+        labels.append(label)
+    return np.vstack(rows), tuple(labels)
+
+
+def resolve_script(name: str, case_file: str) -> Path | None:
+    """Find script `name`: next to the case file, then in a `scripts/` folder beside the
+    case's folder, then among the scripts packaged with ann_core."""
+    case_path = Path(case_file).resolve()
+    case_dir = case_path.parent
+    candidates = [name, f"{name}.yml", f"{name}.yaml"]
+    for folder in (case_dir, case_dir.parent / "scripts"):
+        for c in candidates:
+            p = folder / c
+            # A case and its script often share a name (cases/seek.yml, scripts/seek.yml).
+            if p.is_file() and p.resolve() != case_path:
+                return p
+    packaged = resources.files("ann_core").joinpath("scripts")
+    for c in candidates:
+        p = packaged.joinpath(c)
+        if p.is_file():
+            return Path(str(p))
+    return None
+
+
+def load_case(path: str | Path, script: ScriptSpec | None = None) -> Case:
+    """Read and validate a case file and its script.
+
+    `script` replaces the case's own script (used when the network comes from a saved file);
+    the case's rows are then checked against it.
+    """
+    return parse_case(read_yaml(path), script)
+
+
+def parse_case(src: Source, script: ScriptSpec | None = None) -> Case:
+    if src.data is None:
+        raise src.error("", "the file is empty")
+    top = F.mapping(src, "", src.data)
+    F.check_keys(src, "", top, ["class", "script", "tasks"])
+    cls = str(top.get("class", "text"))
+    if "script" not in top:
+        raise src.error("script", "missing 'script' (the name of the script file to use)")
+    script_name = F.text(src, "script", top["script"])
+    if script is None:
+        found = resolve_script(script_name, src.file)
+        if found is None:
+            raise src.error("script", f"script '{script_name}' not found next to the case, in "
+                                      f"../scripts, or among the packaged scripts")
+        script = parse_script(read_yaml(found))
+
+    if "tasks" not in top:
+        raise src.error("tasks", "missing 'tasks'")
+    raw_tasks = top["tasks"]
+    if not isinstance(raw_tasks, list) or not raw_tasks:
+        raise src.error("tasks", "the task list is empty")
+    d = defaults()["task"]
+    out_width = script.layers[script.output_layer].size
+    tasks = []
+    last_threshold = None
+    for i, raw in enumerate(raw_tasks):
+        path = f"tasks.{i}"
+        body = F.mapping(src, path, raw)
+        F.check_keys(src, path, body, d)
+        if "mode" not in body:
+            raise src.error(f"{path}.mode", f"missing 'mode' (one of {', '.join(MODES)})")
+        mode = F.choice(src, f"{path}.mode", body["mode"], MODES, "mode")
+        epochs = F.positive_int(src, f"{path}.epochs", body.get("epochs", d["epochs"]))
+        if "error_threshold" in body:
+            threshold = F.number(src, f"{path}.error_threshold", body["error_threshold"])
+        elif mode == "testing" and last_threshold is not None:
+            threshold = last_threshold
+        else:
+            threshold = float(d["error_threshold"])
+        if threshold < 0:
+            raise src.error(f"{path}.error_threshold", "must not be negative")
+        if mode != "testing":
+            last_threshold = threshold
+        if "input" not in body:
+            raise src.error(f"{path}.input", "missing 'input' rows")
+        inputs, labels = _rows(src, f"{path}.input", body["input"], None, "input")
+        script = with_input_size(script, src, inputs.shape[1], f"{path}.input.0")
+        outputs = None
+        if body.get("output") is not None:
+            outputs, _ = _rows(src, f"{path}.output", body["output"], out_width, "output")
+            if len(outputs) != len(inputs):
+                raise src.error(f"{path}.output", f"{len(outputs)} output rows for "
+                                                  f"{len(inputs)} input rows")
+        elif mode != "training-hebbian":
+            raise src.error(f"{path}.output", f"mode {mode} needs 'output' rows")
+        tasks.append(Task(index=i, mode=mode, epochs=epochs, error_threshold=threshold,
+                          inputs=inputs, outputs=outputs, labels=labels))
+    return Case(file=src.file, cls=cls, script_name=script_name, script=script,
+                tasks=tuple(tasks))
+
+
+def parse_case_text(text: str, file: str = "<case>") -> Case:
+    return parse_case(parse_yaml(text, file))
+
+
+__all__ = ["Case", "Task", "MODES", "load_case", "parse_case", "parse_case_text",
+           "resolve_script", "AnnInputError"]

@@ -1,0 +1,181 @@
+"""`python -m ann_core {train,test,check,show}`: the framework's command line.
+
+Exit codes: 0 success, 1 a testing task failed, 2 bad input (one line on stderr).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from . import serialize
+from .case import Case, load_case, parse_row
+from .errors import AnnInputError
+from .network import Ann, generate
+from .report import activations_text, testing_table, training_line, weights_text
+from .script import parse_script
+from .training import TaskResult, run_case
+from .yamlfile import Source, read_yaml
+
+
+def _progress_bar():
+    from tqdm import tqdm
+    bars: dict[int, tqdm] = {}
+
+    def progress(task, epoch: int, error: float) -> None:
+        bar = bars.get(task.index)
+        if bar is None:
+            bar = bars[task.index] = tqdm(total=task.epochs, desc=f"task {task.index + 1} {task.mode}",
+                                          unit="epoch", leave=False, file=sys.stderr,
+                                          mininterval=0.2)
+        bar.update(epoch - bar.n)
+        if error == error:  # not NaN
+            bar.set_postfix_str(f"error {error:.5g}", refresh=False)
+
+    def close() -> None:
+        for bar in bars.values():
+            bar.close()
+    return progress, close
+
+
+def _report(results: list[TaskResult]) -> int:
+    ok = True
+    for r in results:
+        if r.task.mode == "testing":
+            print(testing_table(r))
+            ok &= r.passed
+        else:
+            print(training_line(r))
+    return 0 if ok else 1
+
+
+def _run(net: Ann, case: Case, testing_only: bool, quiet: bool) -> list[TaskResult]:
+    if quiet:
+        return run_case(net, case, None, testing_only)
+    progress, close = _progress_bar()
+    try:
+        return run_case(net, case, progress, testing_only)
+    finally:
+        close()
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    if args.net:
+        net = serialize.load(args.net)
+        case = load_case(args.case, script=net.spec)
+    else:
+        case = load_case(args.case)
+        net = generate(case.script, seed=args.seed)
+    out = Path(args.output) if args.output else Path("networks") / f"{case.name}.net.yml"
+    results = _run(net, case, testing_only=False, quiet=args.quiet)
+    epochs = sum(r.epochs for r in results) + int(net.meta.get("trained_epochs", 0))
+    serialize.save(net, out, meta={"case": str(args.case), "script": case.script_name,
+                                   "seed": net.seed if not args.net else net.meta.get("seed", 0),
+                                   "trained_epochs": epochs})
+    code = _report(results)
+    print(f"saved {out}")
+    return code
+
+
+def cmd_test(args: argparse.Namespace) -> int:
+    net = serialize.load(args.net)
+    case = load_case(args.case, script=net.spec)
+    if not any(t.mode == "testing" for t in case.tasks):
+        raise AnnInputError("the case has no testing task", file=str(args.case), path="tasks")
+    return _report(_run(net, case, testing_only=True, quiet=True))
+
+
+def describe(path: str) -> str:
+    """Validate one script, case or network file; a line saying what it holds."""
+    src = read_yaml(path)
+    data = src.data
+    if isinstance(data, dict) and data.get("format") == serialize.FORMAT:
+        net = serialize.load(path)
+        return f"network: {_shape(net)}"
+    if isinstance(data, dict) and ("tasks" in data or "script" in data):
+        case = load_case(path)
+        modes = ", ".join(t.mode for t in case.tasks)
+        return f"case: script {case.script_name}, {len(case.tasks)} tasks ({modes})"
+    spec = parse_script(src)
+    sizes = "-".join(str(spec.layers[n].size or "?") for n in spec.order)
+    return f"script: {sizes} ({len(spec.links)} links)"
+
+
+def _shape(net: Ann) -> str:
+    return "-".join(str(net.layers[n].size) for n in net.spec.order) + f" ({len(net.links)} links)"
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    code = 0
+    for path in args.files:
+        try:
+            print(f"{path}: ok, {describe(path)}")
+        except AnnInputError as err:
+            print(f"error: {err}", file=sys.stderr)
+            code = 2
+    return code
+
+
+def cmd_show(args: argparse.Namespace) -> int:
+    net = serialize.load(args.net)
+    print(f"{args.net}: {_shape(net)}")
+    print(weights_text(net))
+    if args.input is not None:
+        x, _ = parse_row(Source(file="--input", data=None), "", args.input)
+        if len(x) != net.input.size:
+            raise AnnInputError(f"input has {len(x)} values, the network takes {net.input.size}",
+                                file="--input")
+        net.run(x)
+    print(f"\nactivations{' for input ' + args.input if args.input else ' (all zero input)'}:")
+    if args.input is None:
+        net.run(np.zeros(net.input.size))
+    print(activations_text(net))
+    if args.png:
+        from .draw import draw
+        print(f"picture: {draw(net, args.png, title=Path(args.net).name)}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m ann_core",
+                                description="Generic ANN framework: networks from script files, "
+                                            "training and testing from case files.")
+    sub = p.add_subparsers(dest="command", required=True)
+    t = sub.add_parser("train", help="generate a network from CASE's script, run every task, save it")
+    t.add_argument("case")
+    t.add_argument("-o", "--output", help="network file to write (default networks/<case>.net.yml)")
+    t.add_argument("--seed", type=int, default=0, help="seed for the initial weights (default 0)")
+    t.add_argument("--net", help="start from this saved network instead of a fresh one")
+    t.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    t.set_defaults(func=cmd_train)
+    s = sub.add_parser("test", help="run CASE's testing tasks on a saved network")
+    s.add_argument("case")
+    s.add_argument("--net", required=True)
+    s.set_defaults(func=cmd_test)
+    c = sub.add_parser("check", help="validate script, case and network files")
+    c.add_argument("files", nargs="+")
+    c.set_defaults(func=cmd_check)
+    w = sub.add_parser("show", help="print a saved network's weights and activations, draw it")
+    w.add_argument("net")
+    w.add_argument("--input", help="a row of inputs, e.g. '1 0 0 0 0 0', to show activations for")
+    w.add_argument("--png", help="draw the network to this PNG file")
+    w.set_defaults(func=cmd_show)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except AnnInputError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    except OSError as err:
+        print(f"error: {err.filename or ''}: {err.strerror or err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted; nothing saved", file=sys.stderr)
+        return 130

@@ -1,0 +1,35 @@
+"""The one error type of ann_core: bad input, reported as a single line.
+
+Every problem with a script, case or network file is raised as `AnnInputError`, which
+knows the file, the YAML path of the field (`links.input_hidden.pre`) and, where the
+loader could find it, the line.  The command line prints `str(err)` and exits 2.
+"""
+from __future__ import annotations
+
+import difflib
+from typing import Iterable
+
+
+class AnnInputError(Exception):
+    """Bad input: one line naming the file, the field and the line."""
+
+    def __init__(self, message: str, *, file: str | None = None, path: str = "",
+                 line: int | None = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.file = file
+        self.path = path
+        self.line = line
+
+    def __str__(self) -> str:
+        where = self.file or "<input>"
+        if self.line is not None:
+            where += f":{self.line}"
+        field = f" {self.path}:" if self.path else ""
+        return f"{where}:{field} {self.message}"
+
+
+def did_you_mean(word: str, choices: Iterable[str]) -> str:
+    """' (did you mean 'x'?)' for the nearest choice, or '' when nothing is near."""
+    near = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1, cutoff=0.6)
+    return f" (did you mean '{near[0]}'?)" if near else ""

@@ -1,0 +1,212 @@
+"""The network: layers of nodes as activation vectors, links as weight matrices.
+
+The report's design had one Python object per node and per arc; here a layer is a vector
+and a link a matrix, so running and training cost a handful of numpy calls per layer.
+
+Running one input x:
+    for each layer in `order`:
+        input layer:  u = x,                 y = f(u)
+        other layers: u = sum over incoming links of W @ out(pre),  y = f(u)
+where out(pre) is pre's activation vector with the constant 1 of its bias node appended.
+A layer with a recurrent incoming link (from itself or from a layer at or after it in the
+order) *settles*: it is recomputed from the current activations until no activation
+moves by more than its quiescence threshold, or its max settling rounds are used up.
+Recurrent links read the pre layer's activations as they stand, so a link from a later
+layer carries that layer's value from the previous input (state is kept between inputs
+until `reset()`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import activations
+from .learning_rules import UNSUPERVISED
+from .script import LayerSpec, LinkSpec, ScriptSpec
+from .topology import arc_mask, initial_weights
+
+
+@dataclass
+class Layer:
+    spec: LayerSpec
+    size: int
+    act: activations.Activation
+    # out = [y..., 1.0 if bias]: the vector links read, so no per-call concatenation.
+    out: np.ndarray
+    u: np.ndarray                               # membrane potentials (size,)
+    incoming: list["Link"] = field(default_factory=list)
+    recurrent: bool = False
+    settling_rounds: int = 0                    # rounds used by the last settle
+
+    @property
+    def y(self) -> np.ndarray:
+        return self.out[: self.size]
+
+    def fire(self, u: np.ndarray) -> None:
+        self.u = u
+        self.out[: self.size] = activations.apply(self.act, u, self.spec.gain, self.spec.threshold)
+
+    def dfdu(self) -> np.ndarray:
+        return activations.derivative(self.act, self.u, self.y, self.spec.gain, self.spec.threshold)
+
+
+@dataclass
+class Link:
+    spec: LinkSpec
+    pre: Layer
+    post: Layer
+    W: np.ndarray                               # (post.size, pre.size + bias)
+    mask: np.ndarray | None                     # same shape, None when every arc exists
+    recurrent: bool
+
+    @property
+    def arcs(self) -> np.ndarray:
+        return np.ones(self.W.shape, dtype=bool) if self.mask is None else self.mask
+
+    @property
+    def learns(self) -> bool:
+        return self.spec.plastic and self.spec.learning_rule != "none"
+
+    def add(self, dW: np.ndarray) -> None:
+        self.W += dW if self.mask is None else dW * self.mask
+
+
+class Ann:
+    """A generated network.  Build it with `generate` (from a script) or `serialize.load`."""
+
+    def __init__(self, spec: ScriptSpec, seed: int = 0,
+                 weights: dict[str, np.ndarray] | None = None) -> None:
+        self.spec = spec
+        self.seed = seed
+        self.meta: dict = {}               # provenance, saved with the network
+        rng = np.random.default_rng(seed)
+        position = {name: i for i, name in enumerate(spec.order)}
+        self.layers: dict[str, Layer] = {}
+        for name in spec.order:
+            ls = spec.layers[name]
+            if ls.size is None:
+                raise ValueError(f"layer {name!r} has no size")
+            self.layers[name] = Layer(spec=ls, size=ls.size, act=activations.resolve(ls.activation_function),
+                                      out=np.zeros(ls.size + int(ls.bias_node)), u=np.zeros(ls.size))
+        self.links: dict[str, Link] = {}
+        for name, ks in spec.links.items():
+            pre, post = self.layers[ks.pre], self.layers[ks.post]
+            mask = arc_mask(ks, pre.size, pre.spec.bias_node, post.size)
+            W = initial_weights(ks, mask, pre.size, rng)
+            if weights and name in weights:
+                W = np.array(weights[name], dtype=float) * mask
+            link = Link(spec=ks, pre=pre, post=post, W=W, mask=None if mask.all() else mask,
+                        recurrent=position[ks.pre] >= position[ks.post])
+            self.links[name] = link
+            post.incoming.append(link)
+            post.recurrent |= link.recurrent
+        self.input = self.layers[spec.input_layer]
+        self.output = self.layers[spec.output_layer]
+        self._run_order = [self.layers[name] for name in spec.order[1:]]
+        # Backprop runs over feed-forward links only, from the output back.
+        self._backward = [layer for layer in reversed(self._run_order)]
+        self.reset()
+
+    # ---- running -------------------------------------------------------------------
+    def reset(self) -> None:
+        """Zero every activation (the bias nodes stay at 1)."""
+        for layer in self.layers.values():
+            layer.out[:] = 0.0
+            if layer.spec.bias_node:
+                layer.out[-1] = 1.0
+            layer.u = np.zeros(layer.size)
+
+    def run(self, x: np.ndarray, training: bool = False) -> np.ndarray:
+        """Run one input vector (input layer size,) and return the output activations."""
+        self.input.fire(np.asarray(x, dtype=float))
+        for layer in self._run_order:
+            if training and not layer.spec.active_during_training:
+                layer.out[: layer.size] = 0.0
+                layer.u = np.zeros(layer.size)
+            elif layer.recurrent:
+                self._settle(layer)
+            else:
+                layer.fire(self._potential(layer))
+        return self.output.y.copy()
+
+    @staticmethod
+    def _potential(layer: Layer) -> np.ndarray:
+        links = layer.incoming
+        u = links[0].W @ links[0].pre.out
+        for link in links[1:]:
+            u = u + link.W @ link.pre.out
+        return u
+
+    def _settle(self, layer: Layer) -> None:
+        s = layer.spec
+        for rounds in range(1, s.max_settling_rounds + 1):
+            before = layer.y.copy()
+            layer.fire(self._potential(layer))
+            if np.max(np.abs(layer.y - before)) < s.quiescence_threshold:
+                break
+        layer.settling_rounds = rounds
+
+    # ---- backpropagation -----------------------------------------------------------
+    def gradients(self, x: np.ndarray, target: np.ndarray) -> dict[str, np.ndarray]:
+        """dE/dW for every link, E = 1/2 * sum_k (target_k - y_k)^2 for this one input.
+
+        Deltas: delta_out = (y - t) * f'(u_out); a layer's delta sums W^T delta over its
+        outgoing feed-forward links (bias column dropped) times its own f'(u).  Recurrent
+        links are treated as constant inputs (no backprop through time).
+        """
+        y = self.run(x, training=True)
+        delta = {self.output.spec.name: (y - np.asarray(target, dtype=float)) * self.output.dfdu()}
+        grads: dict[str, np.ndarray] = {}
+        for layer in self._backward:
+            d = delta.get(layer.spec.name)
+            if d is None:
+                continue
+            for link in layer.incoming:
+                if link.recurrent:
+                    continue
+                g = np.outer(d, link.pre.out)
+                grads[link.spec.name] = g if link.mask is None else g * link.mask
+                pre = link.pre
+                if pre is self.input:
+                    continue
+                back = (link.W[:, : pre.size].T @ d) * pre.dfdu()
+                name = pre.spec.name
+                delta[name] = back if name not in delta else delta[name] + back
+        return grads
+
+    def backprop_step(self, x: np.ndarray, target: np.ndarray) -> float:
+        """One per-sample gradient step on every plastic backprop link; returns that
+        sample's squared error sum_k (t_k - y_k)^2, measured before the step."""
+        grads = self.gradients(x, target)
+        err = float(np.sum((np.asarray(target, dtype=float) - self.output.y) ** 2))
+        for name, g in grads.items():
+            link = self.links[name]
+            if link.learns and link.spec.learning_rule == "backprop":
+                link.W -= link.spec.learning_rate * g
+        return err
+
+    def train_epoch(self, inputs: np.ndarray, targets: np.ndarray) -> float:
+        """One per-sample backprop pass over the rows; the total squared error seen."""
+        err = 0.0
+        for x, t in zip(inputs, targets):
+            err += self.backprop_step(x, t)
+        return err
+
+    # ---- unsupervised learning -------------------------------------------------------
+    def hebbian_step(self, x: np.ndarray) -> None:
+        """Run x, then apply each plastic link's Hebbian or Oja rule."""
+        self.run(x, training=True)
+        for link in self.links.values():
+            rule = UNSUPERVISED.get(link.spec.learning_rule)
+            if rule is not None and link.spec.plastic:
+                link.add(rule(link.W, link.pre.out, link.post.y, link.spec.learning_rate))
+
+    # ---- inspection --------------------------------------------------------------------
+    def weights(self) -> dict[str, np.ndarray]:
+        return {name: link.W.copy() for name, link in self.links.items()}
+
+
+def generate(spec: ScriptSpec, seed: int = 0) -> Ann:
+    """The report's Generator: a fresh network from a (size-complete) script."""
+    return Ann(spec, seed=seed)

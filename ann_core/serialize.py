@@ -1,0 +1,103 @@
+"""Saving and loading trained networks: versioned, human-readable YAML, no pickle.
+
+A network file is a script with every setting written out, plus the trained state:
+
+    format: ann_core-network
+    version: 1
+    meta: {case: ..., script: ..., seed: ..., trained_epochs: ...}
+    order: [...]
+    layers: {name: {every layer setting}}
+    links:  {name: {every link setting, weights: matrix, mask: matrix or absent}}
+
+so it loads back with no script, and a loaded network can keep training.  Weights are
+written with Python's shortest round-trip float repr, so load(save(net)) is bit-exact.
+Writes go to a temporary file in the same folder, then `os.replace`: a crash or a bad
+value never leaves a half-written network behind.
+"""
+from __future__ import annotations
+
+import dataclasses
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from .errors import AnnInputError
+from .network import Ann
+from .script import parse_script
+from .yamlfile import read_yaml
+
+FORMAT = "ann_core-network"
+VERSION = 1
+
+
+def to_document(net: Ann, meta: dict[str, Any] | None = None) -> dict[str, Any]:
+    spec = net.spec
+    layers = {}
+    for name in spec.order:
+        d = dataclasses.asdict(spec.layers[name])
+        d.pop("name")
+        layers[name] = d
+    links = {}
+    for name, link in net.links.items():
+        d = dataclasses.asdict(link.spec)
+        for key in ("name", "mask", "weights"):
+            d.pop(key)
+        if d["arcs"] is not None:
+            d["arcs"] = [["bias" if a == -1 else a, b, w] for a, b, w in d["arcs"]]
+        d["weights"] = [[float(w) for w in row] for row in link.W]
+        if link.mask is not None:
+            d["mask"] = [[int(m) for m in row] for row in link.mask]
+        links[name] = d
+    return {"format": FORMAT, "version": VERSION, "meta": dict(meta or {}),
+            "order": list(spec.order), "layers": layers, "links": links}
+
+
+def save(net: Ann, path: str | Path, meta: dict[str, Any] | None = None) -> Path:
+    """Write `net` to `path` atomically."""
+    path = Path(path)
+    for name, link in net.links.items():
+        if not np.all(np.isfinite(link.W)):
+            raise AnnInputError("refusing to save non-finite weights", file=str(path),
+                                path=f"links.{name}.weights")
+    text = yaml.safe_dump(to_document(net, meta), sort_keys=False, default_flow_style=None,
+                          width=100)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def load(path: str | Path) -> Ann:
+    """Read a network file written by `save`; any problem is one AnnInputError."""
+    src = read_yaml(path)
+    data = src.data
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise src.error("format", f"not an ann_core network file (expected format: {FORMAT})")
+    if data.get("version") != VERSION:
+        raise src.error("version", f"network file version {data.get('version')!r} is not "
+                                   f"supported (this ann_core reads version {VERSION})")
+    for name, body in (data.get("links") or {}).items():
+        w = body.get("weights") if isinstance(body, dict) else None
+        if not (isinstance(w, list) and w and all(isinstance(r, list) for r in w)):
+            raise src.error(f"links.{name}.weights", "expected the trained weight matrix")
+    spec = parse_script(src, network_file=True)
+    for name, layer in spec.layers.items():
+        if layer.size is None:
+            raise src.error(f"layers.{name}.size", "missing 'size'")
+    meta = data.get("meta") or {}
+    seed = meta.get("seed", 0) if isinstance(meta.get("seed", 0), int) else 0
+    net = Ann(spec, seed=seed)
+    net.meta = dict(meta)
+    return net

@@ -52,6 +52,24 @@ def canonical(name: str) -> str:
     return ALIASES.get(name, name)
 
 
+def compile_pair(act: Activation, gain: float, threshold: float):
+    """Specialised (f(u), f'(u, y)) closures for one layer.
+
+    These are on the hot path of every forward and backward step, so the common cases
+    (gain 1, threshold 0; linear and logistic) skip the arithmetic they do not need.
+    f' returns None where it is identically 1 (callers then skip the multiplication).
+    """
+    plain = gain == 1.0 and threshold == 0.0
+    if act.name == "linear" and plain:
+        return (lambda u: u), (lambda u, y: None)
+    if act.name == "logistic" and plain:
+        return (lambda u: 0.5 + 0.5 * np.tanh(0.5 * u)), (lambda u, y: y * (1.0 - y))
+    if act.name == "tanh" and plain:
+        return np.tanh, (lambda u, y: 1.0 - y * y)
+    return ((lambda u: apply(act, u, gain, threshold)),
+            (lambda u, y: derivative(act, u, y, gain, threshold)))
+
+
 def apply(act: Activation, u: Array, gain: float, threshold: float) -> Array:
     return act.fn(gain * (u - threshold))
 

@@ -173,8 +173,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except AnnInputError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+    except BrokenPipeError:         # output piped into `head` and the like
+        return 1
     except OSError as err:
-        print(f"error: {err.filename or ''}: {err.strerror or err}", file=sys.stderr)
+        where = f"{err.filename}: " if err.filename else ""
+        print(f"error: {where}{err.strerror or err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("interrupted; nothing saved", file=sys.stderr)

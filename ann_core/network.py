@@ -27,7 +27,7 @@ from .script import LayerSpec, LinkSpec, ScriptSpec
 from .topology import arc_mask, initial_weights
 
 
-@dataclass
+@dataclass(eq=False)  # identity semantics: layers key dicts on the hot path
 class Layer:
     spec: LayerSpec
     size: int
@@ -39,19 +39,21 @@ class Layer:
     recurrent: bool = False
     settling_rounds: int = 0                    # rounds used by the last settle
 
-    @property
-    def y(self) -> np.ndarray:
-        return self.out[: self.size]
+    def __post_init__(self) -> None:
+        self._f, self._df = activations.compile_pair(self.act, self.spec.gain, self.spec.threshold)
+        self.y = self.out[: self.size]          # a view: writing y writes out
 
     def fire(self, u: np.ndarray) -> None:
         self.u = u
-        self.out[: self.size] = activations.apply(self.act, u, self.spec.gain, self.spec.threshold)
+        self.y[:] = self._f(u)
 
     def dfdu(self) -> np.ndarray:
-        return activations.derivative(self.act, self.u, self.y, self.spec.gain, self.spec.threshold)
+        """f'(u) (size,); ones where the activation is the plain identity."""
+        d = self._df(self.u, self.y)
+        return np.ones(self.size) if d is None else d
 
 
-@dataclass
+@dataclass(eq=False)  # identity semantics: layers key dicts on the hot path
 class Link:
     spec: LinkSpec
     pre: Layer
@@ -65,8 +67,8 @@ class Link:
         return np.ones(self.W.shape, dtype=bool) if self.mask is None else self.mask
 
     @property
-    def learns(self) -> bool:
-        return self.spec.plastic and self.spec.learning_rule != "none"
+    def trains_by_backprop(self) -> bool:
+        return self.spec.plastic and self.spec.learning_rule == "backprop"
 
     def add(self, dW: np.ndarray) -> None:
         self.W += dW if self.mask is None else dW * self.mask
@@ -121,14 +123,23 @@ class Ann:
         """Run one input vector (input layer size,) and return the output activations."""
         self.input.fire(np.asarray(x, dtype=float))
         for layer in self._run_order:
-            if training and not layer.spec.active_during_training:
-                layer.out[: layer.size] = 0.0
-                layer.u = np.zeros(layer.size)
-            elif layer.recurrent:
-                self._settle(layer)
-            else:
-                layer.fire(self._potential(layer))
+            if layer.recurrent or (training and not layer.spec.active_during_training):
+                self._run_special(layer, training)
+                continue
+            links = layer.incoming
+            u = links[0].W @ links[0].pre.out
+            for link in links[1:]:
+                u += link.W @ link.pre.out
+            layer.u = u
+            layer.y[:] = layer._f(u)
         return self.output.y.copy()
+
+    def _run_special(self, layer: Layer, training: bool) -> None:
+        if training and not layer.spec.active_during_training:
+            layer.y[:] = 0.0
+            layer.u = np.zeros(layer.size)
+        else:
+            self._settle(layer)
 
     @staticmethod
     def _potential(layer: Layer) -> np.ndarray:
@@ -177,13 +188,33 @@ class Ann:
 
     def backprop_step(self, x: np.ndarray, target: np.ndarray) -> float:
         """One per-sample gradient step on every plastic backprop link; returns that
-        sample's squared error sum_k (t_k - y_k)^2, measured before the step."""
-        grads = self.gradients(x, target)
-        err = float(np.sum((np.asarray(target, dtype=float) - self.output.y) ** 2))
-        for name, g in grads.items():
-            link = self.links[name]
-            if link.learns and link.spec.learning_rule == "backprop":
-                link.W -= link.spec.learning_rate * g
+        sample's squared error sum_k (t_k - y_k)^2, measured before the step.
+
+        The same deltas as `gradients` (which the finite-difference test checks), but each
+        link is updated as soon as the delta behind it has been passed back through its
+        old weights, with no dictionaries of intermediate matrices: this is the hot loop.
+        """
+        e = self.run(x, training=True) - target          # (n_out,)
+        err = float(e @ e)
+        d = self.output._df(self.output.u, self.output.y)
+        delta = {self.output: e if d is None else e * d}
+        for layer in self._backward:
+            dl = delta.pop(layer, None)
+            if dl is None:
+                continue
+            for link in layer.incoming:
+                if link.recurrent:
+                    continue
+                pre = link.pre
+                if pre is not self.input:
+                    back = link.W[:, : pre.size].T @ dl
+                    dp = pre._df(pre.u, pre.y)
+                    if dp is not None:
+                        back *= dp
+                    delta[pre] = back if pre not in delta else delta[pre] + back
+                if link.trains_by_backprop:
+                    step = (link.spec.learning_rate * dl)[:, None] * pre.out
+                    link.W -= step if link.mask is None else step * link.mask
         return err
 
     def train_epoch(self, inputs: np.ndarray, targets: np.ndarray) -> float:

@@ -2,10 +2,12 @@
 
 Error measure (printed and compared with `error_threshold`): the total squared error of
 a pass over the task's rows, E = sum_rows sum_outputs (target - actual)^2.  Training by
-backpropagation stops after the first epoch whose E is below the threshold, or at the
-epoch limit.  During training E is summed as each row is seen, just before the step on
-that row (the usual per-sample convention).  A testing task runs every row with
-learning off and passes when its E is within its threshold.
+backpropagation stops after the first epoch at whose end the network's E is below the
+threshold, or at the epoch limit.  (Each epoch sums the errors it sees on the way, each
+row just before its step; only when that running sum falls below the threshold is the
+network re-measured with learning off, so the check costs nothing until training is
+nearly done and the reported E is the one a testing task would see.)  A testing task
+runs every row with learning off and passes when its E is within its threshold.
 """
 from __future__ import annotations
 
@@ -44,7 +46,9 @@ def train_backprop(net: Ann, task: Task, progress: Progress | None = None,
     for epoch in range(1, task.epochs + 1):
         err = net.train_epoch(task.inputs, task.outputs)
         if err < task.error_threshold:
-            break
+            err = total_error(net, task)[0]
+            if err < task.error_threshold:
+                break
         if progress is not None and epoch % every == 0:
             progress(task, epoch, err)
     if progress is not None:

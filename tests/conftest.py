@@ -1,0 +1,83 @@
+"""Test harness.
+
+ROS: DDS traffic must stay on this machine, so discovery is limited to localhost and the
+tests use a private domain id.  Both are set here, at import time, before any test module
+imports rclpy.  Each test that needs ROS gets a fresh rclpy Context, one executor for all
+its nodes, and teardown in reverse order (nodes, executor, context).
+"""
+from __future__ import annotations
+
+import os
+
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+# A private domain per test run (0..232 is valid for Fast DDS; keep clear of 0, the default).
+os.environ["ROS_DOMAIN_ID"] = str(100 + os.getpid() % 100)
+
+from typing import Callable  # noqa: E402
+
+import pytest  # noqa: E402
+
+
+@pytest.fixture
+def ros_context():
+    import rclpy
+    from rclpy.context import Context
+
+    ctx = Context()
+    rclpy.init(context=ctx)
+    try:
+        yield ctx
+    finally:
+        rclpy.try_shutdown(context=ctx)
+
+
+@pytest.fixture
+def executor(ros_context):
+    from rclpy.executors import SingleThreadedExecutor
+
+    ex = SingleThreadedExecutor(context=ros_context)
+    try:
+        yield ex
+    finally:
+        ex.shutdown()
+
+
+@pytest.fixture
+def add_node(ros_context, executor):
+    """add_node(NodeClass, **kwargs) or add_node('name'): a node on the test's context and
+    executor, destroyed in reverse order of creation at teardown."""
+    from rclpy.node import Node
+
+    nodes = []
+
+    def add(node_cls=None, /, **kwargs):
+        if isinstance(node_cls, str):
+            node = Node(node_cls, context=ros_context, **kwargs)
+        else:
+            node = node_cls(context=ros_context, **kwargs)
+        executor.add_node(node)
+        nodes.append(node)
+        return node
+
+    try:
+        yield add
+    finally:
+        for node in reversed(nodes):
+            executor.remove_node(node)
+            node.destroy_node()
+
+
+@pytest.fixture
+def spin_until(executor):
+    """spin_until(future, timeout=5.0): spin the executor until the future is done;
+    returns its result, fails the test on timeout."""
+    def spin(future, timeout: float = 5.0, on_tick: Callable[[], None] | None = None):
+        import time
+        deadline = time.monotonic() + timeout
+        while not future.done() and time.monotonic() < deadline:
+            if on_tick is not None:
+                on_tick()
+            executor.spin_once(timeout_sec=0.05)
+        assert future.done(), f"no result within {timeout} s"
+        return future.result()
+    return spin

@@ -1,0 +1,23 @@
+"""Small builders shared by the ann_core tests."""
+from __future__ import annotations
+
+import textwrap
+
+from ann_core.script import ScriptSpec, parse_script
+from ann_core.yamlfile import parse_yaml
+
+
+def script(text: str, file: str = "test-script.yml") -> ScriptSpec:
+    return parse_script(parse_yaml(textwrap.dedent(text), file))
+
+
+def two_layer(pre_size: int, post_size: int, connection: str, extra: str = "",
+              bias: bool = False) -> ScriptSpec:
+    return script(f"""
+        layers:
+          a: {{size: {pre_size}, bias_node: {str(bias).lower()}}}
+          b: {{size: {post_size}}}
+        links:
+          ab: {{pre: a, post: b, connection_type: {connection}, weights: 1.0 {extra}}}
+        order: [a, b]
+    """)

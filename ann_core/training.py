@@ -2,11 +2,11 @@
 
 Error measure (printed and compared with `error_threshold`): the total squared error of
 a pass over the task's rows, E = sum_rows sum_outputs (target - actual)^2.  Training by
-backpropagation stops after the first epoch at whose end the network's E is below the
-threshold, or at the epoch limit.  (Each epoch sums the errors it sees on the way, each
-row just before its step; only when that running sum falls below the threshold is the
-network re-measured with learning off, so the check costs nothing until training is
-nearly done and the reported E is the one a testing task would see.)  A testing task
+backpropagation stops at the epoch limit or as soon as an epoch ends with E below the
+threshold.  Each epoch sums the errors it sees on the way (each row just before its step);
+only when that running sum is below the threshold is the network re-measured with
+learning off, and training stops if that E is below too.  So the check costs nothing
+until training is nearly done, and the reported E is the one a testing task would see.  A testing task
 runs every row with learning off and passes when its E is within its threshold.
 """
 from __future__ import annotations

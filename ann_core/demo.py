@@ -1,0 +1,45 @@
+"""`python -m ann_core.demo [OUTDIR]`: train and test the shipped networks from their cases.
+
+Each shipped case is trained with the seed recorded in the shipped network, its testing
+task is run and printed, and the result is saved and drawn in OUTDIR (default out/demo).
+Exit 0 when every testing task passes.
+"""
+from __future__ import annotations
+
+import sys
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from . import serialize
+from .cli import main as cli_main
+from .draw import draw
+
+CASES = ("learn_xor", "avoidance", "seek")
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    out = Path(argv[0] if argv else "out/demo")
+    pkg = Path(str(resources.files("ann_core")))
+    code = 0
+    for name in CASES:
+        case = pkg / "cases" / f"{name}.yml"
+        shipped = serialize.load(pkg / "networks" / f"{name}.net.yml")
+        seed = int(shipped.meta.get("seed", 0))
+        net_file = out / f"{name}.net.yml"
+        print(f"== {name}: python -m ann_core train {case.relative_to(pkg.parent)} "
+              f"-o {net_file} --seed {seed}")
+        code = max(code, cli_main(["train", str(case), "-o", str(net_file), "--seed", str(seed)]))
+        trained = serialize.load(net_file)
+        same = all(np.array_equal(trained.links[k].W, shipped.links[k].W) for k in shipped.links)
+        print(f"   {'identical to' if same else 'differs from'} the shipped network "
+              f"ann_core/networks/{name}.net.yml")
+        print(f"   picture: {draw(trained, out / f'{name}.png', title=f'{name} (trained)')}\n")
+    print("all testing tasks passed" if code == 0 else "a testing task failed")
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,103 @@
+"""`python -m ann_core train/test/check/show`, as a user runs them."""
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from ann_core import serialize
+from ann_core.cli import main
+
+PKG = Path(__file__).resolve().parents[1] / "ann_core"
+
+
+def run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "ann_core", *map(str, args)], capture_output=True,
+                          text=True, cwd=cwd, timeout=300)
+
+
+def test_train_saves_prints_the_table_and_exits_0(tmp_path):
+    out = tmp_path / "xor.net.yml"
+    r = run("train", PKG / "cases" / "learn_xor.yml", "-o", out, "--seed", "1")
+    assert r.returncode == 0, r.stderr
+    assert "reached the threshold 0.01" in r.stdout
+    assert "testing task 2" in r.stdout and "PASS" in r.stdout
+    for row in ("0 0", "0 1", "1 0", "1 1"):
+        assert row in r.stdout
+    assert "epoch" in r.stderr                                   # the progress bar
+    net = serialize.load(out)
+    assert net.meta["seed"] == 1 and net.meta["trained_epochs"] > 0
+
+
+def test_train_default_output_is_networks_folder_of_cwd(tmp_path):
+    r = run("train", PKG / "cases" / "learn_xor.yml", "--seed", "1", "-q", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "networks" / "learn_xor.net.yml").is_file()
+
+
+def test_train_exits_1_when_a_testing_task_fails(tmp_path, capsys):
+    case = tmp_path / "short.yml"
+    text = (PKG / "cases" / "learn_xor.yml").read_text().replace("epochs: 3000", "epochs: 5")
+    case.write_text(text)
+    shutil.copy(PKG / "scripts" / "learn_xor.yml", tmp_path / "learn_xor.yml")
+    code = main(["train", str(case), "-o", str(tmp_path / "n.yml"), "-q"])
+    out = capsys.readouterr().out
+    assert code == 1
+    assert "FAIL" in out and "epoch limit (5)" in out
+    assert (tmp_path / "n.yml").is_file()                         # the network is saved anyway
+
+
+def test_test_command_runs_only_testing_tasks(capsys):
+    code = main(["test", str(PKG / "cases" / "seek.yml"), "--net", str(PKG / "networks" / "seek.net.yml")])
+    out = capsys.readouterr().out
+    assert code == 0
+    assert "testing task 2" in out and "training task" not in out
+
+
+def test_test_with_the_wrong_network_is_a_clear_error(capsys):
+    code = main(["test", str(PKG / "cases" / "seek.yml"), "--net", str(PKG / "networks" / "avoidance.net.yml")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1
+    assert "seek.yml" in err[0] and "tasks.0.input.0" in err[0] and "5 values" in err[0]
+
+
+def test_train_continues_from_a_saved_network(tmp_path, capsys):
+    first = tmp_path / "a.yml"
+    assert main(["train", str(PKG / "cases" / "avoidance.yml"), "-o", str(first), "-q"]) == 0
+    second = tmp_path / "b.yml"
+    assert main(["train", str(PKG / "cases" / "avoidance.yml"), "--net", str(first), "-o", str(second), "-q"]) == 0
+    out = capsys.readouterr().out
+    # already below its threshold: the continued training stops after one epoch
+    assert "after 1 epochs" in out
+    assert serialize.load(second).meta["trained_epochs"] == serialize.load(first).meta["trained_epochs"] + 1
+
+
+def test_check_accepts_every_shipped_file(capsys):
+    files = sorted(str(p) for p in PKG.glob("*/*.yml"))
+    assert len(files) == 9
+    assert main(["check", *files]) == 0
+    out = capsys.readouterr().out
+    assert out.count(": ok, ") == 9 and "network: 6-6-2" in out and "script: ?-2-1" in out
+
+
+def test_show_prints_weights_activations_and_draws(tmp_path, capsys):
+    png = tmp_path / "avoid.png"
+    code = main(["show", str(PKG / "networks" / "avoidance.net.yml"), "--input", "1 0 0 0 0 0",
+                 "--png", str(png)])
+    out = capsys.readouterr().out
+    assert code == 0
+    assert "link input_hidden: input -> hidden" in out and "bias" in out
+    assert "activations for input 1 0 0 0 0 0" in out
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
+
+
+def test_process_level_error_is_one_line_without_traceback(tmp_path):
+    bad = tmp_path / "bad.yml"
+    bad.write_text("class: text\nscript: learn_xor\ntasks: []\n")
+    r = run("train", bad, "-o", tmp_path / "out.yml")
+    assert r.returncode == 2
+    assert r.stderr.strip() == f"error: {bad}:3: tasks: the task list is empty"
+    assert "Traceback" not in r.stderr
+    assert not (tmp_path / "out.yml").exists()

@@ -101,3 +101,25 @@ def test_process_level_error_is_one_line_without_traceback(tmp_path):
     assert r.stderr.strip() == f"error: {bad}:3: tasks: the task list is empty"
     assert "Traceback" not in r.stderr
     assert not (tmp_path / "out.yml").exists()
+
+
+def test_script_resolution_order(tmp_path):
+    from ann_core.case import load_case, resolve_script
+
+    cases, scripts = tmp_path / "cases", tmp_path / "scripts"
+    cases.mkdir()
+    scripts.mkdir()
+    case = cases / "seek.yml"
+    case.write_text((PKG / "cases" / "seek.yml").read_text())
+    # nothing local: the packaged script (and never the case file itself, same name)
+    assert resolve_script("seek", str(case)) == Path(str(PKG / "scripts" / "seek.yml"))
+    # a scripts/ folder beside the case's folder wins over the package
+    bigger = (PKG / "scripts" / "seek.yml").read_text().replace("size: 5\n    activation_function: logistic",
+                                                                 "size: 7\n    activation_function: logistic")
+    (scripts / "seek.yml").write_text(bigger)
+    assert resolve_script("seek", str(case)) == scripts / "seek.yml"
+    assert load_case(case).script.layers["hidden"].size == 7
+    # a script right next to the case wins over both
+    (cases / "seek.yaml").write_text(bigger.replace("size: 7", "size: 4"))
+    assert resolve_script("seek", str(case)) == cases / "seek.yaml"
+    assert load_case(case).script.layers["hidden"].size == 4

@@ -1,0 +1,22 @@
+"""Topic and service names, relative so that a namespace (`-r __ns:=/robot1`) applies.
+
+The names follow the e-puck drivers: `ps0`..`ps7`, `cmd_vel`, `odom`; the camera follows
+the real driver and image_transport (`camera/image_raw`, `camera/camera_info`).
+"""
+from .epuck import IR_NAMES
+
+IR = {name: name for name in IR_NAMES}          # ps0 .. ps7, sensor_msgs/Range
+CAMERA_IMAGE = "camera/image_raw"               # sensor_msgs/Image, rgb8
+CAMERA_INFO = "camera/camera_info"              # sensor_msgs/CameraInfo
+CMD_VEL = "cmd_vel"                             # geometry_msgs/Twist (or TwistStamped)
+ODOM = "odom"                                   # nav_msgs/Odometry from the wheels
+CLOCK = "/clock"                                # rosgraph_msgs/Clock, absolute: one clock
+
+# Simulator ground truth and controls
+SIM_GROUND_TRUTH = "sim/ground_truth"           # nav_msgs/Odometry, frame 'world'
+SIM_COLLISIONS = "sim/collisions"               # std_msgs/UInt32, total so far
+SIM_TARGET_DISTANCE = "sim/target_distance"     # std_msgs/Float64, m, body edge to target
+SIM_TARGET_REACHED = "sim/target_reached"       # std_msgs/Bool
+SIM_TOPDOWN = "sim/topdown"                     # sensor_msgs/Image, rgb8, low rate
+SIM_RESET = "sim/reset"                         # std_srvs/Trigger
+SIM_PAUSE = "sim/pause"                         # std_srvs/SetBool

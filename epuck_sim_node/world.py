@@ -1,0 +1,294 @@
+"""The simulated world: a pymunk space with an arena, blocks and an e-puck.  No ROS here.
+
+One `step()` advances one control period (64 ms by default) in fixed physics sub-steps,
+independent of wall time.  The robot is a dynamic disc driven as a differential drive the
+way pymunk's tank example drives its tank: a kinematic "control body" is given the
+velocity the wheels ask for, and a pivot joint (velocity only, bounded force) and a gear
+joint pull the robot along.  So the robot follows its wheels in free space, but pushes
+against walls and blocks with a bounded force instead of passing through them.
+
+Everything random - sensor noise, the placement of a generated world - comes from one
+numpy Generator seeded with `seed`: the same world file and seed give the same run, bit
+for bit.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pymunk
+
+from epuck_common import epuck
+
+from .camera import CameraModel
+from .world_config import Block, WorldConfig, with_seed_layout
+
+# Collision types and the robot's filter category.
+ROBOT, WALL, BLOCK, TARGET = 1, 2, 3, 4
+ROBOT_CATEGORY = 0b1
+# Rays see everything but the robot's own body.
+RAY_FILTER = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ ROBOT_CATEGORY)
+
+
+@dataclass(frozen=True)
+class SimSettings:
+    control_period: float = epuck.CONTROL_PERIOD      # s per step()
+    physics_dt: float = 0.008                          # s per pymunk sub-step (at most): 1 mm at full speed
+    ir_noise: bool = True
+    camera_noise: bool = True                          # the world file gives its size
+
+
+@dataclass(frozen=True)
+class IrReading:
+    raw: np.ndarray              # (8,) raw values ps0..ps7, 0..4095
+    range: np.ndarray            # (8,) m, +inf when nothing is within range
+    true_distance: np.ndarray    # (8,) m, the ray's exact hit distance (inf: none)
+
+
+@dataclass
+class Surface:
+    """What a ray or a contact needs to know about a shape."""
+    kind: int
+    color: np.ndarray        # (3,) 0..1
+    height: float            # m
+    name: str
+
+
+class World:
+    def __init__(self, config: WorldConfig, seed: int = 0, settings: SimSettings = SimSettings()) -> None:
+        self.seed = seed
+        self.settings = settings
+        self.rng = np.random.default_rng(seed)
+        self.config = with_seed_layout(config, self.rng)
+        self.camera = CameraModel()
+        self._angles = self.camera.column_angles()
+        self._cos_angles = np.cos(self._angles)
+        self.substeps = max(1, math.ceil(settings.control_period / settings.physics_dt - 1e-9))
+        self.dt = settings.control_period / self.substeps
+        self.period_ns = round(settings.control_period * 1e9)
+        self.steps = 0
+        self.space = pymunk.Space()
+        self.space.gravity = (0.0, 0.0)
+        self.space.damping = 0.02          # floor friction for pushed blocks: keep 2 % of speed per s
+        self.surfaces: dict[pymunk.Shape, Surface] = {}
+        self.target_shape: pymunk.Shape | None = None
+        self._build_arena()
+        self._build_robot()
+        self.wheels = np.zeros(2)          # commanded (left, right), rad/s
+        self.odom = tuple(map(float, self.config.robot_pose))   # wheel odometry x, y, yaw
+        self.odom_twist = (0.0, 0.0)       # v, omega from the wheels
+        self.collisions = 0
+        self._touching: set[pymunk.Shape] = set()
+        self._begun: set[pymunk.Shape] = set()
+        self.trail: list[tuple[float, float]] = [self.pose[:2]]
+        self.path_length = 0.0
+        for kind in (WALL, BLOCK, TARGET):
+            self.space.on_collision(ROBOT, kind, begin=self._on_begin, separate=self._on_separate)
+
+    # ---- construction --------------------------------------------------------------
+    def _add_surface(self, shape: pymunk.Shape, kind: int, color, height: float, name: str) -> None:
+        shape.collision_type = kind
+        shape.friction = 0.4
+        shape.elasticity = 0.0
+        self.surfaces[shape] = Surface(kind, np.asarray(color, dtype=float), height, name)
+
+    def _build_arena(self) -> None:
+        c = self.config
+        hw, hh, r = c.arena_width / 2, c.arena_height / 2, c.wall_thickness / 2
+        static = self.space.static_body
+        corners = [(-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh)]
+        segments = [(corners[i], corners[(i + 1) % 4], r, c.wall_color) for i in range(4)]
+        segments += [((w.x0, w.y0), (w.x1, w.y1), w.thickness / 2, w.color) for w in c.walls]
+        for k, (a, b, radius, color) in enumerate(segments):
+            # The arena walls' inner faces stand exactly on the arena's edge.
+            if k < 4:
+                a, b = self._push_out(a, b, radius)
+            seg = pymunk.Segment(static, a, b, radius)
+            self._add_surface(seg, WALL, color, c.wall_height, f"wall{k}")
+            self.space.add(seg)
+        for block in c.blocks:
+            self._add_block(block)
+
+    @staticmethod
+    def _push_out(a, b, radius):
+        ax, ay = a
+        bx, by = b
+        # Outward normal of a counter-clockwise arena edge is (dy, -dx) normalised.
+        dx, dy = bx - ax, by - ay
+        n = math.hypot(dx, dy)
+        ox, oy = dy / n * radius, -dx / n * radius
+        return (ax + ox - dx / n * radius, ay + oy - dy / n * radius), (bx + ox + dx / n * radius, by + oy + dy / n * radius)
+
+    def _add_block(self, b: Block) -> None:
+        kind = TARGET if b.name == self.config.target else BLOCK
+        if b.movable:
+            body = pymunk.Body(b.mass, pymunk.moment_for_box(b.mass, (b.sx, b.sy)))
+        else:
+            body = pymunk.Body(body_type=pymunk.Body.STATIC)
+        body.position = (b.x, b.y)
+        body.angle = b.theta
+        shape = pymunk.Poly.create_box(body, (b.sx, b.sy))
+        self._add_surface(shape, kind, b.color, b.height, b.name)
+        self.space.add(body, shape)
+        if kind == TARGET:
+            self.target_shape = shape
+
+    def _build_robot(self) -> None:
+        x, y, yaw = self.config.robot_pose
+        r = epuck.BODY_RADIUS
+        self.body = pymunk.Body(epuck.BODY_MASS, pymunk.moment_for_circle(epuck.BODY_MASS, 0, r))
+        self.body.position = (x, y)
+        self.body.angle = yaw
+        self.shape = pymunk.Circle(self.body, r)
+        self.shape.collision_type = ROBOT
+        self.shape.filter = pymunk.ShapeFilter(categories=ROBOT_CATEGORY)
+        self.shape.friction = 0.2
+        self.control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self.control.position = (x, y)
+        self.control.angle = yaw
+        pivot = pymunk.PivotJoint(self.control, self.body, (0, 0), (0, 0))
+        pivot.max_bias = 0.0               # velocity matching only: no spring toward the control body
+        pivot.max_force = 3.0              # N: what the wheels can push with
+        gear = pymunk.GearJoint(self.control, self.body, 0.0, 1.0)
+        gear.error_bias = 0.0
+        gear.max_bias = 20.0               # rad/s to correct a heading error
+        gear.max_force = 0.05              # N m
+        self.space.add(self.body, self.shape, self.control, pivot, gear)
+
+    # ---- contacts ------------------------------------------------------------------
+    def _on_begin(self, arbiter: pymunk.Arbiter, space, data) -> None:
+        other = arbiter.shapes[1] if arbiter.shapes[0] is self.shape else arbiter.shapes[0]
+        self._begun.add(other)
+        self._touching.add(other)
+
+    def _on_separate(self, arbiter: pymunk.Arbiter, space, data) -> None:
+        other = arbiter.shapes[1] if arbiter.shapes[0] is self.shape else arbiter.shapes[0]
+        self._touching.discard(other)
+
+    # ---- stepping ------------------------------------------------------------------
+    def set_wheel_speeds(self, left: float, right: float) -> None:
+        """Command the wheels (rad/s); clamped to the e-puck's max speed."""
+        m = epuck.MAX_WHEEL_SPEED
+        self.wheels = np.clip(np.array([left, right], dtype=float), -m, m)
+
+    def step(self) -> None:
+        """Advance one control period."""
+        v, omega = epuck.twist_from_wheels(*self.wheels)
+        touching_before = set(self._touching)
+        self._begun.clear()
+        x0, y0 = self.body.position
+        for _ in range(self.substeps):
+            # Drive the control body in the robot's current heading (a diff drive moves
+            # along its own x axis); the heading comes from the gear joint's target.
+            heading = self.control.angle
+            self.control.velocity = (v * math.cos(heading), v * math.sin(heading))
+            self.control.angular_velocity = omega
+            self.space.step(self.dt)
+            self._integrate_odometry(v, omega, self.dt)
+        self.steps += 1
+        # A contact counts once: when it begins in a step without having been there before.
+        new = {s for s in self._begun if s not in touching_before}
+        self.collisions += sum(1 for s in new if self.surfaces[s].kind in (WALL, BLOCK))
+        x1, y1 = self.body.position
+        self.path_length += math.hypot(x1 - x0, y1 - y0)
+        self.trail.append((x1, y1))
+
+    def _integrate_odometry(self, v: float, omega: float, dt: float) -> None:
+        x, y, th = self.odom
+        mid = th + omega * dt / 2          # midpoint rule: exact for arcs up to O(dt^3)
+        self.odom = (x + v * dt * math.cos(mid), y + v * dt * math.sin(mid), th + omega * dt)
+        self.odom_twist = (v, omega)
+
+    # ---- time and ground truth ------------------------------------------------------
+    @property
+    def time_ns(self) -> int:
+        return self.steps * self.period_ns
+
+    @property
+    def time(self) -> float:
+        return self.time_ns * 1e-9
+
+    @property
+    def pose(self) -> tuple[float, float, float]:
+        x, y = self.body.position
+        return float(x), float(y), float(self.body.angle)
+
+    @property
+    def velocity(self) -> tuple[float, float, float]:
+        """World-frame vx, vy (m/s) and yaw rate (rad/s)."""
+        vx, vy = self.body.velocity
+        return float(vx), float(vy), float(self.body.angular_velocity)
+
+    def target_distance(self) -> float:
+        """Distance (m) from the robot's body edge to the target block; inf without one."""
+        if self.target_shape is None:
+            return math.inf
+        d = self.target_shape.point_query(self.body.position).distance
+        return max(0.0, d - epuck.BODY_RADIUS)
+
+    def target_reached(self) -> bool:
+        return self.target_distance() <= self.config.reach_distance
+
+    # ---- sensors ------------------------------------------------------------------
+    def _cast(self, x: float, y: float, angle: float, length: float):
+        end = (x + length * math.cos(angle), y + length * math.sin(angle))
+        return self.space.segment_query_first((x, y), end, 0.0, RAY_FILTER)
+
+    def ir_hits(self) -> tuple[np.ndarray, np.ndarray]:
+        """(8,) distances (m, inf when nothing within the table's range) and (8,) the red
+        component of what each ray hit (for Webots' colour scaling)."""
+        bx, by, th = self.pose
+        c, s = math.cos(th), math.sin(th)
+        dist = np.full(len(epuck.IR_SENSORS), math.inf)
+        red = np.ones(len(epuck.IR_SENSORS))
+        for i, sensor in enumerate(epuck.IR_SENSORS):
+            x = bx + c * sensor.x - s * sensor.y
+            y = by + s * sensor.x + c * sensor.y
+            hit = self._cast(x, y, th + sensor.heading, epuck.IR_MAX_RANGE)
+            if hit is not None:
+                dist[i] = hit.alpha * epuck.IR_MAX_RANGE
+                red[i] = self.surfaces[hit.shape].color[0]
+        return dist, red
+
+    def read_ir(self) -> "IrReading":
+        """One reading of all eight sensors (one draw of the noise)."""
+        dist, red = self.ir_hits()
+        d = np.minimum(dist, epuck.IR_MAX_RANGE)
+        raw = epuck.ir_raw(d)
+        if self.config.ir_color_scaling:
+            raw = raw * np.where(np.isfinite(dist), 0.2 + 0.8 * red, 1.0)
+        if self.settings.ir_noise:
+            raw = raw * (1.0 + epuck.ir_noise_fraction(d) * self.rng.standard_normal(raw.shape))
+        raw = np.clip(raw, 0.0, epuck.IR_TABLE_RAW[0])
+        # The Webots driver's range: the noisy raw value read back through the table;
+        # +inf where nothing is within range (REP 117).
+        ranges = np.where(np.isfinite(dist), epuck.ir_distance(raw), math.inf)
+        return IrReading(raw=raw, range=ranges, true_distance=dist)
+
+    def camera_image(self) -> np.ndarray:
+        """(39, 52, 3) uint8 RGB image from the robot's camera."""
+        bx, by, th = self.pose
+        cx, cy = bx + self.camera.x * math.cos(th), by + self.camera.x * math.sin(th)
+        n = self.camera.width
+        dist = np.full(n, math.inf)
+        top = np.zeros(n)
+        color = np.zeros((n, 3))
+        reach = math.hypot(self.config.arena_width, self.config.arena_height) + 0.2
+        cast, surfaces = self._cast, self.surfaces
+        for k, a in enumerate(self._angles):
+            hit = cast(cx, cy, th + a, reach)
+            if hit is not None:
+                surf = surfaces[hit.shape]
+                dist[k] = hit.alpha * reach
+                top[k] = surf.height
+                color[k] = surf.color
+        depth = np.maximum(dist * self._cos_angles, epuck.CAMERA_NEAR)
+        # A little distance shading so that faces read as solid objects.
+        color *= (1.0 - 0.3 * np.minimum(dist / 1.5, 1.0))[:, None]
+        img = self.camera.render(depth, top, color, np.asarray(self.config.floor_color),
+                                 np.asarray(self.config.background_color))
+        img *= 255.0
+        if self.settings.camera_noise and self.config.camera_noise > 0:
+            img += self.rng.normal(0.0, self.config.camera_noise, img.shape)
+        return np.clip(np.rint(img), 0, 255).astype(np.uint8)

@@ -1,0 +1,284 @@
+"""World files: the arena, its blocks and the robot's start, in YAML.
+
+    arena: {width: 1.0, height: 1.0, wall_thickness: 0.02, wall_height: 0.1, wall_color: gray}
+    floor_color: [0.85, 0.85, 0.8]        # what the camera sees below objects
+    background_color: [0.55, 0.7, 0.9]    # ... and above them
+    walls:                                # extra walls inside the arena
+      - {from: [0.0, -0.5], to: [0.0, 0.0], thickness: 0.02, color: gray}
+    blocks:
+      - {name: green, pose: [0.3, 0.25, 0.0], size: [0.08, 0.08], color: green,
+         movable: false, height: 0.05, mass: 0.2}
+    robot: {pose: [-0.35, -0.3, 0.0]}     # x, y (m, arena centre is 0, 0), yaw (rad)
+    target: green                         # the name of the block to drive to
+    reach_distance: 0.03                  # reached when the body edge is this close
+    camera_noise: 0.0                     # pixel noise std, in 0..255 units
+    ir_color_scaling: false               # Webots: IR response times 0.2 + 0.8 * red
+    random: {blocks: 6, seed: 3}          # optional: place N blocks and the robot at random
+
+Colours are a name (`green`, `red`, ...) or [r, g, b] in 0..1.  With `random`, the listed
+blocks are kept where they are, N more blocks of non-target colours are added, the target
+(if it is not among the listed blocks) is added in the target colour, and the robot's start
+is drawn too, all without overlaps; `seed` fixes the layout (without it, the simulator's
+seed does).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ann_core import fields as F
+from epuck_common.epuck import BODY_RADIUS
+from ann_core.errors import AnnInputError, did_you_mean
+from ann_core.yamlfile import Source, read_yaml
+
+InputError = AnnInputError
+
+COLORS = {
+    "red": (0.9, 0.1, 0.1), "green": (0.1, 0.8, 0.1), "blue": (0.1, 0.2, 0.9),
+    "yellow": (0.95, 0.85, 0.1), "orange": (1.0, 0.5, 0.0), "purple": (0.55, 0.15, 0.7),
+    "cyan": (0.1, 0.8, 0.85), "magenta": (0.85, 0.1, 0.7), "white": (0.95, 0.95, 0.95),
+    "gray": (0.6, 0.6, 0.6), "grey": (0.6, 0.6, 0.6), "black": (0.1, 0.1, 0.1),
+    "brown": (0.5, 0.3, 0.1),
+}
+Color = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class Block:
+    name: str
+    x: float
+    y: float
+    theta: float
+    sx: float                 # m, along the block's own x
+    sy: float
+    color: Color
+    movable: bool = False
+    height: float = 0.05
+    mass: float = 0.2
+
+
+@dataclass(frozen=True)
+class Wall:
+    x0: float
+    y0: float
+    x1: float
+    y1: float
+    thickness: float
+    color: Color
+
+
+@dataclass(frozen=True)
+class RandomSpec:
+    blocks: int
+    seed: int | None
+
+
+@dataclass(frozen=True)
+class WorldConfig:
+    file: str
+    arena_width: float = 1.0
+    arena_height: float = 1.0
+    wall_thickness: float = 0.02
+    wall_height: float = 0.1
+    wall_color: Color = COLORS["gray"]
+    floor_color: Color = (0.85, 0.85, 0.8)
+    background_color: Color = (0.55, 0.7, 0.9)
+    walls: tuple[Wall, ...] = ()
+    blocks: tuple[Block, ...] = ()
+    robot_pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    target: str | None = None
+    reach_distance: float = 0.03
+    camera_noise: float = 0.0
+    ir_color_scaling: bool = False
+    random: RandomSpec | None = None
+
+    def block(self, name: str) -> Block | None:
+        return next((b for b in self.blocks if b.name == name), None)
+
+
+TOP_KEYS = ("arena", "floor_color", "background_color", "walls", "blocks", "robot", "target",
+            "reach_distance", "camera_noise", "ir_color_scaling", "random")
+
+
+def default_world_path() -> Path:
+    return Path(str(resources.files("epuck_sim_node").joinpath("worlds", "default.yml")))
+
+
+def load_world(path: str | Path | None = None) -> WorldConfig:
+    """Read a world file (the packaged default world when path is None or '')."""
+    return parse_world(read_yaml(path or default_world_path()))
+
+
+def _positive(src: Source, path: str, value: Any) -> float:
+    x = F.number(src, path, value)
+    if x <= 0:
+        raise src.error(path, f"must be positive, got {value}")
+    return x
+
+
+def _color(src: Source, path: str, value: Any) -> Color:
+    if isinstance(value, str):
+        if value not in COLORS:
+            raise src.error(path, f"unknown colour '{value}'{did_you_mean(value, COLORS)}; "
+                                  f"give a name or [r, g, b] in 0..1")
+        return COLORS[value]
+    if not isinstance(value, list) or len(value) != 3:
+        raise src.error(path, "expected a colour name or [r, g, b] in 0..1")
+    rgb = tuple(F.number(src, f"{path}.{i}", v) for i, v in enumerate(value))
+    if not all(0.0 <= c <= 1.0 for c in rgb):
+        raise src.error(path, f"colour components must be in 0..1, got {value}")
+    return rgb  # type: ignore[return-value]
+
+
+def _vector(src: Source, path: str, value: Any, n: int, what: str) -> tuple[float, ...]:
+    if not isinstance(value, list) or len(value) != n:
+        raise src.error(path, f"expected {what}")
+    return tuple(F.number(src, f"{path}.{i}", v) for i, v in enumerate(value))
+
+
+def parse_world(src: Source) -> WorldConfig:
+    if src.data is None:
+        raise src.error("", "the file is empty")
+    top = F.mapping(src, "", src.data)
+    F.check_keys(src, "", top, TOP_KEYS)
+    kw: dict[str, Any] = {"file": src.file}
+    if "arena" in top:
+        arena = F.mapping(src, "arena", top["arena"])
+        F.check_keys(src, "arena", arena, ("width", "height", "wall_thickness", "wall_height", "wall_color"))
+        for key, field in (("width", "arena_width"), ("height", "arena_height"),
+                           ("wall_thickness", "wall_thickness"), ("wall_height", "wall_height")):
+            if key in arena:
+                kw[field] = _positive(src, f"arena.{key}", arena[key])
+        if "wall_color" in arena:
+            kw["wall_color"] = _color(src, "arena.wall_color", arena["wall_color"])
+    for key in ("floor_color", "background_color"):
+        if key in top:
+            kw[key] = _color(src, key, top[key])
+    walls = []
+    for i, raw in enumerate(_list(src, "walls", top.get("walls"))):
+        p = f"walls.{i}"
+        w = F.mapping(src, p, raw)
+        F.check_keys(src, p, w, ("from", "to", "thickness", "color"))
+        for key in ("from", "to"):
+            if key not in w:
+                raise src.error(f"{p}.{key}", f"missing '{key}' ([x, y])")
+        a = _vector(src, f"{p}.from", w["from"], 2, "[x, y]")
+        b = _vector(src, f"{p}.to", w["to"], 2, "[x, y]")
+        walls.append(Wall(a[0], a[1], b[0], b[1],
+                          _positive(src, f"{p}.thickness", w.get("thickness", 0.02)),
+                          _color(src, f"{p}.color", w.get("color", "gray"))))
+    kw["walls"] = tuple(walls)
+    blocks: list[Block] = []
+    for i, raw in enumerate(_list(src, "blocks", top.get("blocks"))):
+        p = f"blocks.{i}"
+        b = F.mapping(src, p, raw)
+        F.check_keys(src, p, b, ("name", "pose", "size", "color", "movable", "height", "mass"))
+        name = F.text(src, f"{p}.name", b.get("name", f"block{i}"))
+        if any(o.name == name for o in blocks):
+            raise src.error(f"{p}.name", f"two blocks are named '{name}'")
+        if "pose" not in b:
+            raise src.error(f"{p}.pose", "missing 'pose' ([x, y] or [x, y, yaw])")
+        pose = b["pose"]
+        if isinstance(pose, list) and len(pose) == 2:
+            pose = [*pose, 0.0]
+        x, y, th = _vector(src, f"{p}.pose", pose, 3, "[x, y] or [x, y, yaw]")
+        sx, sy = _vector(src, f"{p}.size", b.get("size", [0.08, 0.08]), 2, "[size_x, size_y]")
+        for j, s in enumerate((sx, sy)):
+            if s <= 0:
+                raise src.error(f"{p}.size.{j}", f"must be positive, got {s}")
+        blocks.append(Block(name, x, y, th, sx, sy, _color(src, f"{p}.color", b.get("color", "red")),
+                            F.boolean(src, f"{p}.movable", b.get("movable", False)),
+                            _positive(src, f"{p}.height", b.get("height", 0.05)),
+                            _positive(src, f"{p}.mass", b.get("mass", 0.2))))
+    kw["blocks"] = tuple(blocks)
+    if "robot" in top:
+        r = F.mapping(src, "robot", top["robot"])
+        F.check_keys(src, "robot", r, ("pose",))
+        pose = r.get("pose", [0.0, 0.0, 0.0])
+        if isinstance(pose, list) and len(pose) == 2:
+            pose = [*pose, 0.0]
+        kw["robot_pose"] = _vector(src, "robot.pose", pose, 3, "[x, y] or [x, y, yaw]")
+    if "target" in top and top["target"] is not None:
+        kw["target"] = F.text(src, "target", top["target"])
+    for key in ("reach_distance",):
+        if key in top:
+            kw[key] = _positive(src, key, top[key])
+    if "camera_noise" in top:
+        kw["camera_noise"] = F.number(src, "camera_noise", top["camera_noise"])
+        if kw["camera_noise"] < 0:
+            raise src.error("camera_noise", "must not be negative")
+    if "ir_color_scaling" in top:
+        kw["ir_color_scaling"] = F.boolean(src, "ir_color_scaling", top["ir_color_scaling"])
+    if top.get("random") is not None:
+        r = F.mapping(src, "random", top["random"])
+        F.check_keys(src, "random", r, ("blocks", "seed"))
+        seed = r.get("seed")
+        kw["random"] = RandomSpec(F.positive_int(src, "random.blocks", r.get("blocks", 5), minimum=0),
+                                  None if seed is None else F.positive_int(src, "random.seed", seed, minimum=0))
+    cfg = WorldConfig(**kw)
+    _check_geometry(src, cfg)
+    return cfg
+
+
+def _list(src: Source, path: str, value: Any) -> list:
+    if value is None:
+        return []
+    if not isinstance(value, list):
+        raise src.error(path, "expected a list")
+    return value
+
+
+def _check_geometry(src: Source, cfg: WorldConfig) -> None:
+    hw, hh = cfg.arena_width / 2, cfg.arena_height / 2
+    for i, b in enumerate(cfg.blocks):
+        if not (-hw < b.x < hw and -hh < b.y < hh):
+            raise src.error(f"blocks.{i}.pose", f"block '{b.name}' at ({b.x}, {b.y}) is outside "
+                                                f"the {cfg.arena_width} x {cfg.arena_height} m arena")
+    x, y, _ = cfg.robot_pose
+    if cfg.random is None:
+        if not (-hw + BODY_RADIUS < x < hw - BODY_RADIUS and -hh + BODY_RADIUS < y < hh - BODY_RADIUS):
+            raise src.error("robot.pose", f"the robot at ({x}, {y}) does not fit inside the arena")
+    if cfg.target is not None and cfg.block(cfg.target) is None and cfg.random is None:
+        raise src.error("target", f"no block named '{cfg.target}'"
+                                  f"{did_you_mean(cfg.target, [b.name for b in cfg.blocks])}")
+
+
+def with_seed_layout(cfg: WorldConfig, rng: np.random.Generator) -> WorldConfig:
+    """Resolve the `random` section: a concrete world with every block and the robot placed."""
+    if cfg.random is None:
+        return cfg
+    if cfg.random.seed is not None:
+        rng = np.random.default_rng(cfg.random.seed)
+    hw, hh = cfg.arena_width / 2, cfg.arena_height / 2
+    margin = cfg.wall_thickness / 2 + 0.01
+    placed = [(b.x, b.y, 0.5 * float(np.hypot(b.sx, b.sy))) for b in cfg.blocks]
+    blocks = list(cfg.blocks)
+    target_color = COLORS["green"]
+    palette = [c for name, c in COLORS.items()
+               if name in ("red", "blue", "yellow", "orange", "purple", "white", "black", "cyan")]
+
+    def place(radius: float, clearance: float) -> tuple[float, float]:
+        for _ in range(10_000):
+            x = rng.uniform(-hw + margin + radius, hw - margin - radius)
+            y = rng.uniform(-hh + margin + radius, hh - margin - radius)
+            if all(np.hypot(x - px, y - py) > radius + pr + clearance for px, py, pr in placed):
+                return float(x), float(y)
+        raise InputError("cannot place everything without overlaps: too many blocks for the arena",
+                         file=cfg.file, path="random.blocks")
+
+    need_target = cfg.target is not None and cfg.block(cfg.target) is None
+    size = 0.08
+    for i in range(cfg.random.blocks + int(need_target)):
+        is_target = need_target and i == cfg.random.blocks
+        x, y = place(size * 0.71, 0.08)
+        name = cfg.target if is_target else f"random{i}"
+        color = target_color if is_target else palette[int(rng.integers(len(palette)))]
+        blocks.append(Block(name, x, y, float(rng.uniform(-np.pi, np.pi)), size, size, color))
+        placed.append((x, y, size * 0.71))
+    x, y = place(BODY_RADIUS, 0.1)
+    pose = (x, y, float(rng.uniform(-np.pi, np.pi)))
+    return replace(cfg, blocks=tuple(blocks), robot_pose=pose, random=None)

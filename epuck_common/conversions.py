@@ -1,0 +1,23 @@
+"""Small message helpers shared by the nodes (numbers in, ROS message fields out)."""
+from __future__ import annotations
+
+import math
+
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Quaternion
+
+
+def stamp(ns: int) -> Time:
+    t = Time()
+    t.sec, t.nanosec = divmod(int(ns), 1_000_000_000)
+    return t
+
+
+def stamp_ns(t: Time) -> int:
+    return t.sec * 1_000_000_000 + t.nanosec
+
+
+def yaw_quaternion(yaw: float) -> Quaternion:
+    q = Quaternion()
+    q.z, q.w = math.sin(yaw / 2), math.cos(yaw / 2)
+    return q

@@ -1,0 +1,5 @@
+import sys
+
+from .sim_node import main
+
+sys.exit(main())

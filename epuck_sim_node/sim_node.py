@@ -1,0 +1,280 @@
+"""The simulator as a ROS 2 node: World in, standard e-puck topics out.
+
+The node owns time: every control period it steps the world, publishes `/clock`, then the
+sensor frame (eight Range, the camera Image and CameraInfo, odometry, ground truth), all
+stamped with the world's time.  Its own timer runs on the steady clock, paced by the
+real-time factor, so it never waits for the clock it publishes.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import Twist, TwistStamped
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import CameraInfo, Image, Range
+from std_msgs.msg import Bool, Float64, UInt32
+from std_srvs.srv import SetBool, Trigger
+
+from ann_core.errors import AnnInputError
+from epuck_common import epuck, frames, qos, topics
+from epuck_common.conversions import stamp, stamp_ns, yaw_quaternion
+from epuck_common.ros_env import keep_dds_local
+
+from . import topdown
+from .world import SimSettings, World
+from .world_config import load_world
+
+
+# Lockstep: wall seconds before an unanswered frame is sent again.
+LOCKSTEP_RESEND = 0.2
+
+
+def _param(node: Node, name: str, default, description: str):
+    return node.declare_parameter(name, default, ParameterDescriptor(description=description)).value
+
+
+class EpuckSimNode(Node):
+    def __init__(self, **kwargs) -> None:
+        super().__init__("epuck_sim", **kwargs)
+        self.world_file = _param(self, "world", "", "world file (YAML); empty: the packaged default world")
+        self.seed = _param(self, "seed", 0, "seed of all randomness (sensor noise, generated worlds); "
+                                            "a new value takes effect at the next sim/reset")
+        self.control_period = _param(self, "control_period", epuck.CONTROL_PERIOD,
+                                     "sim time per step and sensor frame, s")
+        self.rtf = _param(self, "real_time_factor", 1.0, "sim time per wall time; 0: as fast as possible")
+        noise = _param(self, "sensor_noise", True, "IR (and camera, if the world sets it) noise on/off")
+        self.lockstep = _param(self, "lockstep", False,
+                               "advance only after the command answering the last sensor frame arrived")
+        self.lockstep_timeout = _param(self, "lockstep_timeout", 1.0,
+                                       "lockstep: wall seconds to wait for that command before stepping anyway")
+        stamped = _param(self, "cmd_vel_stamped", False,
+                         "take geometry_msgs/TwistStamped on cmd_vel (the Webots e-puck driver on Jazzy)")
+        self.cmd_timeout = _param(self, "cmd_timeout", epuck.COMMAND_TIMEOUT,
+                                  "sim seconds without a command before the wheels stop")
+        self.topdown_period = _param(self, "topdown_period", 1.0,
+                                     "sim seconds between top-down images on sim/topdown; 0: never")
+        self.settings = SimSettings(control_period=self.control_period, ir_noise=noise, camera_noise=noise)
+        self.config = load_world(self.world_file or None)
+        self.world = World(self.config, seed=self.seed, settings=self.settings)
+        self.add_on_set_parameters_callback(self._on_parameters)
+
+        pub = self.create_publisher
+        self.pub_clock = pub(ClockMsg, topics.CLOCK, qos.CLOCK)
+        self.pub_ir = [pub(Range, topics.IR[name], qos.SENSOR_PUBLISH) for name in epuck.IR_NAMES]
+        self.pub_image = pub(Image, topics.CAMERA_IMAGE, qos.SENSOR_PUBLISH)
+        self.pub_info = pub(CameraInfo, topics.CAMERA_INFO, qos.SENSOR_PUBLISH)
+        self.pub_odom = pub(Odometry, topics.ODOM, qos.SENSOR_PUBLISH)
+        self.pub_truth = pub(Odometry, topics.SIM_GROUND_TRUTH, qos.SENSOR_PUBLISH)
+        self.pub_collisions = pub(UInt32, topics.SIM_COLLISIONS, qos.COMMAND)
+        self.pub_distance = pub(Float64, topics.SIM_TARGET_DISTANCE, qos.COMMAND)
+        self.pub_reached = pub(Bool, topics.SIM_TARGET_REACHED, qos.COMMAND)
+        self.pub_topdown = pub(Image, topics.SIM_TOPDOWN, qos.SENSOR_PUBLISH)
+        self.stamped = stamped
+        self.create_subscription(TwistStamped if stamped else Twist, topics.CMD_VEL, self._on_cmd, qos.COMMAND)
+        self.create_service(Trigger, topics.SIM_RESET, self._on_reset)
+        self.create_service(SetBool, topics.SIM_PAUSE, self._on_pause)
+
+        self._ranges = [self._range_template(name) for name in epuck.IR_NAMES]
+        self._last_frame: list = []
+        self._last_sent = 0.0
+        self._info = self._camera_info()
+        self.paused = False
+        self._restart()
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        period = self.control_period / self.rtf if self.rtf > 0 else 0.0
+        self.timer = self.create_timer(period, self._tick, clock=steady)
+        self.get_logger().info(
+            f"world {self.config.file} (seed {self.seed}), control period {self.control_period * 1e3:.0f} ms, "
+            f"real-time factor {self.rtf or 'max'}{', lockstep' if self.lockstep else ''}; "
+            f"cmd_vel as {'TwistStamped' if stamped else 'Twist'}")
+
+    # ---- state -----------------------------------------------------------------------
+    def _restart(self) -> None:
+        self._last_cmd_ns: int | None = None
+        self._awaiting_since: float | None = None
+        self._last_topdown_ns = -10**18
+        self._publish_frame()
+
+    def _on_parameters(self, params) -> SetParametersResult:
+        for p in params:
+            if p.name == "seed":
+                if not isinstance(p.value, int):
+                    return SetParametersResult(successful=False, reason="seed must be an integer")
+                self.seed = p.value
+        return SetParametersResult(successful=True)
+
+    # ---- inputs ----------------------------------------------------------------------
+    def _on_cmd(self, msg) -> None:
+        twist = msg.twist if self.stamped else msg
+        v, omega = twist.linear.x, twist.angular.z
+        if not (math.isfinite(v) and math.isfinite(omega)):
+            self.get_logger().warn(f"ignoring a non-finite command on {topics.CMD_VEL} "
+                                   f"(linear.x {v}, angular.z {omega})", throttle_duration_sec=2.0)
+            return
+        self.world.set_wheel_speeds(*epuck.wheels_from_twist(v, omega))
+        self._last_cmd_ns = self.world.time_ns
+        if self._awaiting_since is not None:
+            # A plain Twist answers the frame it follows; a stamped one must carry its stamp.
+            if not self.stamped or stamp_ns(msg.header.stamp) == self.world.time_ns:
+                self._awaiting_since = None
+
+    def _on_reset(self, request, response):
+        self.world = World(self.config, seed=self.seed, settings=self.settings)
+        self._restart()
+        response.success = True
+        response.message = f"reset to the start of {self.config.file} with seed {self.seed}"
+        self.get_logger().info(response.message)
+        return response
+
+    def _on_pause(self, request, response):
+        self.paused = bool(request.data)
+        response.success = True
+        response.message = "paused" if self.paused else "running"
+        self.get_logger().info(f"simulation {response.message} at t = {self.world.time:.3f} s")
+        return response
+
+    # ---- stepping --------------------------------------------------------------------
+    def _tick(self) -> None:
+        if self.paused:
+            return
+        if self._awaiting_since is not None:
+            now = time.monotonic()
+            if now - self._awaiting_since < self.lockstep_timeout:
+                if now - self._last_sent > LOCKSTEP_RESEND:
+                    # A controller that joined late missed the frame: send it again, same
+                    # stamp and data (no new noise is drawn).
+                    for pub, msg in self._last_frame:
+                        pub.publish(msg)
+                    self._last_sent = now
+                return
+            self.get_logger().warn(f"lockstep: no command for the frame at t = {self.world.time:.3f} s "
+                                   f"within {self.lockstep_timeout} s; stepping anyway",
+                                   throttle_duration_sec=5.0)
+        if self._last_cmd_ns is None or self.world.time_ns - self._last_cmd_ns > self.cmd_timeout * 1e9:
+            self.world.set_wheel_speeds(0.0, 0.0)        # command watchdog, as the Webots driver
+        self.world.step()
+        self._publish_frame()
+
+    def _publish_frame(self) -> None:
+        w = self.world
+        now = stamp(w.time_ns)
+        clock = ClockMsg()
+        clock.clock = now
+        frame = [(self.pub_clock, clock)]
+        reading = w.read_ir()
+        for pub, template, r in zip(self.pub_ir, self._ranges, reading.range):
+            msg = Range()
+            msg.header.frame_id, msg.radiation_type = template.header.frame_id, template.radiation_type
+            msg.field_of_view, msg.min_range, msg.max_range = (template.field_of_view, template.min_range,
+                                                               template.max_range)
+            msg.header.stamp, msg.range = now, float(r)
+            frame.append((pub, msg))
+        img = Image()
+        img.header.stamp, img.header.frame_id = now, frames.CAMERA
+        img.height, img.width = epuck.CAMERA_HEIGHT, epuck.CAMERA_WIDTH
+        img.encoding, img.is_bigendian, img.step = "rgb8", 0, 3 * epuck.CAMERA_WIDTH
+        img.data = w.camera_image().tobytes()
+        self._info.header.stamp = now
+        frame += [(self.pub_image, img), (self.pub_info, self._info),
+                  (self.pub_odom, self._odometry(now)), (self.pub_truth, self._ground_truth(now)),
+                  (self.pub_collisions, UInt32(data=w.collisions)),
+                  (self.pub_distance, Float64(data=w.target_distance())),
+                  (self.pub_reached, Bool(data=w.target_reached()))]
+        for pub, msg in frame:
+            pub.publish(msg)
+        if (self.topdown_period > 0 and self.pub_topdown.get_subscription_count() > 0
+                and w.time_ns - self._last_topdown_ns >= self.topdown_period * 1e9):
+            self._last_topdown_ns = w.time_ns
+            self.pub_topdown.publish(self._topdown(now))
+        if self.lockstep:
+            self._last_frame = frame
+            self._awaiting_since = self._last_sent = time.monotonic()
+
+    # ---- messages --------------------------------------------------------------------
+    @staticmethod
+    def _range_template(name: str) -> Range:
+        msg = Range()
+        msg.header.frame_id = frames.ir(name)
+        msg.radiation_type = Range.INFRARED
+        msg.field_of_view = epuck.IR_APERTURE
+        msg.min_range = float(epuck.IR_TABLE_DISTANCE[0])
+        msg.max_range = epuck.IR_MAX_RANGE
+        return msg
+
+    def _camera_info(self) -> CameraInfo:
+        cam = self.world.camera
+        info = CameraInfo()
+        info.header.frame_id = frames.CAMERA
+        info.width, info.height = cam.width, cam.height
+        f, cx, cy = cam.focal_px, cam.width / 2, cam.height / 2
+        info.distortion_model = "plumb_bob"
+        info.d = [0.0] * 5
+        info.k = [f, 0.0, cx, 0.0, f, cy, 0.0, 0.0, 1.0]
+        info.r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+        info.p = [f, 0.0, cx, 0.0, 0.0, f, cy, 0.0, 0.0, 0.0, 1.0, 0.0]
+        return info
+
+    def _odometry(self, now) -> Odometry:
+        # REP 105: the odom frame starts where the robot started.
+        x0, y0, th0 = self.world.config.robot_pose
+        x, y, th = self.world.odom
+        c, s = math.cos(-th0), math.sin(-th0)
+        msg = Odometry()
+        msg.header.stamp, msg.header.frame_id = now, frames.ODOM
+        msg.child_frame_id = frames.BASE_LINK
+        msg.pose.pose.position.x = c * (x - x0) - s * (y - y0)
+        msg.pose.pose.position.y = s * (x - x0) + c * (y - y0)
+        msg.pose.pose.orientation = yaw_quaternion(th - th0)
+        msg.twist.twist.linear.x, msg.twist.twist.angular.z = self.world.odom_twist
+        return msg
+
+    def _ground_truth(self, now) -> Odometry:
+        x, y, th = self.world.pose
+        vx, vy, wz = self.world.velocity
+        msg = Odometry()
+        msg.header.stamp, msg.header.frame_id = now, frames.WORLD
+        msg.child_frame_id = frames.BASE_LINK
+        msg.pose.pose.position.x, msg.pose.pose.position.y = x, y
+        msg.pose.pose.orientation = yaw_quaternion(th)
+        # twist in the child frame (body axes), as nav_msgs/Odometry specifies
+        msg.twist.twist.linear.x = math.cos(th) * vx + math.sin(th) * vy
+        msg.twist.twist.linear.y = -math.sin(th) * vx + math.cos(th) * vy
+        msg.twist.twist.angular.z = wz
+        return msg
+
+    def _topdown(self, now) -> Image:
+        pic = topdown.render(self.world, px_per_m=200)
+        img = Image()
+        img.header.stamp, img.header.frame_id = now, frames.WORLD
+        img.height, img.width = pic.shape[:2]
+        img.encoding, img.step = "rgb8", 3 * pic.shape[1]
+        img.data = pic.tobytes()
+        return img
+
+
+def main(args=None) -> int:
+    keep_dds_local()
+    rclpy.init(args=args)
+    try:
+        node = EpuckSimNode()
+    except AnnInputError as err:
+        print(f"error: {err}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

@@ -1,0 +1,269 @@
+"""The simulator node in-process on the harness's executor."""
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+from geometry_msgs.msg import Twist, TwistStamped
+from nav_msgs.msg import Odometry
+from rclpy.parameter import Parameter
+from rclpy.task import Future
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import CameraInfo, Image, Range
+from std_msgs.msg import Bool, Float64, UInt32
+from std_srvs.srv import SetBool, Trigger
+
+from epuck_common import epuck, qos
+from epuck_sim_node.sim_node import EpuckSimNode
+
+
+def sim(add_node, **params):
+    defaults = {"real_time_factor": 0.0}
+    defaults.update(params)
+    return add_node(EpuckSimNode, parameter_overrides=[Parameter(k, value=v) for k, v in defaults.items()])
+
+
+def collect(node, msg_type, topic, n=1, qos_profile=qos.SENSOR_SUBSCRIBE):
+    """A future that completes with the first n messages on topic."""
+    fut, got = Future(), []
+
+    def cb(msg):
+        if not fut.done():
+            got.append(msg)
+            if len(got) >= n:
+                fut.set_result(list(got))
+    node.create_subscription(msg_type, topic, cb, qos_profile)
+    return fut
+
+
+def test_all_topics_appear_with_the_right_types(add_node, spin_until):
+    s = sim(add_node)
+    probe = add_node("probe")
+    expected = {f"/ps{i}": "sensor_msgs/msg/Range" for i in range(8)}
+    expected.update({"/camera/image_raw": "sensor_msgs/msg/Image", "/camera/camera_info": "sensor_msgs/msg/CameraInfo",
+                     "/odom": "nav_msgs/msg/Odometry", "/clock": "rosgraph_msgs/msg/Clock",
+                     "/sim/ground_truth": "nav_msgs/msg/Odometry", "/sim/collisions": "std_msgs/msg/UInt32",
+                     "/sim/target_reached": "std_msgs/msg/Bool", "/sim/target_distance": "std_msgs/msg/Float64",
+                     "/sim/topdown": "sensor_msgs/msg/Image", "/cmd_vel": "geometry_msgs/msg/Twist"})
+    done = Future()
+
+    def check():
+        have = dict((n, t[0]) for n, t in probe.get_topic_names_and_types())
+        if all(have.get(k) == v for k, v in expected.items()) and not done.done():
+            done.set_result(have)
+    have = spin_until(done, timeout=10.0, on_tick=check)
+    assert all(have[k] == v for k, v in expected.items())
+    services = dict(s.get_service_names_and_types())
+    assert services["/sim/reset"] == ["std_srvs/srv/Trigger"]
+    assert services["/sim/pause"] == ["std_srvs/srv/SetBool"]
+
+
+def test_range_image_and_info_messages(add_node, spin_until):
+    sim(add_node)
+    probe = add_node("probe")
+    ranges = collect(probe, Range, "ps0")
+    image = collect(probe, Image, "camera/image_raw")
+    info = collect(probe, CameraInfo, "camera/camera_info")
+    [r] = spin_until(ranges)
+    assert r.header.frame_id == "ps0" and r.radiation_type == Range.INFRARED
+    assert r.field_of_view == pytest.approx(epuck.IR_APERTURE) and r.max_range == pytest.approx(0.07)
+    assert math.isinf(r.range) or 0.0 <= r.range <= 0.07        # default start: nothing near
+    [img] = spin_until(image)
+    assert (img.width, img.height, img.encoding, img.step) == (52, 39, "rgb8", 156)
+    assert len(img.data) == 52 * 39 * 3
+    [ci] = spin_until(info)
+    assert (ci.width, ci.height) == (52, 39) and ci.k[0] == pytest.approx(26 / math.tan(0.42))
+
+
+def test_clock_advances_by_the_control_period(add_node, spin_until):
+    sim(add_node)
+    probe = add_node("probe")
+    ticks = spin_until(collect(probe, Clock, "/clock", n=5, qos_profile=qos.CLOCK))
+    ns = [t.clock.sec * 10**9 + t.clock.nanosec for t in ticks]
+    # /clock is keep-last-1 (as rclpy's TimeSource takes it): a fast reader may skip ticks,
+    # but every tick is a whole number of control periods, later than the one before.
+    assert all(b > a for a, b in zip(ns, ns[1:]))
+    assert all(t % 64_000_000 == 0 for t in ns)
+
+
+def test_a_twist_moves_the_robot(add_node, spin_until):
+    s = sim(add_node)
+    probe = add_node("probe")
+    cmd = probe.create_publisher(Twist, "cmd_vel", qos.COMMAND)
+    x0 = s.world.pose[0]
+    moved = Future()
+
+    def drive():
+        t = Twist()
+        t.linear.x = 0.1
+        cmd.publish(t)
+        if s.world.pose[0] > x0 + 0.05 and not moved.done():
+            moved.set_result(s.world.pose)
+    x, y, th = spin_until(moved, timeout=10.0, on_tick=drive)
+    assert abs(th) < 0.01                                # straight ahead (start yaw 0)
+    assert list(s.world.wheels) == pytest.approx([5.0, 5.0])   # v / r
+
+
+def test_ground_truth_and_odometry_follow_the_robot(add_node, spin_until):
+    s = sim(add_node, world=str(os.path.join(os.path.dirname(epuck.__file__), "..", "epuck_sim_node",
+                                              "worlds", "walls_only.yml")))
+    probe = add_node("probe")
+    cmd = probe.create_publisher(Twist, "cmd_vel", qos.COMMAND)
+    t = Twist()
+    t.angular.z = 1.0
+    truth = collect(probe, Odometry, "sim/ground_truth", n=40)
+    odom = collect(probe, Odometry, "odom", n=40)
+    spin_until(truth, timeout=10.0, on_tick=lambda: cmd.publish(t))
+    spin_until(odom, timeout=10.0)
+    last = odom.result()[-1]
+    assert last.header.frame_id == "odom" and last.child_frame_id == "base_link"
+    assert last.twist.twist.angular.z == pytest.approx(1.0)
+    yaw = 2 * math.atan2(last.pose.pose.orientation.z, last.pose.pose.orientation.w)
+    assert yaw > 0.5                                       # it turned left
+    g = truth.result()[-1]
+    assert g.header.frame_id == "world"
+
+
+def test_reset_returns_to_the_start_with_a_new_seed(add_node, spin_until, executor):
+    s = sim(add_node)
+    probe = add_node("probe")
+    s.world.set_wheel_speeds(5.0, 5.0)
+    s._last_cmd_ns = 0
+    for _ in range(5):
+        s._tick()
+    assert s.world.time > 0
+    s.set_parameters([Parameter("seed", value=9)])
+    client = probe.create_client(Trigger, "sim/reset")
+    assert client.wait_for_service(timeout_sec=5.0)
+    resp = spin_until(client.call_async(Trigger.Request()))
+    assert resp.success and "seed 9" in resp.message
+    assert s.world.seed == 9 and s.world.pose == tuple(map(float, s.config.robot_pose))
+
+
+def test_pause_stops_time(add_node, spin_until):
+    s = sim(add_node)
+    probe = add_node("probe")
+    client = probe.create_client(SetBool, "sim/pause")
+    assert client.wait_for_service(timeout_sec=5.0)
+    assert spin_until(client.call_async(SetBool.Request(data=True))).message == "paused"
+    t = s.world.time
+    done = Future()
+    deadline = time.monotonic() + 0.3
+    spin_until(done, timeout=1.0, on_tick=lambda: time.monotonic() > deadline and done.set_result(True))
+    assert s.world.time == t
+    spin_until(client.call_async(SetBool.Request(data=False)))
+    later = Future()
+    spin_until(later, timeout=5.0, on_tick=lambda: s.world.time > t and not later.done() and later.set_result(1))
+
+
+def test_malformed_commands_are_ignored_and_the_node_runs_on(add_node, spin_until):
+    s = sim(add_node)
+    probe = add_node("probe")
+    cmd = probe.create_publisher(Twist, "cmd_vel", qos.COMMAND)
+    bad = Twist()
+    bad.linear.x = float("nan")
+    bad.angular.z = float("inf")
+    t0 = s.world.time
+    later = Future()
+
+    def tick():
+        cmd.publish(bad)
+        if s.world.time > t0 + 1.0 and not later.done():
+            later.set_result(True)
+    spin_until(later, timeout=10.0, on_tick=tick)
+    assert list(s.world.wheels) == [0.0, 0.0] and s._last_cmd_ns is None
+
+
+def test_wheels_stop_when_commands_stop(add_node, spin_until):
+    s = sim(add_node)
+    s.world.set_wheel_speeds(5.0, 5.0)
+    s._last_cmd_ns = s.world.time_ns
+    # The first step that begins more than 0.5 s after the last command runs with the
+    # wheels stopped: steps begin at 0, 64, ..., 448 ms with the command, at 512 ms without.
+    for _ in range(8):
+        s._tick()
+    assert list(s.world.wheels) == [5.0, 5.0] and s.world.time_ns == 512_000_000
+    x = s.world.pose[0]
+    s._tick()
+    assert list(s.world.wheels) == [0.0, 0.0]
+
+
+def test_lockstep_waits_for_the_answer_to_each_frame(add_node, spin_until):
+    s = sim(add_node, lockstep=True, lockstep_timeout=30.0)
+    probe = add_node("probe")
+    cmd = probe.create_publisher(Twist, "cmd_vel", qos.COMMAND)
+    frames = []
+    answered = Future()
+    answering = [True]
+
+    def on_range(msg):
+        frames.append(msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec)
+        if answering[0]:
+            cmd.publish(Twist())            # answer every frame
+        if len(set(frames)) >= 6 and not answered.done():
+            answered.set_result(True)
+    probe.create_subscription(Range, "ps0", on_range, qos.SENSOR_SUBSCRIBE)
+    spin_until(answered, timeout=20.0)
+    # every frame from t = 0 on, one control period apart (the first may come twice: it is
+    # sent again until someone answers it)
+    assert sorted(set(frames))[:6] == [k * 64_000_000 for k in range(6)]
+    # with nobody answering, time stands still
+    answering[0] = False
+    t = s.world.time_ns
+    wait = Future()
+    deadline = time.monotonic() + 0.5
+    spin_until(wait, timeout=2.0, on_tick=lambda: time.monotonic() > deadline and not wait.done() and wait.set_result(1))
+    assert s.world.time_ns - t <= 64_000_000
+
+
+def test_stamped_commands_and_namespaces(add_node, spin_until):
+    s = add_node(EpuckSimNode, namespace="/robot1",
+                 parameter_overrides=[Parameter("real_time_factor", value=0.0),
+                                      Parameter("cmd_vel_stamped", value=True)])
+    probe = add_node("probe")
+    cmd = probe.create_publisher(TwistStamped, "/robot1/cmd_vel", qos.COMMAND)
+    r = collect(probe, Range, "/robot1/ps3")
+    spin_until(r)
+    moved = Future()
+
+    def drive():
+        t = TwistStamped()
+        t.twist.angular.z = 2.0
+        cmd.publish(t)
+        if s.world.pose[2] > 0.2 and not moved.done():
+            moved.set_result(True)
+    spin_until(moved, timeout=10.0, on_tick=drive)
+
+
+def test_process_starts_and_stops_cleanly_on_ctrl_c():
+    env = dict(os.environ)
+    proc = subprocess.Popen([sys.executable, "-m", "epuck_sim_node", "--ros-args", "-p", "real_time_factor:=2.0"],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    try:
+        deadline = time.monotonic() + 20
+        line = ""
+        while "real-time factor" not in line and time.monotonic() < deadline:
+            line = proc.stdout.readline()
+        assert "real-time factor 2.0" in line
+        # The line is logged from the node's constructor; give rclpy.spin a moment to start
+        # (a SIGINT inside rclpy's executor constructor is an rclpy race, not ours).
+        time.sleep(1.0)
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=20)
+    finally:
+        proc.kill() if proc.poll() is None else None
+    assert proc.returncode == 0, out
+    assert "Traceback" not in out
+
+
+def test_bad_world_file_is_one_line_and_exit_2(tmp_path):
+    bad = tmp_path / "w.yml"
+    bad.write_text("blocks:\n  - {pose: [0, 0], color: grean}\n")
+    r = subprocess.run([sys.executable, "-m", "epuck_sim_node", "--ros-args", "-p", f"world:={bad}"],
+                       capture_output=True, text=True, timeout=30)
+    assert r.returncode == 2
+    assert r.stderr.strip() == (f"error: {bad}:2: blocks.0.color: unknown colour 'grean' (did you mean 'green'?); "
+                                f"give a name or [r, g, b] in 0..1")

@@ -8,7 +8,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import pymunk
 
 from epuck_common import epuck
 
@@ -48,15 +47,10 @@ def render(world: World, px_per_m: float = 400.0, trail: bool = True) -> np.ndar
         sub = img[rs, cs]
         sub[test(X[rs, cs], Y[rs, cs])] = color
 
-    for shape, surf in world.surfaces.items():
+    for shape, surf in world.surfaces.items():          # walls and blocks: all polygons
         bb = shape.bb
-        if isinstance(shape, pymunk.Segment):
-            paint((bb.left, bb.bottom, bb.right, bb.top),
-                  lambda x, y, s=shape: _near_segment(x, y, s.a, s.b, s.radius), surf.color)
-        else:
-            verts = [shape.body.local_to_world(v) for v in shape.get_vertices()]
-            paint((bb.left, bb.bottom, bb.right, bb.top),
-                  lambda x, y, v=verts: _in_polygon(x, y, v), surf.color)
+        verts = [shape.body.local_to_world(v) for v in shape.get_vertices()]
+        paint((bb.left, bb.bottom, bb.right, bb.top), lambda x, y, v=verts: _in_polygon(x, y, v), surf.color)
     if world.target_shape is not None:
         bb = world.target_shape.bb
         cx, cy = (bb.left + bb.right) / 2, (bb.bottom + bb.top) / 2

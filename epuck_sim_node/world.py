@@ -22,6 +22,7 @@ import pymunk
 from epuck_common import epuck
 
 from .camera import CameraModel
+from .raycast import PolygonCaster
 from .world_config import Block, WorldConfig, with_seed_layout
 
 # Collision types and the robot's filter category.
@@ -37,6 +38,29 @@ class SimSettings:
     physics_dt: float = 0.008                          # s per pymunk sub-step (at most): 1 mm at full speed
     ir_noise: bool = True
     camera_noise: bool = True                          # the world file gives its size
+
+
+def _wall_box(a, b, half: float, outward: bool) -> list[tuple[float, float]]:
+    """Corners (counter-clockwise) of a wall of half-thickness `half` along a -> b.
+
+    A free wall is centred on a -> b and extends by `half` past its ends.  An arena wall
+    (`outward`) lies entirely outside the counter-clockwise arena edge a -> b and extends
+    by its full thickness past both ends, so that the four walls close the corners.
+    """
+    (ax, ay), (bx, by) = a, b
+    dx, dy = bx - ax, by - ay
+    n = math.hypot(dx, dy)
+    ux, uy = dx / n, dy / n                  # along the wall
+    nx, ny = uy, -ux                         # right of a -> b: outside a ccw arena
+    if outward:
+        ext, inner, outer = 2 * half, 0.0, 2 * half
+    else:
+        ext, inner, outer = half, -half, half
+    a0 = (ax - ext * ux, ay - ext * uy)
+    b0 = (bx + ext * ux, by + ext * uy)
+    pts = [(a0[0] + inner * nx, a0[1] + inner * ny), (a0[0] + outer * nx, a0[1] + outer * ny),
+           (b0[0] + outer * nx, b0[1] + outer * ny), (b0[0] + inner * nx, b0[1] + inner * ny)]
+    return pts
 
 
 @dataclass(frozen=True)
@@ -75,6 +99,11 @@ class World:
         self.target_shape: pymunk.Shape | None = None
         self._build_arena()
         self._build_robot()
+        # The camera's caster: every shape but the robot, with its colour and height.
+        polys = list(self.surfaces)
+        self._caster = PolygonCaster(polys)
+        self._heights = np.array([self.surfaces[p].height for p in polys])
+        self._colors = np.array([self.surfaces[p].color for p in polys])
         self.wheels = np.zeros(2)          # commanded (left, right), rad/s
         self.odom = tuple(map(float, self.config.robot_pose))   # wheel odometry x, y, yaw
         self.odom_twist = (0.0, 0.0)       # v, omega from the wheels
@@ -100,25 +129,14 @@ class World:
         corners = [(-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh)]
         segments = [(corners[i], corners[(i + 1) % 4], r, c.wall_color) for i in range(4)]
         segments += [((w.x0, w.y0), (w.x1, w.y1), w.thickness / 2, w.color) for w in c.walls]
-        for k, (a, b, radius, color) in enumerate(segments):
+        for k, (a, b, half, color) in enumerate(segments):
             # The arena walls' inner faces stand exactly on the arena's edge.
-            if k < 4:
-                a, b = self._push_out(a, b, radius)
-            seg = pymunk.Segment(static, a, b, radius)
-            self._add_surface(seg, WALL, color, c.wall_height, f"wall{k}")
-            self.space.add(seg)
+            box = _wall_box(a, b, half, outward=k < 4)
+            wall = pymunk.Poly(static, box)
+            self._add_surface(wall, WALL, color, c.wall_height, f"wall{k}")
+            self.space.add(wall)
         for block in c.blocks:
             self._add_block(block)
-
-    @staticmethod
-    def _push_out(a, b, radius):
-        ax, ay = a
-        bx, by = b
-        # Outward normal of a counter-clockwise arena edge is (dy, -dx) normalised.
-        dx, dy = bx - ax, by - ay
-        n = math.hypot(dx, dy)
-        ox, oy = dy / n * radius, -dx / n * radius
-        return (ax + ox - dx / n * radius, ay + oy - dy / n * radius), (bx + ox + dx / n * radius, by + oy + dy / n * radius)
 
     def _add_block(self, b: Block) -> None:
         kind = TARGET if b.name == self.config.target else BLOCK
@@ -269,23 +287,16 @@ class World:
     def camera_image(self) -> np.ndarray:
         """(39, 52, 3) uint8 RGB image from the robot's camera."""
         bx, by, th = self.pose
-        cx, cy = bx + self.camera.x * math.cos(th), by + self.camera.x * math.sin(th)
-        n = self.camera.width
-        dist = np.full(n, math.inf)
-        top = np.zeros(n)
-        color = np.zeros((n, 3))
+        origin = (bx + self.camera.x * math.cos(th), by + self.camera.x * math.sin(th))
         reach = math.hypot(self.config.arena_width, self.config.arena_height) + 0.2
-        cast, surfaces = self._cast, self.surfaces
-        for k, a in enumerate(self._angles):
-            hit = cast(cx, cy, th + a, reach)
-            if hit is not None:
-                surf = surfaces[hit.shape]
-                dist[k] = hit.alpha * reach
-                top[k] = surf.height
-                color[k] = surf.color
+        self._caster.refresh()
+        dist, owner = self._caster.cast(origin, th + self._angles, reach)
+        hit = owner >= 0
+        top = np.where(hit, self._heights[owner], 0.0)
+        color = np.where(hit[:, None], self._colors[owner], 0.0)
         depth = np.maximum(dist * self._cos_angles, epuck.CAMERA_NEAR)
         # A little distance shading so that faces read as solid objects.
-        color *= (1.0 - 0.3 * np.minimum(dist / 1.5, 1.0))[:, None]
+        color *= (1.0 - 0.3 * np.minimum(np.where(hit, dist, 0.0) / 1.5, 1.0))[:, None]
         img = self.camera.render(depth, top, color, np.asarray(self.config.floor_color),
                                  np.asarray(self.config.background_color))
         img *= 255.0

@@ -224,3 +224,31 @@ def test_topdown_picture_shows_robot_trail_and_target(tmp_path):
     assert tuple(pixel(green.x, green.y)) == tuple(np.rint(np.array(green.color) * 255).astype(np.uint8))
     png = topdown.save_png(w, tmp_path / "top.png")
     assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_camera_caster_agrees_with_pymunk_ray_casts():
+    from epuck_sim_node.world import RAY_FILTER
+    cfg = load_world()
+    moving = Block("pushed", 0.1, 0.3, 0.3, 0.05, 0.07, (1.0, 0.0, 1.0), movable=True)
+    cfg = WorldConfig(**{**cfg.__dict__, "blocks": cfg.blocks + (moving,),
+                         "walls": (Wall(-0.2, -0.4, -0.2, 0.0, 0.02, (0.5, 0.5, 0.5)),)})
+    w = World(cfg, settings=QUIET)
+    rng = np.random.default_rng(1)
+    polys = w._caster.shapes
+    for k in range(40):
+        if k == 20:                                  # push the movable block somewhere else
+            shape = next(s for s in polys if w.surfaces[s].name == "pushed")
+            shape.body.position = (0.25, -0.1)
+            shape.body.angle = 1.0
+            w.space.reindex_shapes_for_body(shape.body)
+            w._caster.refresh()
+        o = (float(rng.uniform(-0.45, 0.45)), float(rng.uniform(-0.45, 0.45)))
+        angles = rng.uniform(-math.pi, math.pi, 16)
+        dist, owner = w._caster.cast(o, angles, 2.0)
+        for a, d, k in zip(angles, dist, owner):
+            end = (o[0] + 2.0 * math.cos(a), o[1] + 2.0 * math.sin(a))
+            hit = w.space.segment_query_first(o, end, 0.0, RAY_FILTER)
+            if hit is None or hit.alpha == 0.0:      # a ray starting inside a shape
+                continue
+            assert d == pytest.approx(hit.alpha * 2.0, abs=1e-9)
+            assert polys[k] is hit.shape

@@ -1,0 +1,131 @@
+"""Benchmark: the simulator's speed as a real-time factor, with ir-sim as a peer.
+
+Measured in one run, each on the packaged default world with the robot driving:
+  world, IR only        8 IR ray casts + physics per control step (what ir-sim does too)
+  world, IR + camera    the same plus the 52-column camera image
+  node                  EpuckSimNode stepping and publishing every topic, nobody listening
+  ir-sim                one differential-drive robot, an 8-beam 2-D lidar of the IR range,
+                        the same arena and blocks, the same 64 ms step
+Real-time factor = sim time / wall time.  Run with `make bench`.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
+
+from epuck_common import epuck  # noqa: E402
+from epuck_sim_node.world import World  # noqa: E402
+from epuck_sim_node.world_config import load_world  # noqa: E402
+
+STEPS = 1500
+
+
+def rtf(fn, steps=STEPS, period=epuck.CONTROL_PERIOD) -> float:
+    best = float("inf")
+    for _ in range(3):
+        t0 = time.perf_counter()
+        fn(steps)
+        best = min(best, time.perf_counter() - t0)
+    return steps * period / best
+
+
+def world_loop(camera: bool):
+    def run(steps):
+        w = World(load_world(), seed=0)
+        for k in range(steps):
+            raw = w.read_ir().raw
+            if camera:
+                w.camera_image()
+            turn = 3.0 if raw[[0, 1, 6, 7]].max() > 150 else 0.0
+            w.set_wheel_speeds(5.0 + turn, 5.0 - turn)
+            w.step()
+    return run
+
+
+def node_loop(steps):
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.parameter import Parameter
+
+    from epuck_sim_node.sim_node import EpuckSimNode
+    ctx = Context()
+    rclpy.init(context=ctx)
+    node = EpuckSimNode(context=ctx, parameter_overrides=[Parameter("real_time_factor", value=0.0)])
+    node.world.set_wheel_speeds(5.0, 4.0)
+    try:
+        for _ in range(steps):
+            node._last_cmd_ns = node.world.time_ns       # keep the command fresh
+            node._tick()
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+
+
+IRSIM_WORLD = """
+world: {{height: {h}, width: {w}, step_time: 0.064, sample_time: 0.064, collision_mode: 'stop'}}
+robot:
+  - kinematics: {{name: 'diff'}}
+    shape: {{name: 'circle', radius: 0.037}}
+    state: [{rx}, {ry}, {rth}]
+    goal: [{gx}, {gy}, 0]
+    behavior: {{name: 'dash'}}
+    vel_max: [0.126, 4.8]
+    sensors:
+      - {{name: 'lidar2d', range_min: 0, range_max: 0.07, angle_range: 6.283, number: 8}}
+obstacle:
+{blocks}
+"""
+
+
+def irsim_loop():
+    try:
+        import irsim
+    except ImportError:
+        return None
+    cfg = load_world()
+    ox, oy = cfg.arena_width / 2, cfg.arena_height / 2       # ir-sim's origin is a corner
+    blocks = "\n".join(f"  - {{shape: {{name: 'rectangle', length: {b.sx}, width: {b.sy}}}, "
+                       f"state: [{b.x + ox}, {b.y + oy}, {b.theta}]}}" for b in cfg.blocks)
+    goal = cfg.block(cfg.target)
+    text = IRSIM_WORLD.format(h=cfg.arena_height, w=cfg.arena_width, rx=cfg.robot_pose[0] + ox,
+                              ry=cfg.robot_pose[1] + oy, rth=cfg.robot_pose[2], gx=goal.x + ox,
+                              gy=goal.y + oy, blocks=blocks)
+    folder = Path(tempfile.mkdtemp())
+    (folder / "epuck_arena.yaml").write_text(text)
+
+    def run(steps):
+        env = irsim.make(str(folder / "epuck_arena.yaml"), display=False, disable_all_plot=True,
+                         headless=True, log_level="WARNING")
+        for _ in range(steps):
+            env.step()
+            env.robot_list[0].get_lidar_scan()
+        env.end(0) if hasattr(env, "end") else None
+    return run
+
+
+def main() -> None:
+    results = {
+        "world, IR only": rtf(world_loop(camera=False)),
+        "world, IR + camera": rtf(world_loop(camera=True)),
+        "node, all topics": rtf(node_loop, steps=600),
+    }
+    peer = irsim_loop()
+    if peer is not None:
+        results["ir-sim 2-D lidar (peer)"] = rtf(peer)
+    print(f"{STEPS} control steps of {epuck.CONTROL_PERIOD * 1e3:.0f} ms, best of 3")
+    print(f"{'what':<26} {'real-time factor':>17} {'vs ir-sim':>10}")
+    base = results.get("ir-sim 2-D lidar (peer)")
+    for name, value in results.items():
+        ratio = f"{value / base:.2f}x" if base else "-"
+        print(f"{name:<26} {value:>16.0f}x {ratio:>10}")
+    if base is None:
+        print("ir-sim is not installed: `pip install ir-sim` to measure the peer")
+
+
+if __name__ == "__main__":
+    main()

@@ -22,8 +22,9 @@ test: $(VENV)/.installed
 	$(PY) -m pytest -q
 
 bench: $(VENV)/.installed
-	$(PY) -m pip install --quiet torch==2.13.0
+	$(PY) -m pip install --quiet torch==2.13.0 ir-sim
 	$(PY) bench/bench_ann_core.py
+	MPLBACKEND=Agg $(PY) bench/bench_sim.py
 
 clean:
 	rm -rf $(VENV) out build *.egg-info

@@ -90,7 +90,8 @@ def test_clock_advances_by_the_control_period(add_node, spin_until):
 
 
 def test_a_twist_moves_the_robot(add_node, spin_until):
-    s = sim(add_node)
+    # use_sim_time must not stall the simulator: its own timer runs on the steady clock
+    s = sim(add_node, use_sim_time=True)
     probe = add_node("probe")
     cmd = probe.create_publisher(Twist, "cmd_vel", qos.COMMAND)
     x0 = s.world.pose[0]

@@ -20,3 +20,7 @@ SIM_TARGET_REACHED = "sim/target_reached"       # std_msgs/Bool
 SIM_TOPDOWN = "sim/topdown"                     # sensor_msgs/Image, rgb8, low rate
 SIM_RESET = "sim/reset"                         # std_srvs/Trigger
 SIM_PAUSE = "sim/pause"                         # std_srvs/SetBool
+
+# The controller layers' wheel-speed suggestions (sensor_msgs/JointState, see suggestion.py)
+AVOID_SUGGESTION = "avoid/wheels"
+SEEK_SUGGESTION = "seek/wheels"

@@ -8,26 +8,22 @@ real-time factor, so it never waits for the clock it publishes.
 from __future__ import annotations
 
 import math
-import sys
 import time
 
-import numpy as np
-import rclpy
 from geometry_msgs.msg import Twist, TwistStamped
 from nav_msgs.msg import Odometry
-from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import CameraInfo, Image, Range
 from std_msgs.msg import Bool, Float64, UInt32
 from std_srvs.srv import SetBool, Trigger
 
-from ann_core.errors import AnnInputError
 from epuck_common import epuck, frames, qos, topics
 from epuck_common.conversions import stamp, stamp_ns, yaw_quaternion
-from epuck_common.ros_env import keep_dds_local
+from epuck_common.node_main import run_node
+from epuck_common.params import declare
 
 from . import topdown
 from .world import SimSettings, World
@@ -38,29 +34,25 @@ from .world_config import load_world
 LOCKSTEP_RESEND = 0.2
 
 
-def _param(node: Node, name: str, default, description: str):
-    return node.declare_parameter(name, default, ParameterDescriptor(description=description)).value
-
-
 class EpuckSimNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("epuck_sim", **kwargs)
-        self.world_file = _param(self, "world", "", "world file (YAML); empty: the packaged default world")
-        self.seed = _param(self, "seed", 0, "seed of all randomness (sensor noise, generated worlds); "
+        self.world_file = declare(self, "world", "", "world file (YAML); empty: the packaged default world")
+        self.seed = declare(self, "seed", 0, "seed of all randomness (sensor noise, generated worlds); "
                                             "a new value takes effect at the next sim/reset")
-        self.control_period = _param(self, "control_period", epuck.CONTROL_PERIOD,
+        self.control_period = declare(self, "control_period", epuck.CONTROL_PERIOD,
                                      "sim time per step and sensor frame, s")
-        self.rtf = _param(self, "real_time_factor", 1.0, "sim time per wall time; 0: as fast as possible")
-        noise = _param(self, "sensor_noise", True, "IR (and camera, if the world sets it) noise on/off")
-        self.lockstep = _param(self, "lockstep", False,
+        self.rtf = declare(self, "real_time_factor", 1.0, "sim time per wall time; 0: as fast as possible")
+        noise = declare(self, "sensor_noise", True, "IR (and camera, if the world sets it) noise on/off")
+        self.lockstep = declare(self, "lockstep", False,
                                "advance only after the command answering the last sensor frame arrived")
-        self.lockstep_timeout = _param(self, "lockstep_timeout", 1.0,
+        self.lockstep_timeout = declare(self, "lockstep_timeout", 1.0,
                                        "lockstep: wall seconds to wait for that command before stepping anyway")
-        stamped = _param(self, "cmd_vel_stamped", False,
+        stamped = declare(self, "cmd_vel_stamped", False,
                          "take geometry_msgs/TwistStamped on cmd_vel (the Webots e-puck driver on Jazzy)")
-        self.cmd_timeout = _param(self, "cmd_timeout", epuck.COMMAND_TIMEOUT,
+        self.cmd_timeout = declare(self, "cmd_timeout", epuck.COMMAND_TIMEOUT,
                                   "sim seconds without a command before the wheels stop")
-        self.topdown_period = _param(self, "topdown_period", 1.0,
+        self.topdown_period = declare(self, "topdown_period", 1.0,
                                      "sim seconds between top-down images on sim/topdown; 0: never")
         self.settings = SimSettings(control_period=self.control_period, ir_noise=noise, camera_noise=noise)
         self.config = load_world(self.world_file or None)
@@ -262,19 +254,4 @@ class EpuckSimNode(Node):
 
 
 def main(args=None) -> int:
-    keep_dds_local()
-    rclpy.init(args=args)
-    try:
-        node = EpuckSimNode()
-    except AnnInputError as err:
-        print(f"error: {err}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(EpuckSimNode, args)

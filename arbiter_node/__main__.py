@@ -1,0 +1,5 @@
+import sys
+
+from .arbiter_node import main
+
+sys.exit(main())

@@ -1,0 +1,57 @@
+"""The report's fusion rule (no ROS here).
+
+Per wheel:  wheel = A + 0.1 * S + 0.01, then both scaled so that the larger in magnitude
+is 1.0, then times the e-puck's max wheel speed.  A is the avoidance layer's suggestion,
+S the seek layer's.  With both layers quiet both wheels are equal: full speed ahead.
+
+Which output drives which wheel.  The report writes R = A1 + ..., L = A2 + ..., but its
+own training cases contradict that: a wall on the left (`1 0 0 0 0 0`) is trained to
+`1 .7`, and a green block on the right (`0 0 0 0 1`) to `1 .3`.  Turning away from a wall
+on the left, or toward a block on the right, is a right turn, which needs the left wheel
+faster; so output 1 must drive the LEFT wheel, and that is the mapping used here:
+
+    L = A1 + 0.1 S1 + 0.01,    R = A2 + 0.1 S2 + 0.01
+
+(the tests drive every row of both cases through this rule and check the turn).
+
+When is a layer quiet?  The report counts on a quiet layer contributing nothing, so that
+with both quiet the 0.01 drives straight ahead.  A trained network answers "nothing here"
+with small residuals instead of exact zeros (the shipped avoidance net gives 0.002 and
+-0.0005), and next to 0.01 those residuals, scaled up to full speed, would make the robot
+circle in open space.  So each network output smaller in magnitude than `quiet` (default
+0.05, well below the smallest trained non-zero output, 0.3) counts as 0.  `quiet = 0` gives
+the report's rule to the letter.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from epuck_common import epuck
+
+
+@dataclass(frozen=True)
+class Fusion:
+    seek_weight: float = 0.1
+    bias: float = 0.01
+    max_wheel_speed: float = epuck.MAX_WHEEL_SPEED
+    quiet: float = 0.05
+
+    def _q(self, x: float) -> float:
+        return 0.0 if abs(x) < self.quiet else x
+
+    def unit_wheels(self, avoid: tuple[float, float], seek: tuple[float, float]) -> tuple[float, float]:
+        """(left, right) scaled so that the larger magnitude is 1 (0, 0 if both are 0)."""
+        q = self._q
+        left = q(avoid[0]) + self.seek_weight * q(seek[0]) + self.bias
+        right = q(avoid[1]) + self.seek_weight * q(seek[1]) + self.bias
+        m = max(abs(left), abs(right))
+        return (0.0, 0.0) if m == 0 else (left / m, right / m)
+
+    def wheel_speeds(self, avoid, seek) -> tuple[float, float]:
+        """(left, right) wheel speeds in rad/s."""
+        left, right = self.unit_wheels(avoid, seek)
+        return left * self.max_wheel_speed, right * self.max_wheel_speed
+
+    def twist(self, avoid, seek) -> tuple[float, float]:
+        """(v m/s, omega rad/s) with the reference's diff-drive formulas."""
+        return epuck.twist_from_wheels(*self.wheel_speeds(avoid, seek))

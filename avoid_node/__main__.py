@@ -1,0 +1,5 @@
+import sys
+
+from .avoid_node import main
+
+sys.exit(main())

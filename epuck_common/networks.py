@@ -1,0 +1,24 @@
+"""Loading a controller layer's trained network, with the shape the layer needs."""
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+from ann_core import serialize
+from ann_core.errors import AnnInputError
+from ann_core.network import Ann
+
+
+def packaged(name: str) -> str:
+    """Path of a network shipped with ann_core (`avoidance`, `seek`, `learn_xor`)."""
+    return str(Path(str(resources.files("ann_core"))) / "networks" / f"{name}.net.yml")
+
+
+def load_layer_network(path: str, inputs: int, outputs: int, what: str) -> Ann:
+    """Load a network file and check it takes `inputs` values and gives `outputs`."""
+    net = serialize.load(path)
+    if net.input.size != inputs or net.output.size != outputs:
+        raise AnnInputError(f"the network is {net.input.size}-in {net.output.size}-out, the {what} "
+                            f"layer needs {inputs} inputs and {outputs} outputs", file=path,
+                            path=f"layers.{net.spec.input_layer}.size")
+    return net

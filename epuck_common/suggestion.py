@@ -1,0 +1,36 @@
+"""A layer's wheel-speed suggestion as a standard message: sensor_msgs/JointState.
+
+JointState carries what a suggestion needs and nothing invented: the sensor frame's stamp
+in `header.stamp`, and the two values with their names, `name = [left_wheel_joint,
+right_wheel_joint]`, `velocity = [left, right]`.  The values are the network's outputs as
+trained (unitless, about -1..1, the report's A and S); the arbiter turns them into wheel
+speeds.  `ros2 topic echo avoid/wheels` shows them by name.
+"""
+from __future__ import annotations
+
+import math
+
+from sensor_msgs.msg import JointState
+
+WHEEL_NAMES = ("left_wheel_joint", "right_wheel_joint")
+
+
+def make(stamp, left: float, right: float) -> JointState:
+    msg = JointState()
+    msg.header.stamp = stamp
+    msg.name = list(WHEEL_NAMES)
+    msg.velocity = [float(left), float(right)]
+    return msg
+
+
+def read(msg: JointState) -> tuple[float, float]:
+    """(left, right) from a suggestion; ValueError when it is not a finite one."""
+    try:
+        values = dict(zip(msg.name, msg.velocity, strict=True))
+        left, right = values[WHEEL_NAMES[0]], values[WHEEL_NAMES[1]]
+    except (KeyError, ValueError):
+        raise ValueError(f"expected names {list(WHEEL_NAMES)} with one velocity each, got "
+                         f"names {list(msg.name)} and {len(msg.velocity)} velocities") from None
+    if not (math.isfinite(left) and math.isfinite(right)):
+        raise ValueError(f"non-finite suggestion ({left}, {right})")
+    return left, right

@@ -1,0 +1,5 @@
+import sys
+
+from .seek_node import main
+
+sys.exit(main())

@@ -1,0 +1,71 @@
+"""Camera image -> the seek network's inputs, as in the report (no ROS here).
+
+For green the report computes, per pixel, V = G - (R + B) / 2, keeps the maximum V of
+each image column, then the maximum over each of 5 runs of consecutive columns.  For a
+target colour t in RGB (0..1) the same idea is V = p . w with
+    w = t / sum(t) - (1 - t) / sum(1 - t),
+the mean of the channels the colour has minus the mean of those it lacks: green (0, 1, 0)
+gives exactly the report's formula, red R - (G + B) / 2, yellow (R + G) / 2 - B.
+The 5 values are made binary like the training inputs: 1 where V exceeds a threshold.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+SECTORS = 5
+DEFAULT_THRESHOLD = 100.0      # V in 0..255 units: the green block reads 125..180, floor and walls ~0
+TARGET_COLORS = {
+    "green": (0.0, 1.0, 0.0), "red": (1.0, 0.0, 0.0), "blue": (0.0, 0.0, 1.0),
+    "yellow": (1.0, 1.0, 0.0), "cyan": (0.0, 1.0, 1.0), "magenta": (1.0, 0.0, 1.0),
+}
+# Channel order of each accepted encoding, and its bytes per pixel.
+ENCODINGS = {"rgb8": ((0, 1, 2), 3), "bgr8": ((2, 1, 0), 3), "rgba8": ((0, 1, 2), 4), "bgra8": ((2, 1, 0), 4)}
+
+
+class ImageError(ValueError):
+    pass
+
+
+def parse_color(text: str) -> np.ndarray:
+    """'green' or 'r,g,b' (0..1) -> (3,)."""
+    if text in TARGET_COLORS:
+        return np.array(TARGET_COLORS[text])
+    try:
+        rgb = np.array([float(x) for x in text.split(",")])
+    except ValueError:
+        rgb = np.array([])
+    if rgb.shape != (3,) or not np.all((rgb >= 0) & (rgb <= 1)):
+        raise ValueError(f"target colour '{text}': give one of {', '.join(TARGET_COLORS)} or 'r,g,b' in 0..1")
+    return rgb
+
+
+def color_weights(target: np.ndarray) -> np.ndarray:
+    """(3,) w such that V = rgb . w (see the module doc)."""
+    t = np.asarray(target, dtype=float)
+    if t.sum() <= 0 or (1 - t).sum() <= 0:
+        raise ValueError("the target colour must have some channels and lack others (not black or white)")
+    return t / t.sum() - (1 - t) / (1 - t).sum()
+
+
+def to_rgb(data: bytes, width: int, height: int, step: int, encoding: str) -> np.ndarray:
+    """Image message fields -> (height, width, 3) uint8 RGB; ImageError when they disagree."""
+    if encoding not in ENCODINGS:
+        raise ImageError(f"encoding '{encoding}' is not one of {', '.join(ENCODINGS)}")
+    order, bpp = ENCODINGS[encoding]
+    if width <= 0 or height <= 0 or step < width * bpp:
+        raise ImageError(f"step {step} is too small for width {width} in {encoding}")
+    if len(data) != step * height:
+        raise ImageError(f"data has {len(data)} bytes, expected step {step} x height {height} = {step * height}")
+    rows = np.frombuffer(bytes(data), dtype=np.uint8).reshape(height, step)
+    return rows[:, : width * bpp].reshape(height, width, bpp)[:, :, list(order)]
+
+
+def sector_values(rgb: np.ndarray, weights: np.ndarray, sectors: int = SECTORS) -> np.ndarray:
+    """(sectors,) max V over each run of consecutive columns, left to right."""
+    V = rgb.astype(float) @ weights                         # (H, W)
+    columns = V.max(axis=0)                                 # (W,)
+    return np.array([part.max() for part in np.array_split(columns, sectors)])
+
+
+def binary_inputs(rgb: np.ndarray, weights: np.ndarray, threshold: float = DEFAULT_THRESHOLD) -> np.ndarray:
+    return (sector_values(rgb, weights) > threshold).astype(float)

@@ -1,0 +1,286 @@
+"""avoid_node, seek_node and arbiter_node in-process on the harness's executor."""
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Twist, TwistStamped
+from rclpy.parameter import Parameter
+from rclpy.task import Future
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Image, JointState, Range
+
+from ann_core import serialize
+from arbiter_node.arbiter_node import ArbiterNode
+from arbiter_node.fusion import Fusion
+from avoid_node.avoid_node import AvoidNode
+from epuck_common import epuck, qos, suggestion
+from epuck_common.networks import packaged
+from seek_node.seek_node import SeekNode
+
+from test_controller_logic import image_for
+
+
+def first(node, msg_type, topic, n=1, qos_profile=qos.COMMAND, where=lambda m: True):
+    fut, got = Future(), []
+
+    def cb(msg):
+        if not fut.done() and where(msg):
+            got.append(msg)
+            if len(got) >= n:
+                fut.set_result(list(got))
+    node.create_subscription(msg_type, topic, cb, qos_profile)
+    return fut
+
+
+def ranges(probe):
+    return {name: probe.create_publisher(Range, name, qos.SENSOR_PUBLISH) for name in epuck.IR_NAMES}
+
+
+def send_frame(pubs, t: Time, row, skip=()):
+    for name, bit in zip(epuck.FRONT_SIX, row):
+        if name in skip:
+            continue
+        msg = Range()
+        msg.header.stamp = t
+        msg.header.frame_id = name
+        msg.radiation_type = Range.INFRARED
+        msg.range = 0.03 if bit else float("inf")
+        pubs[name].publish(msg)
+
+
+def repeat_until(fut, action, every: int = 4):
+    """on_tick for spin_until: act again every few ticks until the future is done (discovery
+    takes a moment).  Spinning several times per action lets the executor take every message
+    of a burst before the next, so that keep-last queues never drop one kind of message."""
+    ticks = [0]
+
+    def tick():
+        if not fut.done() and ticks[0] % every == 0:
+            action()
+        ticks[0] += 1
+    return tick
+
+
+def test_avoid_node_answers_a_complete_frame_with_its_stamp(add_node, spin_until):
+    add_node(AvoidNode)
+    probe = add_node("probe")
+    pubs = ranges(probe)
+    t = Time(sec=2, nanosec=560_000_000)
+    out = first(probe, JointState, "avoid/wheels")
+    row = [1, 0, 0, 0, 0, 0]                               # wall on the left
+    [msg] = spin_until(out, timeout=10.0, on_tick=repeat_until(out, lambda: send_frame(pubs, t, row)))
+    assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (2, 560_000_000)
+    expected = serialize.load(packaged("avoidance")).run(np.array(row, dtype=float))
+    assert suggestion.read(msg) == pytest.approx(tuple(expected))
+    assert msg.velocity[0] > msg.velocity[1]                 # turn right, away from the wall
+
+
+def test_avoid_node_waits_for_all_six_readings(add_node, spin_until, executor):
+    node = add_node(AvoidNode)
+    probe = add_node("probe")
+    pubs = ranges(probe)
+    got = []
+    probe.create_subscription(JointState, "avoid/wheels", got.append, qos.COMMAND)
+    # wait until all six subscriptions are matched
+    ready = Future()
+    spin_until(ready, timeout=10.0, on_tick=lambda: all(p.get_subscription_count() for n, p in pubs.items()
+                                                         if n in epuck.FRONT_SIX) and not ready.done() and ready.set_result(1))
+    t1, t2 = Time(sec=1), Time(sec=2)
+    send_frame(pubs, t1, [0, 0, 1, 1, 0, 0], skip=("ps2",))   # incomplete
+    send_frame(pubs, t2, [0, 0, 1, 1, 0, 0])
+    done = Future()
+    spin_until(done, timeout=10.0, on_tick=lambda: got and not done.done() and done.set_result(1))
+    for _ in range(20):
+        executor.spin_once(timeout_sec=0.01)
+    assert [m.header.stamp.sec for m in got] == [2]
+
+
+def test_avoid_node_survives_nan_ranges(add_node, spin_until):
+    add_node(AvoidNode)
+    probe = add_node("probe")
+    pubs = ranges(probe)
+    out = first(probe, JointState, "avoid/wheels")
+
+    def send():
+        bad = Range()
+        bad.header.stamp = Time(sec=1)
+        bad.range = float("nan")
+        pubs["ps7"].publish(bad)
+        send_frame(pubs, Time(sec=1), [0] * 6, skip=("ps7",))
+        send_frame(pubs, Time(sec=3), [0] * 6)
+    [msg] = spin_until(out, timeout=10.0, on_tick=repeat_until(out, send, every=8))
+    assert msg.header.stamp.sec == 3                       # the NaN frame was skipped, the next one answered
+
+
+def send_image(pub, t, row, encoding="rgb8", data=None, step=None):
+    img = Image()
+    img.header.stamp = t
+    img.height, img.width, img.encoding = epuck.CAMERA_HEIGHT, epuck.CAMERA_WIDTH, encoding
+    d, s = image_for(row, encoding) if encoding in ("rgb8", "bgr8", "rgba8", "bgra8") else (b"", 0)
+    img.data, img.step = data if data is not None else d, step if step is not None else s
+    pub.publish(img)
+
+
+@pytest.mark.parametrize("encoding", ["rgb8", "bgra8"])
+def test_seek_node_answers_an_image_with_its_stamp(add_node, spin_until, encoding):
+    add_node(SeekNode)
+    probe = add_node("probe")
+    pub = probe.create_publisher(Image, "camera/image_raw", qos.SENSOR_PUBLISH)
+    out = first(probe, JointState, "seek/wheels")
+    row = [0, 0, 0, 0, 1]                                  # green block on the right
+    [msg] = spin_until(out, timeout=10.0, on_tick=repeat_until(out, lambda: send_image(pub, Time(sec=7), row, encoding)))
+    assert msg.header.stamp.sec == 7
+    expected = serialize.load(packaged("seek")).run(np.array(row, dtype=float))
+    assert suggestion.read(msg) == pytest.approx(tuple(expected))
+
+
+def test_seek_node_refuses_malformed_images_and_runs_on(add_node, spin_until):
+    add_node(SeekNode)
+    probe = add_node("probe")
+    pub = probe.create_publisher(Image, "camera/image_raw", qos.SENSOR_PUBLISH)
+    out = first(probe, JointState, "seek/wheels")
+
+    def send():
+        send_image(pub, Time(sec=1), [1] * 5, encoding="mono16")
+        send_image(pub, Time(sec=2), [1] * 5, data=b"\0" * 100)
+        send_image(pub, Time(sec=3), [1] * 5)
+    [msg] = spin_until(out, timeout=10.0, on_tick=repeat_until(out, send, every=8))
+    assert msg.header.stamp.sec == 3
+
+
+def arbiter(add_node, **params):
+    over = [Parameter("use_sim_time", value=True)] + [Parameter(k, value=v) for k, v in params.items()]
+    return add_node(ArbiterNode, parameter_overrides=over)
+
+
+def test_arbiter_fuses_the_pair_of_one_frame(add_node, spin_until):
+    node = arbiter(add_node)
+    probe = add_node("probe")
+    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.COMMAND)
+    seek = probe.create_publisher(JointState, "seek/wheels", qos.COMMAND)
+    t = Time(sec=5)
+    out = first(probe, Twist, "cmd_vel")
+    # The seek layer must have been heard from: until then the arbiter drives on avoidance
+    # alone rather than wait for a layer that may not exist.
+    heard = Future()
+    spin_until(heard, timeout=10.0, on_tick=repeat_until(heard, lambda: (
+        seek.publish(suggestion.make(Time(sec=4, nanosec=936_000_000), 0.0, 0.0)),   # the frame before
+        node._last_seek_ns is not None and heard.set_result(1))))
+
+    def send():
+        seek.publish(suggestion.make(t, 1.0, 0.3))
+        avoid.publish(suggestion.make(t, 0.0, 0.0))
+    [cmd] = spin_until(out, timeout=10.0, on_tick=repeat_until(out, send))
+    v, omega = Fusion().twist((0.0, 0.0), (1.0, 0.3))
+    assert (cmd.linear.x, cmd.angular.z) == pytest.approx((v, omega))
+    assert omega < 0                                       # toward the block on the right
+
+
+def test_arbiter_waits_for_the_seek_answer_of_the_same_frame(add_node, spin_until, executor):
+    arbiter(add_node, cmd_vel_stamped=True)
+    probe = add_node("probe")
+    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.COMMAND)
+    seek = probe.create_publisher(JointState, "seek/wheels", qos.COMMAND)
+    got = []
+    probe.create_subscription(TwistStamped, "cmd_vel", got.append, qos.COMMAND)
+    ready = Future()
+    spin_until(ready, timeout=10.0, on_tick=lambda: avoid.get_subscription_count() and seek.get_subscription_count()
+               and not ready.done() and ready.set_result(1))
+    seek.publish(suggestion.make(Time(sec=1), 0.0, 0.0))       # the seek layer is alive
+    for _ in range(10):
+        executor.spin_once(timeout_sec=0.01)
+    avoid.publish(suggestion.make(Time(sec=1, nanosec=64_000_000), 0.0, 0.0))
+    for _ in range(20):
+        executor.spin_once(timeout_sec=0.01)
+    assert got == []                                       # seek's answer for this frame is still due
+    seek.publish(suggestion.make(Time(sec=1, nanosec=64_000_000), 1.0, 1.0))
+    done = Future()
+    spin_until(done, timeout=5.0, on_tick=lambda: got and not done.done() and done.set_result(1))
+    assert len(got) == 1 and got[0].header.stamp.nanosec == 64_000_000
+    assert got[0].twist.angular.z == pytest.approx(0.0) and got[0].twist.linear.x == pytest.approx(0.1256)
+
+
+def test_arbiter_drives_on_avoidance_alone_when_seek_is_stale(add_node, spin_until):
+    arbiter(add_node)
+    probe = add_node("probe")
+    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.COMMAND)
+    out = first(probe, Twist, "cmd_vel")
+    [cmd] = spin_until(out, timeout=10.0, on_tick=repeat_until(
+        out, lambda: avoid.publish(suggestion.make(Time(sec=4), 1.0, 0.7))))
+    assert (cmd.linear.x, cmd.angular.z) == pytest.approx(Fusion().twist((1.0, 0.7), (0.0, 0.0)))
+
+
+def test_watchdog_stops_the_robot_and_resumes(add_node, spin_until, executor):
+    node = arbiter(add_node)
+    probe = add_node("probe")
+    clock = probe.create_publisher(Clock, "/clock", qos.CLOCK)
+    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.COMMAND)
+    cmds = []
+    probe.create_subscription(Twist, "cmd_vel", cmds.append, qos.COMMAND)
+    now = [0]
+
+    def tick(avoid_alive: bool):
+        now[0] += 64_000_000
+        t = Time(sec=now[0] // 10**9, nanosec=now[0] % 10**9)
+        clock.publish(Clock(clock=t))
+        if avoid_alive:
+            avoid.publish(suggestion.make(t, 0.0, 0.0))
+
+    driving = Future()
+    spin_until(driving, timeout=10.0, on_tick=lambda: (tick(True), cmds and cmds[-1].linear.x > 0.1
+                                                          and not driving.done() and driving.set_result(1)))
+    assert not node.stopped
+    stopped = Future()
+    spin_until(stopped, timeout=10.0, on_tick=lambda: (tick(False), node.stopped and cmds[-1].linear.x == 0.0
+                                                          and not stopped.done() and stopped.set_result(now[0])))
+    last_avoid = node._last_avoid_ns
+    assert stopped.result() - last_avoid > 0.5e9           # only after the timeout
+    assert cmds[-1].angular.z == 0.0
+    resumed = Future()
+    spin_until(resumed, timeout=10.0, on_tick=lambda: (tick(True), cmds[-1].linear.x > 0.1
+                                                          and not resumed.done() and resumed.set_result(1)))
+    assert not node.stopped
+
+
+def test_arbiter_ignores_malformed_suggestions(add_node, spin_until):
+    arbiter(add_node)
+    probe = add_node("probe")
+    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.COMMAND)
+    out = first(probe, Twist, "cmd_vel")
+
+    def send():
+        bad = JointState()
+        bad.header.stamp = Time(sec=1)
+        bad.name = ["left"]
+        bad.velocity = [1.0, 2.0]
+        avoid.publish(bad)
+        avoid.publish(suggestion.make(Time(sec=2), float("nan"), 0.0))
+        avoid.publish(suggestion.make(Time(sec=3), -0.3, 1.0))
+    [cmd] = spin_until(out, timeout=10.0, on_tick=repeat_until(out, send))
+    assert cmd.angular.z > 0                                # the good one: turn left
+
+
+@pytest.mark.parametrize("module,network,words", [
+    ("avoid_node", "missing.net.yml", "no such file"),
+    ("avoid_node", packaged("seek"), "the network is 5-in 2-out, the avoidance layer needs 6 inputs"),
+    ("seek_node", packaged("avoidance"), "the network is 6-in 2-out, the seek layer needs 5 inputs"),
+    ("seek_node", "CORRUPT", "invalid YAML"),
+])
+def test_bad_network_file_stops_the_node_with_one_line(tmp_path, module, network, words):
+    if network == "CORRUPT":
+        network = tmp_path / "bad.net.yml"
+        network.write_text("format: ann_core-network\nversion: 1\nlayers: [unclosed\n")
+    r = subprocess.run([sys.executable, "-m", module, "--ros-args", "-p", f"network:={network}"],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and words in lines[0], r.stderr
+    assert str(network) in lines[0]
+
+
+def test_bad_target_colour_stops_seek_node(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "seek_node", "--ros-args", "-p", "target_color:=white"],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and r.stderr.strip().startswith("error: parameters: target_color: ")

@@ -212,7 +212,7 @@ def test_arbiter_drives_on_avoidance_alone_when_seek_is_stale(add_node, spin_unt
     assert (cmd.linear.x, cmd.angular.z) == pytest.approx(Fusion().twist((1.0, 0.7), (0.0, 0.0)))
 
 
-def test_watchdog_stops_the_robot_and_resumes(add_node, spin_until, executor):
+def test_watchdog_stops_the_robot_and_resumes(add_node, spin_until, executor, capfd):
     node = arbiter(add_node)
     probe = add_node("probe")
     clock = probe.create_publisher(Clock, "/clock", qos.CLOCK)
@@ -228,20 +228,29 @@ def test_watchdog_stops_the_robot_and_resumes(add_node, spin_until, executor):
         if avoid_alive:
             avoid.publish(suggestion.make(t, 0.0, 0.0))
 
-    driving = Future()
-    spin_until(driving, timeout=10.0, on_tick=lambda: (tick(True), cmds and cmds[-1].linear.x > 0.1
-                                                          and not driving.done() and driving.set_result(1)))
+    def phase(avoid_alive: bool, done):
+        """Advance sim time one frame every few spins (so that nothing queues up), until done()."""
+        fut, spins = Future(), [0]
+
+        def on_tick():
+            if spins[0] % 4 == 0:
+                tick(avoid_alive)
+            spins[0] += 1
+            if not fut.done() and done():
+                fut.set_result(now[0])
+        return spin_until(fut, timeout=10.0, on_tick=on_tick)
+
+    phase(True, lambda: cmds and cmds[-1].linear.x > 0.1)
     assert not node.stopped
-    stopped = Future()
-    spin_until(stopped, timeout=10.0, on_tick=lambda: (tick(False), node.stopped and cmds[-1].linear.x == 0.0
-                                                          and not stopped.done() and stopped.set_result(now[0])))
-    last_avoid = node._last_avoid_ns
-    assert stopped.result() - last_avoid > 0.5e9           # only after the timeout
+    stopped_at = phase(False, lambda: node.stopped and cmds[-1].linear.x == 0.0)
+    assert stopped_at - node._last_avoid_ns > 0.5e9           # only after the timeout
     assert cmds[-1].angular.z == 0.0
-    resumed = Future()
-    spin_until(resumed, timeout=10.0, on_tick=lambda: (tick(True), cmds[-1].linear.x > 0.1
-                                                          and not resumed.done() and resumed.set_result(1)))
-    assert not node.stopped
+    phase(True, lambda: not node.stopped and cmds[-1].linear.x > 0.1)
+    n = len(cmds)
+    phase(True, lambda: len(cmds) >= n + 5)
+    assert not node.stopped and all(c.linear.x > 0.1 for c in cmds[n:])
+    log = capfd.readouterr().err
+    assert log.count("stopping the robot") == 1 and log.count("the avoidance layer is back") == 1
 
 
 def test_arbiter_ignores_malformed_suggestions(add_node, spin_until):

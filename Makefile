@@ -25,6 +25,7 @@ bench: $(VENV)/.installed
 	$(PY) -m pip install --quiet torch==2.13.0 ir-sim
 	$(PY) bench/bench_ann_core.py
 	MPLBACKEND=Agg $(PY) bench/bench_sim.py
+	$(PY) bench/bench_controllers.py
 
 clean:
 	rm -rf $(VENV) out build *.egg-info

@@ -1,0 +1,94 @@
+"""Benchmark: per-frame cost of each controller node, next to its network's forward pass.
+
+In-process: each node's own callbacks are called with ready-made messages, so the figure
+is the node's work for one sensor frame from message in to message published (conversion,
+preprocessing, network, fusion, publish), without the DDS transport.  Run with `make bench`.
+"""
+from __future__ import annotations
+
+import os
+import time
+
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
+
+import numpy as np  # noqa: E402
+import rclpy  # noqa: E402
+from builtin_interfaces.msg import Time  # noqa: E402
+from rclpy.context import Context  # noqa: E402
+from sensor_msgs.msg import Image, Range  # noqa: E402
+
+from ann_core import serialize  # noqa: E402
+from arbiter_node.arbiter_node import ArbiterNode  # noqa: E402
+from avoid_node.avoid_node import AvoidNode  # noqa: E402
+from epuck_common import epuck, suggestion  # noqa: E402
+from epuck_common.networks import packaged  # noqa: E402
+from seek_node.seek_node import SeekNode  # noqa: E402
+
+N = 3000
+
+
+def per_call_us(fn, n=N) -> float:
+    best = float("inf")
+    for _ in range(3):
+        t0 = time.perf_counter()
+        for k in range(n):
+            fn(k)
+        best = min(best, (time.perf_counter() - t0) / n)
+    return best * 1e6
+
+
+def main() -> None:
+    ctx = Context()
+    rclpy.init(context=ctx)
+    avoid, seek, arb = AvoidNode(context=ctx), SeekNode(context=ctx), ArbiterNode(context=ctx)
+    try:
+        def stamp(k):
+            return Time(sec=k // 15, nanosec=(k % 15) * 64_000_000)
+
+        ranges = []
+        for name in epuck.FRONT_SIX:
+            r = Range()
+            r.range = 0.03 if name in ("ps7", "ps0") else float("inf")
+            ranges.append(r)
+
+        def avoid_frame(k):
+            t = stamp(k)
+            for i, r in enumerate(ranges):
+                r.header.stamp = t
+                avoid._on_range(i, r)
+
+        rgb = np.full((epuck.CAMERA_HEIGHT, epuck.CAMERA_WIDTH, 3), 200, dtype=np.uint8)
+        rgb[14:26, 12:31] = (26, 204, 26)                     # a green block, sectors 1 and 2
+        img = Image()
+        img.height, img.width, img.encoding = epuck.CAMERA_HEIGHT, epuck.CAMERA_WIDTH, "rgb8"
+        img.step, img.data = 3 * epuck.CAMERA_WIDTH, rgb.tobytes()
+
+        def seek_frame(k):
+            img.header.stamp = stamp(k)
+            seek._on_image(img)
+
+        def arbiter_frame(k):
+            t = stamp(k)
+            arb._on_seek(suggestion.make(t, 1.0, 0.9))
+            arb._on_avoid(suggestion.make(t, 0.0, 0.0))
+
+        avoid_net, seek_net = serialize.load(packaged("avoidance")), serialize.load(packaged("seek"))
+        x6, x5 = np.array([0, 0, 1, 1, 0, 0.0]), np.array([0, 1, 1, 0, 0.0])
+        rows = [("avoid_node", per_call_us(avoid_frame), per_call_us(lambda k: avoid_net.run(x6))),
+                ("seek_node", per_call_us(seek_frame), per_call_us(lambda k: seek_net.run(x5))),
+                ("arbiter_node", per_call_us(arbiter_frame), None)]
+        print(f"per sensor frame, best of 3 x {N} frames (target: under 300 us per node)")
+        print(f"{'node':<14} {'frame in -> out':>16} {'network alone':>14} {'node / network':>15}")
+        for name, node_us, net_us in rows:
+            net = f"{net_us:>11.1f} us" if net_us else f"{'-':>14}"
+            ratio = f"{node_us / net_us:>14.1f}x" if net_us else f"{'-':>15}"
+            print(f"{name:<14} {node_us:>13.1f} us {net} {ratio}")
+    finally:
+        for node in (arb, seek, avoid):
+            node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+
+
+if __name__ == "__main__":
+    main()

@@ -5,8 +5,8 @@ from importlib import resources
 from pathlib import Path
 
 from ann_core import serialize
-from ann_core.errors import AnnInputError
 from ann_core.network import Ann
+from ann_core.yamlfile import read_yaml
 
 
 def packaged(name: str) -> str:
@@ -18,7 +18,7 @@ def load_layer_network(path: str, inputs: int, outputs: int, what: str) -> Ann:
     """Load a network file and check it takes `inputs` values and gives `outputs`."""
     net = serialize.load(path)
     if net.input.size != inputs or net.output.size != outputs:
-        raise AnnInputError(f"the network is {net.input.size}-in {net.output.size}-out, the {what} "
-                            f"layer needs {inputs} inputs and {outputs} outputs", file=path,
-                            path=f"layers.{net.spec.input_layer}.size")
+        field = f"layers.{net.spec.input_layer if net.input.size != inputs else net.spec.output_layer}.size"
+        raise read_yaml(path).error(field, f"the network is {net.input.size}-in {net.output.size}-out, "
+                                           f"the {what} layer needs {inputs} inputs and {outputs} outputs")
     return net

@@ -273,7 +273,7 @@ def test_arbiter_ignores_malformed_suggestions(add_node, spin_until):
 
 @pytest.mark.parametrize("module,network,words", [
     ("avoid_node", "missing.net.yml", "no such file"),
-    ("avoid_node", packaged("seek"), "the network is 5-in 2-out, the avoidance layer needs 6 inputs"),
+    ("avoid_node", packaged("seek"), ":6: layers.input.size: the network is 5-in 2-out, the avoidance layer needs 6 inputs"),
     ("seek_node", packaged("avoidance"), "the network is 6-in 2-out, the seek layer needs 5 inputs"),
     ("seek_node", "CORRUPT", "invalid YAML"),
 ])

@@ -2,7 +2,8 @@
 
 Pairing: suggestions of the same sensor frame carry the same stamp.  A frame's command goes
 out as soon as both have arrived; when the seek layer is stale (no suggestion for
-`seek_timeout` s of sim time) it goes out on the avoidance suggestion alone (S = 0).
+`seek_timeout` s of sim time, or none at all for that long since the first frame) it goes
+out on the avoidance suggestion alone (S = 0).
 
 Safety beyond the report: when the avoidance layer has said nothing for `avoid_timeout` s
 of sim time the robot must not drive, so the arbiter commands a stop (again every
@@ -47,6 +48,7 @@ class ArbiterNode(Node):
         self._seek: dict[int, tuple[float, float]] = {}
         self._last_avoid_ns: int | None = None         # stamp of the newest avoidance suggestion
         self._last_seek_ns: int | None = None
+        self._first_avoid_ns: int | None = None
         self._last_sent_ns: int | None = None
         self.stopped = False
         self.create_subscription(JointState, topics.AVOID_SUGGESTION, self._on_avoid, qos.COMMAND)
@@ -69,6 +71,8 @@ class ArbiterNode(Node):
         if values is None:
             return
         t = stamp_ns(msg.header.stamp)
+        if self._first_avoid_ns is None:
+            self._first_avoid_ns = t
         self._last_avoid_ns = t if self._last_avoid_ns is None else max(t, self._last_avoid_ns)
         if self.stopped:
             self.stopped = False
@@ -87,7 +91,10 @@ class ArbiterNode(Node):
 
     # ---- fusion ----------------------------------------------------------------------
     def _seek_stale(self, t: int) -> bool:
-        return self._last_seek_ns is None or t - self._last_seek_ns > self.seek_timeout * 1e9
+        # A seek layer never heard from gets the same grace, counted from the first frame:
+        # so the first frames of a run wait for it too, and a run is the same every time.
+        last = self._last_seek_ns if self._last_seek_ns is not None else self._first_avoid_ns
+        return t - last > self.seek_timeout * 1e9
 
     def _try(self, t: int) -> None:
         if t not in self._avoid or (self._last_sent_ns is not None and t <= self._last_sent_ns):

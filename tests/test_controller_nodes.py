@@ -203,13 +203,23 @@ def test_arbiter_waits_for_the_seek_answer_of_the_same_frame(add_node, spin_unti
 
 
 def test_arbiter_drives_on_avoidance_alone_when_seek_is_stale(add_node, spin_until):
-    arbiter(add_node)
+    node = arbiter(add_node)
     probe = add_node("probe")
     avoid = probe.create_publisher(JointState, "avoid/wheels", qos.COMMAND)
-    out = first(probe, Twist, "cmd_vel")
-    [cmd] = spin_until(out, timeout=10.0, on_tick=repeat_until(
-        out, lambda: avoid.publish(suggestion.make(Time(sec=4), 1.0, 0.7))))
-    assert (cmd.linear.x, cmd.angular.z) == pytest.approx(Fusion().twist((1.0, 0.7), (0.0, 0.0)))
+    got = []
+    probe.create_subscription(Twist, "cmd_vel", got.append, qos.COMMAND)
+    frame = [0]
+
+    def send():
+        frame[0] += 1
+        avoid.publish(suggestion.make(Time(sec=4, nanosec=frame[0] * 64_000_000), 1.0, 0.7))
+    # no seek suggestion at all: the first frames wait for one, then (after 0.5 s of frames)
+    # the arbiter drives on avoidance alone
+    done = Future()
+    tick = repeat_until(done, send)
+    spin_until(done, timeout=10.0, on_tick=lambda: (tick(), got and not done.done() and done.set_result(1)))
+    assert node._last_sent_ns - node._first_avoid_ns > 0.5e9
+    assert (got[0].linear.x, got[0].angular.z) == pytest.approx(Fusion().twist((1.0, 0.7), (0.0, 0.0)))
 
 
 def test_watchdog_stops_the_robot_and_resumes(add_node, spin_until, executor, capfd):
@@ -259,6 +269,8 @@ def test_arbiter_ignores_malformed_suggestions(add_node, spin_until):
     avoid = probe.create_publisher(JointState, "avoid/wheels", qos.COMMAND)
     out = first(probe, Twist, "cmd_vel")
 
+    frame = [0]
+
     def send():
         bad = JointState()
         bad.header.stamp = Time(sec=1)
@@ -266,7 +278,8 @@ def test_arbiter_ignores_malformed_suggestions(add_node, spin_until):
         bad.velocity = [1.0, 2.0]
         avoid.publish(bad)
         avoid.publish(suggestion.make(Time(sec=2), float("nan"), 0.0))
-        avoid.publish(suggestion.make(Time(sec=3), -0.3, 1.0))
+        frame[0] += 1                       # good ones, frame after frame (no seek layer here)
+        avoid.publish(suggestion.make(Time(sec=3, nanosec=frame[0] * 64_000_000), -0.3, 1.0))
     [cmd] = spin_until(out, timeout=10.0, on_tick=repeat_until(out, send))
     assert cmd.angular.z > 0                                # the good one: turn left
 

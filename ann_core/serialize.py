@@ -17,14 +17,13 @@ value never leaves a half-written network behind.
 from __future__ import annotations
 
 import dataclasses
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import yaml
 
+from . import atomic
 from .errors import AnnInputError
 from .network import Ann
 from .script import parse_script
@@ -65,22 +64,7 @@ def save(net: Ann, path: str | Path, meta: dict[str, Any] | None = None) -> Path
                                 path=f"links.{name}.weights")
     text = yaml.safe_dump(to_document(net, meta), sort_keys=False, default_flow_style=None,
                           width=100)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        # mkstemp makes the file private (0600); give it the mode a plain open() would.
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return atomic.write_text(path, text)
 
 
 def load(path: str | Path) -> Ann:

@@ -19,8 +19,16 @@ START_COLOR = np.array([0.1, 0.5, 0.1])
 TARGET_RING = np.array([0.0, 0.55, 0.0])
 
 
-def render(world: World, px_per_m: float = 400.0, trail: bool = True) -> np.ndarray:
-    """(H, W, 3) uint8 image of the arena, its blocks and walls, the robot and its trail."""
+def render(world: World, px_per_m: float = 400.0, trail: bool = True,
+           path: list[tuple[float, float]] | None = None,
+           pose: tuple[float, float, float] | None = None) -> np.ndarray:
+    """(H, W, 3) uint8 image of the arena, its blocks and walls, the robot and its trail.
+
+    `path` and `pose` replace the world's own trail and robot pose (to draw a run recorded
+    elsewhere, e.g. from `sim/ground_truth`); the start is marked with a ring, the end by
+    the robot itself, the target by a ring at its reach distance.
+    """
+    points = world.trail if path is None else path
     c = world.config
     margin = c.wall_thickness + 0.01
     w_m, h_m = c.arena_width + 2 * margin, c.arena_height + 2 * margin
@@ -57,12 +65,12 @@ def render(world: World, px_per_m: float = 400.0, trail: bool = True) -> np.ndar
         r = max(bb.right - bb.left, bb.top - bb.bottom) / 2 + c.reach_distance + epuck.BODY_RADIUS
         paint((cx - r - 0.01, cy - r - 0.01, cx + r + 0.01, cy + r + 0.01),
               lambda x, y: np.abs(np.hypot(x - cx, y - cy) - r) < 1.2 / px_per_m, TARGET_RING)
-    if trail and len(world.trail) > 1:
-        _draw_polyline(img, np.array(world.trail), xs[0], ys[0], px_per_m, TRAIL_COLOR)
-        sx, sy = world.trail[0]
+    if trail and len(points) > 1:
+        _draw_polyline(img, np.array(points), xs[0], ys[0], px_per_m, TRAIL_COLOR)
+        sx, sy = points[0]
         paint((sx - 0.02, sy - 0.02, sx + 0.02, sy + 0.02),
               lambda x, y: np.abs(np.hypot(x - sx, y - sy) - 0.012) < 1.5 / px_per_m, START_COLOR)
-    x, y, th = world.pose
+    x, y, th = world.pose if pose is None else pose
     R = epuck.BODY_RADIUS
     paint((x - R, y - R, x + R, y + R), lambda px, py: np.hypot(px - x, py - y) <= R, ROBOT_COLOR)
     nose = (x + 0.9 * R * np.cos(th), y + 0.9 * R * np.sin(th))
@@ -104,12 +112,12 @@ def _draw_polyline(img, pts, x0, y0, px_per_m, color) -> None:
             img[np.clip(rows + dr, 0, H - 1), np.clip(cols + dc, 0, W - 1)] = color
 
 
-def save_png(world: World, path: str | Path, px_per_m: float = 400.0) -> Path:
-    """Write the top-down picture to a PNG file."""
+def save_png(world: World, file: str | Path, px_per_m: float = 400.0, **kwargs) -> Path:
+    """Write the top-down picture to a PNG file (kwargs as for `render`)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.image as mpimg
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    mpimg.imsave(path, render(world, px_per_m))
-    return path
+    file = Path(file)
+    file.parent.mkdir(parents=True, exist_ok=True)
+    mpimg.imsave(file, render(world, px_per_m, **kwargs))
+    return file

@@ -118,7 +118,8 @@ def test_save_is_atomic_when_writing_fails(tmp_path, monkeypatch):
 
     def broken_replace(src, dst):
         raise OSError(28, "No space left on device")
-    monkeypatch.setattr(serialize.os, "replace", broken_replace)
+    from ann_core import atomic
+    monkeypatch.setattr(atomic.os, "replace", broken_replace)
     net.links["hidden_output"].W[0, 0] += 1.0
     with pytest.raises(OSError):
         serialize.save(net, path)

@@ -1,0 +1,70 @@
+"""One run of a controller in a world, and what it achieved (no ROS on the fast path)."""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from epuck_common import epuck
+from epuck_sim_node.world import World
+from epuck_sim_node.world_config import load_world
+
+DEFAULT_BUDGET = 120.0          # s of sim time
+
+
+@dataclass
+class Outcome:
+    """What a run achieved; `metrics()` gives the documented metrics.json keys."""
+    world: str
+    seed: int
+    reached_target: bool = False
+    time_to_target_s: float | None = None
+    collisions: int = 0
+    sim_time_s: float = 0.0
+    wall_time_s: float = 0.0
+    path_length_m: float = 0.0
+    # (t s, x, y, yaw) per frame, ground truth
+    trajectory: list[tuple[float, float, float, float]] = field(default_factory=list, repr=False)
+
+    def metrics(self) -> dict:
+        d = asdict(self)
+        d.pop("trajectory")
+        return {k: d[k] for k in ("reached_target", "time_to_target_s", "collisions", "sim_time_s",
+                                  "wall_time_s", "path_length_m", "seed", "world")}
+
+    def record(self, t: float, x: float, y: float, yaw: float) -> None:
+        if self.trajectory:
+            _, px, py, _ = self.trajectory[-1]
+            self.path_length_m += math.hypot(x - px, y - py)
+        self.trajectory.append((t, x, y, yaw))
+
+
+def run_fast(world_file: str | Path | None, seed: int, controller, budget_s: float = DEFAULT_BUDGET,
+             until_target: bool = True) -> Outcome:
+    """The frame loop of the simulator node with the controller called directly.
+
+    The order is the node's: publish a frame (read the IR, render the camera), get the
+    command for it, convert it to wheel speeds as the simulator does, step.
+    """
+    t0 = time.perf_counter()
+    cfg = load_world(world_file)
+    world = World(cfg, seed=seed)
+    out = Outcome(world=str(world_file or cfg.file), seed=seed)
+    steps = round(budget_s / world.settings.control_period)
+    for _ in range(steps + 1):
+        out.record(world.time, *world.pose)
+        if world.target_reached() and out.time_to_target_s is None:
+            out.reached_target, out.time_to_target_s = True, world.time
+            if until_target:
+                break
+        if world.steps == steps:
+            break
+        reading = world.read_ir()
+        v, omega = controller.command(reading.range, world.camera_image())
+        world.set_wheel_speeds(*epuck.wheels_from_twist(v, omega))
+        world.step()
+    out.collisions = world.collisions
+    out.sim_time_s = world.time
+    out.wall_time_s = time.perf_counter() - t0
+    return out

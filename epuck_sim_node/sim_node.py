@@ -54,6 +54,9 @@ class EpuckSimNode(Node):
                                   "sim seconds without a command before the wheels stop")
         self.topdown_period = declare(self, "topdown_period", 1.0,
                                      "sim seconds between top-down images on sim/topdown; 0: never")
+        start_paused = declare(self, "start_paused", False,
+                               "wait at t = 0 until sim/pause is called with false (lets a launcher "
+                               "start the run once every node is up)")
         self.settings = SimSettings(control_period=self.control_period, ir_noise=noise, camera_noise=noise)
         self.config = load_world(self.world_file or None)
         self.world = World(self.config, seed=self.seed, settings=self.settings)
@@ -79,14 +82,15 @@ class EpuckSimNode(Node):
         self._last_frame: list = []
         self._last_sent = 0.0
         self._info = self._camera_info()
-        self.paused = False
+        self.paused = start_paused
         self._restart()
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         period = self.control_period / self.rtf if self.rtf > 0 else 0.0
         self.timer = self.create_timer(period, self._tick, clock=steady)
         self.get_logger().info(
             f"world {self.config.file} (seed {self.seed}), control period {self.control_period * 1e3:.0f} ms, "
-            f"real-time factor {self.rtf or 'max'}{', lockstep' if self.lockstep else ''}; "
+            f"real-time factor {self.rtf or 'max'}{', lockstep' if self.lockstep else ''}"
+            f"{', paused until sim/pause false' if start_paused else ''}; "
             f"cmd_vel as {'TwistStamped' if stamped else 'Twist'}")
 
     # ---- state -----------------------------------------------------------------------
@@ -128,7 +132,14 @@ class EpuckSimNode(Node):
         return response
 
     def _on_pause(self, request, response):
-        self.paused = bool(request.data)
+        was_paused, self.paused = self.paused, bool(request.data)
+        if was_paused and not self.paused:
+            # Whoever joined during the pause missed the current frame: send it again, and
+            # give the lockstep answer its full time from now.
+            for pub, msg in self._last_frame:
+                pub.publish(msg)
+            if self._awaiting_since is not None:
+                self._awaiting_since = self._last_sent = time.monotonic()
         response.success = True
         response.message = "paused" if self.paused else "running"
         self.get_logger().info(f"simulation {response.message} at t = {self.world.time:.3f} s")
@@ -183,12 +194,12 @@ class EpuckSimNode(Node):
                   (self.pub_reached, Bool(data=w.target_reached()))]
         for pub, msg in frame:
             pub.publish(msg)
+        self._last_frame = frame
         if (self.topdown_period > 0 and self.pub_topdown.get_subscription_count() > 0
                 and w.time_ns - self._last_topdown_ns >= self.topdown_period * 1e9):
             self._last_topdown_ns = w.time_ns
             self.pub_topdown.publish(self._topdown(now))
         if self.lockstep:
-            self._last_frame = frame
             self._awaiting_since = self._last_sent = time.monotonic()
 
     # ---- messages --------------------------------------------------------------------

@@ -1,0 +1,305 @@
+"""`python -m epuck_bringup`: the simulator and the three controller nodes as one system.
+
+What a launch file would do, without the launch package (none installs here): start the four
+nodes as separate processes with `python -m`, pass parameters, run them on sim time and in
+an optional namespace, prefix each node's output with its name, restart a node that dies,
+and on Ctrl-C or SIGTERM stop every child (no orphans: each child also gets SIGTERM from
+the kernel should the launcher itself die).  At the end: a one-line summary and, with
+`--report DIR`, DIR/metrics.json and DIR/trajectory.png.
+"""
+from __future__ import annotations
+
+import argparse
+import ctypes
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+DEFAULT_DOMAIN = "42"
+RESPAWN_DELAY = 0.5          # wall s before a dead node is started again
+STOP_GRACE = 5.0             # wall s a child gets to exit after SIGINT
+_print_lock = threading.Lock()
+
+
+def say(prefix: str, text: str) -> None:
+    with _print_lock:
+        print(f"{prefix:<14}| {text}", flush=True)
+
+
+def _die_with_parent() -> None:
+    """In the child, before exec: ask the kernel for SIGTERM when the launcher dies."""
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)   # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
+@dataclass
+class Child:
+    name: str
+    argv: list[str]
+    proc: subprocess.Popen | None = None
+    restarts: int = 0
+    died_at: float | None = None
+    _reader: threading.Thread | None = field(default=None, repr=False)
+
+    def start(self) -> None:
+        self.proc = subprocess.Popen(self.argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                     stdin=subprocess.DEVNULL, text=True, bufsize=1,
+                                     start_new_session=True, preexec_fn=_die_with_parent)
+        self.died_at = None
+        say("launch", f"started {self.name} (pid {self.proc.pid}): {' '.join(self.argv[1:])}")
+        self._reader = threading.Thread(target=self._pump, args=(self.proc,), daemon=True)
+        self._reader.start()
+
+    def _pump(self, proc: subprocess.Popen) -> None:
+        for line in proc.stdout:
+            say(self.name, line.rstrip("\n"))
+
+    def alive(self) -> bool:
+        return self.proc is not None and self.proc.poll() is None
+
+    def stop(self) -> None:
+        if self.alive():
+            self.proc.send_signal(signal.SIGINT)
+
+    def wait(self, deadline: float) -> None:
+        if self.proc is None:
+            return
+        try:
+            self.proc.wait(timeout=max(0.0, deadline - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            say("launch", f"{self.name} did not stop within {STOP_GRACE:.0f} s: killing it")
+            self.proc.kill()
+            self.proc.wait()
+        if self._reader is not None:
+            self._reader.join(timeout=2.0)
+
+
+def node_commands(args: argparse.Namespace) -> list[Child]:
+    py = [sys.executable, "-m"]
+    ns = ["-r", f"__ns:={args.namespace}"] if args.namespace else []
+    sim = ["-p", f"seed:={args.seed}", "-p", f"real_time_factor:={args.rtf}",
+           "-p", f"lockstep:={'true' if args.lockstep else 'false'}", "-p", "start_paused:=true"]
+    if args.world:
+        sim += ["-p", f"world:={args.world}"]
+    sim_time = ["-p", "use_sim_time:=true"]
+    return [Child("epuck_sim_node", py + ["epuck_sim_node", "--ros-args"] + sim + ns),
+            Child("avoid_node", py + ["avoid_node", "--ros-args"] + sim_time + ns),
+            Child("seek_node", py + ["seek_node", "--ros-args"] + sim_time + ns),
+            Child("arbiter_node", py + ["arbiter_node", "--ros-args"] + sim_time + ns)]
+
+
+class Starter:
+    """Lets the simulator run once every node is up.
+
+    The simulator starts paused (`start_paused`); the run begins when the monitor's
+    ground-truth subscription is matched, the controller nodes are in the graph (someone
+    reads `ps0` and the camera, someone publishes `cmd_vel`), and `sim/pause` answers.  So
+    the recorded trajectory starts at t = 0 and no node misses the first frames.
+    """
+    WAIT = 30.0                  # wall s before starting anyway, with a warning
+
+    def __init__(self, monitor, executor) -> None:
+        from std_srvs.srv import SetBool
+
+        from epuck_common import topics
+        self.monitor, self.executor, self.topics = monitor, executor, topics
+        self.client = monitor.create_client(SetBool, topics.SIM_PAUSE)
+        self.request = SetBool.Request(data=False)
+        self.reset()
+
+    def reset(self) -> None:
+        self.started, self.future, self.since = False, None, time.monotonic()
+
+    def _ready(self) -> bool:
+        m, t = self.monitor, self.topics
+        ns = m.get_namespace().rstrip("/")
+        return (m.truth_sub.get_publisher_count() > 0
+                and m.count_subscribers(f"{ns}/{t.IR['ps0']}") > 0
+                and m.count_subscribers(f"{ns}/{t.CAMERA_IMAGE}") > 0
+                and m.count_publishers(f"{ns}/{t.CMD_VEL}") > 0
+                and self.client.service_is_ready())
+
+    def poll(self, sim: "Child") -> None:
+        if self.started or not sim.alive():
+            return
+        if self.future is None:
+            late = time.monotonic() - self.since > self.WAIT
+            if self._ready() or (late and self.client.service_is_ready()):
+                if late and not self._ready():
+                    say("launch", f"not every node is up after {self.WAIT:.0f} s: starting anyway")
+                self.future = self.client.call_async(self.request)
+        elif self.future.done():
+            self.started = True
+            self.monitor.restart_wall_clock()
+            say("launch", "every node is up: the simulation runs")
+
+
+def write_report(folder: Path, outcome, world: str | None, seed: int) -> tuple[Path, Path]:
+    from ann_core import atomic
+    from epuck_sim_node import topdown
+    from epuck_sim_node.world import World
+    from epuck_sim_node.world_config import load_world
+
+    metrics = outcome.metrics()
+    metrics_file = atomic.write_text(folder / "metrics.json", json.dumps(metrics, indent=2) + "\n")
+    atomic.write_text(folder / "trajectory.json", json.dumps(
+        {"columns": ["t_s", "x_m", "y_m", "yaw_rad"], "rows": outcome.trajectory}) + "\n")
+    world_obj = World(load_world(world), seed=seed)       # the same layout the simulator built
+    path = [(x, y) for _, x, y, _ in outcome.trajectory]
+    pose = outcome.trajectory[-1][1:] if outcome.trajectory else None
+    image = topdown.render(world_obj, 400, path=path or None, pose=pose)
+    return metrics_file, _trajectory_figure(image, outcome, folder / "trajectory.png")
+
+
+def _trajectory_figure(image, outcome, file: Path) -> Path:
+    import io
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+
+    from epuck_sim_node import topdown
+
+    fig, ax = plt.subplots(figsize=(6, 6.4))
+    ax.imshow(image)
+    ax.axis("off")
+    target = (f"target reached at {outcome.time_to_target_s:.2f} s" if outcome.reached_target
+              else "target not reached")
+    ax.set_title(f"{target}, {outcome.collisions} collisions, {outcome.path_length_m:.2f} m "
+                 f"in {outcome.sim_time_s:.1f} s", fontsize=10)
+    handles = [Line2D([], [], color=topdown.TRAIL_COLOR, lw=2, label="trail"),
+               Line2D([], [], color=topdown.START_COLOR, marker="o", ls="", mfc="none", label="start"),
+               Line2D([], [], color=topdown.ROBOT_COLOR, marker="o", ls="", ms=10, label="end"),
+               Line2D([], [], color=topdown.TARGET_RING, marker="o", ls="", ms=12, mfc="none",
+                      label="target (reach distance)")]
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.01), ncol=4, fontsize=8, frameon=False)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100, bbox_inches="tight")
+    plt.close(fig)
+    file.parent.mkdir(parents=True, exist_ok=True)
+    tmp = file.with_name(f".{file.name}.tmp")
+    tmp.write_bytes(buf.getvalue())
+    tmp.replace(file)
+    return file
+
+
+def summary_line(o) -> str:
+    target = (f"reached the target at t = {o.time_to_target_s:.2f} s" if o.reached_target
+              else "did not reach the target")
+    rtf = o.sim_time_s / o.wall_time_s if o.wall_time_s > 0 else 0.0
+    return (f"run: {target}; {o.collisions} collisions; {o.path_length_m:.2f} m driven in "
+            f"{o.sim_time_s:.1f} s of sim time ({o.wall_time_s:.1f} s wall, {rtf:.1f}x real time)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m epuck_bringup",
+                                description="Start the e-puck simulator and the neural controller (four processes).")
+    p.add_argument("--world", help="world file (default: the packaged default world)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--rtf", type=float, default=1.0, help="real-time factor, 0 for as fast as possible (default 1)")
+    p.add_argument("--lockstep", action="store_true", help="the simulator waits for each frame's command")
+    p.add_argument("--duration", type=float, help="stop after this many seconds of sim time")
+    p.add_argument("--until-target", action="store_true", help="stop when the robot reaches the target")
+    p.add_argument("--report", help="write metrics.json and trajectory.png to this folder")
+    p.add_argument("--namespace", default="", help="run every node in this namespace, e.g. /robot1")
+    p.add_argument("--no-respawn", dest="respawn", action="store_false", help="do not restart nodes that die")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    if args.world and not Path(args.world).is_file():
+        print(f"error: {args.world}: no such file", file=sys.stderr)
+        return 2
+    if args.world:
+        from ann_core.errors import AnnInputError
+        from epuck_sim_node.world_config import load_world
+        try:
+            load_world(args.world)
+        except AnnInputError as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 2
+    if args.namespace and not args.namespace.startswith("/"):
+        args.namespace = "/" + args.namespace
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    os.environ.setdefault("ROS_DOMAIN_ID", DEFAULT_DOMAIN)
+    say("launch", f"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']}, "
+                  f"ROS_AUTOMATIC_DISCOVERY_RANGE={os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']}")
+
+    stop = threading.Event()
+
+    def on_signal(signum, frame):
+        if not stop.is_set():
+            say("launch", f"{signal.Signals(signum).name}: stopping every node")
+        stop.set()
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.signals import SignalHandlerOptions
+
+    from .monitor import RunMonitor
+
+    children = node_commands(args)
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    monitor = RunMonitor(args.world or "default", args.seed, namespace=args.namespace or None)
+    executor = SingleThreadedExecutor()
+    executor.add_node(monitor)
+    code = 0
+    starter = Starter(monitor, executor)
+    try:
+        for child in children:
+            child.start()
+        while not stop.is_set():
+            executor.spin_once(timeout_sec=0.05)
+            starter.poll(children[0])
+            o = monitor.outcome
+            if args.until_target and o.reached_target:
+                say("launch", f"target reached at t = {o.time_to_target_s:.2f} s")
+                break
+            if args.duration is not None and monitor.sim_time >= args.duration:
+                say("launch", f"{args.duration:g} s of sim time done")
+                break
+            for child in children:
+                if child.alive():
+                    continue
+                now = time.monotonic()
+                if child.died_at is None:
+                    child.died_at = now
+                    what = "was not restarted (--no-respawn)" if not args.respawn else "restarting it"
+                    say("launch", f"{child.name} exited with code {child.proc.returncode}; {what}")
+                if args.respawn and now - child.died_at >= RESPAWN_DELAY:
+                    child.restarts += 1
+                    child.start()
+                    if child is children[0]:
+                        starter.reset()          # a new simulator starts paused again
+    finally:
+        for child in reversed(children):
+            child.stop()
+        deadline = time.monotonic() + STOP_GRACE
+        for child in reversed(children):
+            child.wait(deadline)
+        # drain what the simulator sent last
+        for _ in range(5):
+            executor.spin_once(timeout_sec=0.01)
+        outcome = monitor.finish()
+        executor.shutdown()
+        monitor.destroy_node()
+        rclpy.try_shutdown()
+    say("launch", summary_line(outcome))
+    if args.report:
+        metrics, picture = write_report(Path(args.report), outcome, args.world, args.seed)
+        say("launch", f"wrote {metrics} and the picture {picture}")
+    if args.until_target and not outcome.reached_target:
+        code = 1
+    return code

@@ -1,0 +1,169 @@
+"""End to end: the whole system in one process and across processes, and its faults."""
+import json
+import math
+import signal
+import time
+from pathlib import Path
+
+import pytest
+from nav_msgs.msg import Odometry
+from rclpy.qos import QoSProfile
+from rclpy.task import Future
+from sensor_msgs.msg import Range
+
+from epuck_bringup.controllers import AnnController
+from epuck_bringup.episode import run_fast
+from epuck_bringup.evaluate import episode_seed, write_worlds
+from epuck_bringup.inprocess import run_ros
+from epuck_common.conversions import yaw_quaternion
+
+from launch_helpers import Launched, alive
+
+WORLDS = Path(__file__).resolve().parents[1] / "epuck_sim_node" / "worlds"
+
+
+def test_in_process_the_robot_reaches_the_target_without_collisions(ros_context, executor):
+    out = run_ros(None, seed=0, budget_s=120.0, context=ros_context, executor=executor)
+    assert out.reached_target and out.time_to_target_s < 120.0
+    assert out.collisions == 0
+
+
+def test_in_process_walls_only_120_s_without_collisions(ros_context, executor):
+    out = run_ros(WORLDS / "walls_only.yml", seed=0, budget_s=120.0, until_target=False,
+                  context=ros_context, executor=executor)
+    assert out.sim_time_s == pytest.approx(120.0)
+    assert out.collisions == 0
+    assert out.path_length_m > 5.0                      # it really drove around
+
+
+def test_fast_path_and_real_nodes_give_the_same_run(ros_context, executor, tmp_path):
+    [world] = write_worlds(tmp_path, seed=3, episodes=1)
+    seed = episode_seed(3, 0)
+    fast = run_fast(world, seed, AnnController(), budget_s=40.0)
+    ros = run_ros(world, seed, budget_s=40.0, context=ros_context, executor=executor)
+    assert fast.trajectory == ros.trajectory
+    assert fast.metrics() | {"wall_time_s": 0} == ros.metrics() | {"wall_time_s": 0}
+
+
+def as_sent(rows):
+    """Ground truth as it arrives over ROS: yaw through its quaternion."""
+    out = []
+    for t, x, y, yaw in rows:
+        q = yaw_quaternion(yaw)
+        out.append((t, x, y, 2.0 * math.atan2(q.z, q.w)))
+    return out
+
+
+def test_one_process_and_four_processes_give_the_same_trajectory(ros_context, executor, tmp_path):
+    duration = 20.0
+    one = run_ros(None, seed=5, budget_s=duration, until_target=False, context=ros_context, executor=executor)
+    run = Launched("--lockstep", "--rtf", "0", "--seed", "5", "--duration", str(duration), "--report", str(tmp_path))
+    try:
+        run.wait_for(r"wrote .*metrics.json", timeout=120)
+        assert run.stop() == 0
+    finally:
+        run.kill()
+    rows = [tuple(r) for r in json.loads((tmp_path / "trajectory.json").read_text())["rows"]]
+    four = [r for r in rows if r[0] <= duration + 1e-9]
+    assert len(four) == len(one.trajectory) == round(duration / 0.064) + 1
+    assert four == as_sent(one.trajectory)                # to the last bit
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert set(metrics) == {"reached_target", "time_to_target_s", "collisions", "sim_time_s", "wall_time_s",
+                            "path_length_m", "seed", "world"}
+    assert metrics["seed"] == 5 and metrics["collisions"] == one.collisions
+    assert (tmp_path / "trajectory.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_the_graph_shows_the_documented_nodes_topics_and_rates(add_node, spin_until):
+    run = Launched("--rtf", "1.0")
+    try:
+        run.wait_for("every node is up", timeout=60)
+        probe = add_node("graph_probe")
+        expected_nodes = {"epuck_sim", "avoid_node", "seek_node", "arbiter_node"}
+        found = Future()
+        spin_until(found, timeout=30.0, on_tick=lambda: expected_nodes <= set(probe.get_node_names())
+                   and not found.done() and found.set_result(1))
+        types = dict(probe.get_topic_names_and_types())
+        documented = {"/ps0": "sensor_msgs/msg/Range", "/ps5": "sensor_msgs/msg/Range",
+                      "/camera/image_raw": "sensor_msgs/msg/Image", "/camera/camera_info": "sensor_msgs/msg/CameraInfo",
+                      "/cmd_vel": "geometry_msgs/msg/Twist", "/odom": "nav_msgs/msg/Odometry",
+                      "/clock": "rosgraph_msgs/msg/Clock", "/avoid/wheels": "sensor_msgs/msg/JointState",
+                      "/seek/wheels": "sensor_msgs/msg/JointState", "/sim/ground_truth": "nav_msgs/msg/Odometry"}
+        for topic, kind in documented.items():
+            assert types.get(topic) == [kind], topic
+        # what `ros2 node info /avoid_node` would show
+        subs = dict(probe.get_subscriber_names_and_types_by_node("avoid_node", "/"))
+        assert {f"/ps{i}" for i in (5, 6, 7, 0, 1, 2)} <= set(subs)
+        pubs = dict(probe.get_publisher_names_and_types_by_node("arbiter_node", "/"))
+        assert pubs["/cmd_vel"] == ["geometry_msgs/msg/Twist"]
+        # `ros2 topic hz /ps0`, in sim time: one reading per 64 ms control period
+        stamps = []
+        got = Future()
+
+        def on_range(msg):
+            stamps.append(msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec)
+            if len(stamps) >= 40 and not got.done():
+                got.set_result(1)
+        probe.create_subscription(Range, "/ps0", on_range, QoSProfile(depth=50))
+        spin_until(got, timeout=30.0)
+        gaps = {b - a for a, b in zip(stamps, stamps[1:])}
+        assert gaps == {64_000_000}
+    finally:
+        run.stop()
+        run.kill()
+
+
+def test_killing_avoid_node_stops_the_robot_then_it_is_restarted_and_drives_on(add_node, spin_until, tmp_path):
+    run = Launched("--rtf", "2.0", "--until-target", "--duration", "200", "--report", str(tmp_path))
+    try:
+        run.wait_for("every node is up", timeout=60)
+        probe = add_node("fault_probe")
+        truth = []
+        probe.create_subscription(Odometry, "/sim/ground_truth", truth.append, QoSProfile(depth=100))
+        moving = Future()
+        spin_until(moving, timeout=30.0, on_tick=lambda: len(truth) > 20 and truth[-1].twist.twist.linear.x > 0.05
+                   and not moving.done() and moving.set_result(1))
+        [pid] = run.pids("avoid_node")
+        t_kill = truth[-1].header.stamp.sec + truth[-1].header.stamp.nanosec * 1e-9
+        import os
+        os.kill(pid, signal.SIGKILL)
+        stopped = Future()
+
+        def check_stop():
+            m = truth[-1]
+            t = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+            if abs(m.twist.twist.linear.x) < 1e-3 and abs(m.twist.twist.angular.z) < 1e-3 and not stopped.done():
+                stopped.set_result(t)
+        t_stop = spin_until(stopped, timeout=30.0, on_tick=check_stop)
+        # the arbiter's timeout (0.5 s), its watchdog period and a control period or two
+        assert t_stop - t_kill <= 0.5 + 0.05 + 3 * 0.064 + 0.1
+        run.wait_for(r"avoid_node exited with code -9; restarting it", timeout=30)
+        run.wait_for(r"started avoid_node \(pid \d+\)", timeout=30, after=run.matched_at + 1)
+        assert len(run.pids("avoid_node")) == 2
+        run.wait_for(r"the avoidance layer is back", timeout=60)
+        run.wait_for(r"wrote .*metrics.json", timeout=180)
+        assert run.stop() == 0
+        metrics = json.loads((tmp_path / "metrics.json").read_text())
+        assert metrics["reached_target"] is True
+    finally:
+        run.kill()
+
+
+def test_killing_the_simulator_leaves_the_others_waiting_and_sigterm_leaves_nothing():
+    run = Launched("--rtf", "1.0", "--no-respawn")
+    try:
+        run.wait_for("every node is up", timeout=60)
+        names = ("epuck_sim_node", "avoid_node", "seek_node", "arbiter_node")
+        pids = {name: run.pids(name)[0] for name in names}
+        import os
+        os.kill(pids["epuck_sim_node"], signal.SIGKILL)
+        run.wait_for(r"epuck_sim_node exited with code -9; was not restarted", timeout=30)
+        time.sleep(2.0)          # the others must still be there a while later
+        assert all(alive(pids[n]) for n in names[1:])
+        assert run.stop(signal.SIGTERM) == 0
+        deadline = time.monotonic() + 10
+        while any(alive(p) for p in pids.values()) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not any(alive(p) for p in pids.values())
+    finally:
+        run.kill()

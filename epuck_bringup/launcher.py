@@ -90,10 +90,11 @@ def node_commands(args: argparse.Namespace) -> list[Child]:
     if args.world:
         sim += ["-p", f"world:={args.world}"]
     sim_time = ["-p", "use_sim_time:=true"]
-    return [Child("epuck_sim_node", py + ["epuck_sim_node", "--ros-args"] + sim + ns),
+    stamped = ["-p", "cmd_vel_stamped:=true"] if args.cmd_vel_stamped else []
+    return [Child("epuck_sim_node", py + ["epuck_sim_node", "--ros-args"] + sim + stamped + ns),
             Child("avoid_node", py + ["avoid_node", "--ros-args"] + sim_time + ns),
             Child("seek_node", py + ["seek_node", "--ros-args"] + sim_time + ns),
-            Child("arbiter_node", py + ["arbiter_node", "--ros-args"] + sim_time + ns)]
+            Child("arbiter_node", py + ["arbiter_node", "--ros-args"] + sim_time + stamped + ns)]
 
 
 class Starter:
@@ -212,6 +213,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--report", help="write metrics.json and trajectory.png to this folder")
     p.add_argument("--namespace", default="", help="run every node in this namespace, e.g. /robot1")
     p.add_argument("--no-respawn", dest="respawn", action="store_false", help="do not restart nodes that die")
+    p.add_argument("--cmd-vel-stamped", action="store_true",
+                   help="geometry_msgs/TwistStamped on cmd_vel (as the Webots e-puck driver on Jazzy)")
     return p
 
 

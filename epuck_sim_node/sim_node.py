@@ -85,7 +85,14 @@ class EpuckSimNode(Node):
         self.paused = start_paused
         self._restart()
         steady = Clock(clock_type=ClockType.STEADY_TIME)
-        period = self.control_period / self.rtf if self.rtf > 0 else 0.0
+        if self.rtf > 0:
+            period = self.control_period / self.rtf
+        elif self.lockstep:
+            # Steps follow the answers (see _on_cmd); the timer only resends and times out,
+            # so the simulator does not spin a core away from the nodes it waits for.
+            period = LOCKSTEP_RESEND / 4
+        else:
+            period = 0.0
         self.timer = self.create_timer(period, self._tick, clock=steady)
         self.get_logger().info(
             f"world {self.config.file} (seed {self.seed}), control period {self.control_period * 1e3:.0f} ms, "
@@ -122,6 +129,8 @@ class EpuckSimNode(Node):
             # A plain Twist answers the frame it follows; a stamped one must carry its stamp.
             if not self.stamped or stamp_ns(msg.header.stamp) == self.world.time_ns:
                 self._awaiting_since = None
+                if self.rtf == 0:
+                    self._tick()         # as fast as possible: step the moment the answer is in
 
     def _on_reset(self, request, response):
         self.world = World(self.config, seed=self.seed, settings=self.settings)

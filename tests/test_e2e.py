@@ -9,7 +9,7 @@ import pytest
 from nav_msgs.msg import Odometry
 from rclpy.qos import QoSProfile
 from rclpy.task import Future
-from sensor_msgs.msg import Range
+from sensor_msgs.msg import JointState, Range
 
 from epuck_bringup.controllers import AnnController
 from epuck_bringup.episode import run_fast
@@ -118,13 +118,13 @@ def test_killing_avoid_node_stops_the_robot_then_it_is_restarted_and_drives_on(a
     try:
         run.wait_for("every node is up", timeout=60)
         probe = add_node("fault_probe")
-        truth = []
+        truth, suggestions = [], []
         probe.create_subscription(Odometry, "/sim/ground_truth", truth.append, QoSProfile(depth=100))
+        probe.create_subscription(JointState, "/avoid/wheels", suggestions.append, QoSProfile(depth=100))
         moving = Future()
-        spin_until(moving, timeout=30.0, on_tick=lambda: len(truth) > 20 and truth[-1].twist.twist.linear.x > 0.05
-                   and not moving.done() and moving.set_result(1))
+        spin_until(moving, timeout=30.0, on_tick=lambda: len(truth) > 20 and len(suggestions) > 20
+                   and truth[-1].twist.twist.linear.x > 0.05 and not moving.done() and moving.set_result(1))
         [pid] = run.pids("avoid_node")
-        t_kill = truth[-1].header.stamp.sec + truth[-1].header.stamp.nanosec * 1e-9
         import os
         os.kill(pid, signal.SIGKILL)
         stopped = Future()
@@ -135,8 +135,11 @@ def test_killing_avoid_node_stops_the_robot_then_it_is_restarted_and_drives_on(a
             if abs(m.twist.twist.linear.x) < 1e-3 and abs(m.twist.twist.angular.z) < 1e-3 and not stopped.done():
                 stopped.set_result(t)
         t_stop = spin_until(stopped, timeout=30.0, on_tick=check_stop)
-        # the arbiter's timeout (0.5 s), its watchdog period and a control period or two
-        assert t_stop - t_kill <= 0.5 + 0.05 + 3 * 0.064 + 0.1
+        last = suggestions[-1].header.stamp
+        t_last = last.sec + last.nanosec * 1e-9
+        # stopped once the last avoidance suggestion is older than the arbiter's timeout
+        # (0.5 s), give or take its watchdog period and the frame in flight
+        assert 0.5 <= t_stop - t_last <= 0.5 + 0.05 + 2 * 0.064 + 1e-6
         run.wait_for(r"avoid_node exited with code -9; restarting it", timeout=30)
         run.wait_for(r"started avoid_node \(pid \d+\)", timeout=30, after=run.matched_at + 1)
         assert len(run.pids("avoid_node")) == 2

@@ -7,7 +7,7 @@ PY     := $(VENV)/bin/python
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_DOMAIN_ID ?= 42
 
-.PHONY: demo test bench clean
+.PHONY: demo networks evaluate test bench clean
 
 $(VENV)/.installed: pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -15,8 +15,18 @@ $(VENV)/.installed: pyproject.toml
 	$(PY) -m pip install --quiet -e '.[test]'
 	touch $@
 
+# The robot: simulator and controller as four processes, headless, until the e-puck reaches
+# the green block; metrics and a picture of the run in out/demo/.
 demo: $(VENV)/.installed
-	$(PY) -m ann_core.demo out/demo
+	MPLBACKEND=Agg $(PY) -m epuck_bringup --lockstep --rtf 0 --until-target --duration 120 --report out/demo
+
+# Train and test the shipped networks from the report's cases; pictures in out/networks/.
+networks: $(VENV)/.installed
+	MPLBACKEND=Agg $(PY) -m ann_core.demo out/networks
+
+evaluate: $(VENV)/.installed
+	$(PY) -m epuck_bringup.evaluate --episodes 20 --seed 0 --json out/evaluate/ann.json
+	$(PY) -m epuck_bringup.evaluate --episodes 20 --seed 0 --controller braitenberg --json out/evaluate/braitenberg.json
 
 test: $(VENV)/.installed
 	$(PY) -m pytest -q
@@ -26,6 +36,7 @@ bench: $(VENV)/.installed
 	$(PY) bench/bench_ann_core.py
 	MPLBACKEND=Agg $(PY) bench/bench_sim.py
 	$(PY) bench/bench_controllers.py
+	MPLBACKEND=Agg $(PY) bench/bench_system.py
 
 clean:
 	rm -rf $(VENV) out build *.egg-info

@@ -72,6 +72,7 @@ def test_one_process_and_four_processes_give_the_same_trajectory(ros_context, ex
                             "path_length_m", "seed", "world"}
     assert metrics["seed"] == 5 and metrics["collisions"] == one.collisions
     assert (tmp_path / "trajectory.png").read_bytes()[:4] == b"\x89PNG"
+    assert not any("Traceback" in line for line in run.lines)      # every node stopped cleanly
 
 
 def test_the_graph_shows_the_documented_nodes_topics_and_rates(add_node, spin_until):
@@ -148,6 +149,7 @@ def test_killing_avoid_node_stops_the_robot_then_it_is_restarted_and_drives_on(a
         assert run.stop() == 0
         metrics = json.loads((tmp_path / "metrics.json").read_text())
         assert metrics["reached_target"] is True
+        assert not any("Traceback" in line for line in run.lines)
     finally:
         run.kill()
 

@@ -239,7 +239,8 @@ def test_stamped_commands_and_namespaces(add_node, spin_until):
     spin_until(moved, timeout=10.0, on_tick=drive)
 
 
-def test_process_starts_and_stops_cleanly_on_ctrl_c():
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_process_starts_and_stops_cleanly_on_ctrl_c(sig):
     env = dict(os.environ)
     proc = subprocess.Popen([sys.executable, "-m", "epuck_sim_node", "--ros-args", "-p", "real_time_factor:=2.0"],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
@@ -249,10 +250,7 @@ def test_process_starts_and_stops_cleanly_on_ctrl_c():
         while "real-time factor" not in line and time.monotonic() < deadline:
             line = proc.stdout.readline()
         assert "real-time factor 2.0" in line
-        # The line is logged from the node's constructor; give rclpy.spin a moment to start
-        # (a SIGINT inside rclpy's executor constructor is an rclpy race, not ours).
-        time.sleep(1.0)
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(sig)
         out, _ = proc.communicate(timeout=20)
     finally:
         proc.kill() if proc.poll() is None else None

@@ -37,10 +37,6 @@ class CameraModel:
     def focal_px(self) -> float:
         return (self.width / 2) / np.tan(self.fov / 2)
 
-    @property
-    def vertical_fov(self) -> float:
-        return 2 * np.arctan((self.height / 2) / self.focal_px)
-
     def column_angles(self) -> np.ndarray:
         """(width,) ray angle of each column, rad, positive to the left."""
         offsets = (self.width / 2) - (np.arange(self.width) + 0.5)      # pixels left of centre

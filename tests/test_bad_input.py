@@ -1,7 +1,4 @@
 """Every class of bad input: one line naming file, field and line; exit 2; nothing written."""
-import textwrap
-from pathlib import Path
-
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st

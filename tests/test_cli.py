@@ -1,11 +1,8 @@
 """`python -m ann_core train/test/check/show`, as a user runs them."""
-import os
 import shutil
 import subprocess
 import sys
 from pathlib import Path
-
-import pytest
 
 from ann_core import serialize
 from ann_core.cli import main

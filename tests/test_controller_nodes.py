@@ -78,7 +78,7 @@ def test_avoid_node_answers_a_complete_frame_with_its_stamp(add_node, spin_until
 
 
 def test_avoid_node_waits_for_all_six_readings(add_node, spin_until, executor):
-    node = add_node(AvoidNode)
+    add_node(AvoidNode)
     probe = add_node("probe")
     pubs = ranges(probe)
     got = []

@@ -13,7 +13,6 @@ from rclpy.parameter import Parameter
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, Range
-from std_msgs.msg import Bool, Float64, UInt32
 from std_srvs.srv import SetBool, Trigger
 
 from epuck_common import epuck, qos
@@ -109,7 +108,7 @@ def test_a_twist_moves_the_robot(add_node, spin_until):
 
 
 def test_ground_truth_and_odometry_follow_the_robot(add_node, spin_until):
-    s = sim(add_node, world=str(os.path.join(os.path.dirname(epuck.__file__), "..", "epuck_sim_node",
+    sim(add_node, world=str(os.path.join(os.path.dirname(epuck.__file__), "..", "epuck_sim_node",
                                               "worlds", "walls_only.yml")))
     probe = add_node("probe")
     cmd = probe.create_publisher(Twist, "cmd_vel", qos.COMMAND)
@@ -187,7 +186,6 @@ def test_wheels_stop_when_commands_stop(add_node, spin_until):
     for _ in range(8):
         s._tick()
     assert list(s.world.wheels) == [5.0, 5.0] and s.world.time_ns == 512_000_000
-    x = s.world.pose[0]
     s._tick()
     assert list(s.world.wheels) == [0.0, 0.0]
 

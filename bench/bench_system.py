@@ -1,8 +1,9 @@
 """Benchmark: the whole system across four processes.
 
   latency   from a sensor frame to the cmd_vel that answers it, at real time: a probe takes
-            the wall time at which each frame's ps0 reading and the TwistStamped carrying
-            the same stamp arrive (p50, p99)
+            the wall time at which each frame's first message (its /clock tick or its ps5
+            reading, whichever comes first) and the TwistStamped carrying the same stamp
+            arrive (p50, p99)
   lockstep  sim time per wall time of a lockstep run at full speed, four processes, next
             to the same run with all four nodes in one process
   evaluate  episodes per second of the evaluation's fast path, next to its --ros path
@@ -26,6 +27,7 @@ def latency(seconds: float = 30.0) -> np.ndarray:
     import rclpy
     from geometry_msgs.msg import TwistStamped
     from rclpy.qos import QoSProfile
+    from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import Range
 
     from epuck_common.conversions import stamp_ns
@@ -35,7 +37,9 @@ def latency(seconds: float = 30.0) -> np.ndarray:
     rclpy.init()
     node = rclpy.create_node("latency_probe")
     seen, answered = {}, {}
-    node.create_subscription(Range, "/ps0", lambda m: seen.setdefault(stamp_ns(m.header.stamp), time.perf_counter()),
+    node.create_subscription(Clock, "/clock", lambda m: seen.setdefault(stamp_ns(m.clock), time.perf_counter()),
+                             QoSProfile(depth=50))
+    node.create_subscription(Range, "/ps5", lambda m: seen.setdefault(stamp_ns(m.header.stamp), time.perf_counter()),
                              QoSProfile(depth=50))
     node.create_subscription(TwistStamped, "/cmd_vel",
                              lambda m: answered.setdefault(stamp_ns(m.header.stamp), time.perf_counter()),

@@ -172,3 +172,21 @@ def test_killing_the_simulator_leaves_the_others_waiting_and_sigterm_leaves_noth
         assert not any(alive(p) for p in pids.values())
     finally:
         run.kill()
+
+
+def test_a_namespace_moves_every_topic_but_the_clock(add_node, spin_until):
+    run = Launched("--rtf", "1.0", "--namespace", "robot1")
+    try:
+        run.wait_for("every node is up", timeout=60)
+        probe = add_node("ns_probe")
+        wanted = {"/robot1/ps0", "/robot1/camera/image_raw", "/robot1/cmd_vel", "/robot1/avoid/wheels",
+                  "/robot1/seek/wheels", "/robot1/sim/ground_truth", "/clock"}
+        found = Future()
+        spin_until(found, timeout=30.0, on_tick=lambda: wanted <= {n for n, _ in probe.get_topic_names_and_types()}
+                   and not found.done() and found.set_result(1))
+        names = {n for n, _ in probe.get_topic_names_and_types()}
+        assert "/ps0" not in names and "/cmd_vel" not in names
+        assert ("avoid_node", "/robot1") in probe.get_node_names_and_namespaces()
+    finally:
+        run.stop()
+        run.kill()

@@ -139,8 +139,9 @@ def test_killing_avoid_node_stops_the_robot_then_it_is_restarted_and_drives_on(a
         last = suggestions[-1].header.stamp
         t_last = last.sec + last.nanosec * 1e-9
         # stopped once the last avoidance suggestion is older than the arbiter's timeout
-        # (0.5 s), give or take its watchdog period and the frame in flight
-        assert 0.5 <= t_stop - t_last <= 0.5 + 0.05 + 2 * 0.064 + 1e-6
+        # (0.5 s), give or take its watchdog period and a few frames for the messages in
+        # flight between four processes at twice real time
+        assert 0.5 <= t_stop - t_last <= 0.5 + 0.05 + 4 * 0.064 + 1e-6
         run.wait_for(r"avoid_node exited with code -9; restarting it", timeout=30)
         run.wait_for(r"started avoid_node \(pid \d+\)", timeout=30, after=run.matched_at + 1)
         assert len(run.pids("avoid_node")) == 2

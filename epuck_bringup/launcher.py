@@ -24,7 +24,7 @@ from pathlib import Path
 DEFAULT_DOMAIN = "42"
 RESPAWN_DELAY = 0.5          # wall s before a dead node is started again
 STOP_GRACE = 5.0             # wall s a child gets to exit after SIGINT
-_print_lock = threading.Lock()
+_print_lock = threading.RLock()
 
 
 def say(prefix: str, text: str) -> None:
@@ -239,10 +239,12 @@ def main(argv: list[str] | None = None) -> int:
                   f"ROS_AUTOMATIC_DISCOVERY_RANGE={os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']}")
 
     stop = threading.Event()
+    received: list[int] = []
 
     def on_signal(signum, frame):
-        if not stop.is_set():
-            say("launch", f"{signal.Signals(signum).name}: stopping every node")
+        # Only note it: the handler runs between two bytecodes of the main thread, which may
+        # be holding the print lock right then.
+        received.append(signum)
         stop.set()
     signal.signal(signal.SIGINT, on_signal)
     signal.signal(signal.SIGTERM, on_signal)
@@ -287,6 +289,8 @@ def main(argv: list[str] | None = None) -> int:
                     if child is children[0]:
                         starter.reset()          # a new simulator starts paused again
     finally:
+        if received:
+            say("launch", f"{signal.Signals(received[0]).name}: stopping every node")
         for child in reversed(children):
             child.stop()
         deadline = time.monotonic() + STOP_GRACE

@@ -56,6 +56,13 @@ class Launched:
         finally:
             self._reader.join(timeout=5.0)
 
+    def wait_exit(self, timeout: float = 60.0) -> int:
+        """The exit code of a run that ends by itself (--duration, --until-target)."""
+        try:
+            return self.proc.wait(timeout=timeout)
+        finally:
+            self._reader.join(timeout=5.0)
+
     def kill(self) -> None:
         if self.proc.poll() is None:
             self.proc.kill()

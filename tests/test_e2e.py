@@ -60,7 +60,7 @@ def test_one_process_and_four_processes_give_the_same_trajectory(ros_context, ex
     run = Launched("--lockstep", "--rtf", "0", "--seed", "5", "--duration", str(duration), "--report", str(tmp_path))
     try:
         run.wait_for(r"wrote .*metrics.json", timeout=120)
-        assert run.stop() == 0
+        assert run.wait_exit() == 0
     finally:
         run.kill()
     rows = [tuple(r) for r in json.loads((tmp_path / "trajectory.json").read_text())["rows"]]
@@ -147,7 +147,7 @@ def test_killing_avoid_node_stops_the_robot_then_it_is_restarted_and_drives_on(a
         assert len(run.pids("avoid_node")) == 2
         run.wait_for(r"the avoidance layer is back", timeout=60)
         run.wait_for(r"wrote .*metrics.json", timeout=180)
-        assert run.stop() == 0
+        assert run.wait_exit() == 0
         metrics = json.loads((tmp_path / "metrics.json").read_text())
         assert metrics["reached_target"] is True
         assert not any("Traceback" in line for line in run.lines)
@@ -184,6 +184,7 @@ def test_a_namespace_moves_every_topic_but_the_clock(add_node, spin_until):
                   "/robot1/seek/wheels", "/robot1/sim/ground_truth", "/clock"}
         found = Future()
         spin_until(found, timeout=30.0, on_tick=lambda: wanted <= {n for n, _ in probe.get_topic_names_and_types()}
+                   and ("avoid_node", "/robot1") in probe.get_node_names_and_namespaces()
                    and not found.done() and found.set_result(1))
         names = {n for n, _ in probe.get_topic_names_and_types()}
         assert "/ps0" not in names and "/cmd_vel" not in names

@@ -43,7 +43,8 @@ class ArbiterNode(Node):
         watchdog = declare(self, "watchdog_period", 0.05, "sim s between watchdog checks")
         self.stamped = declare(self, "cmd_vel_stamped", False,
                                "publish geometry_msgs/TwistStamped (the Webots e-puck driver on Jazzy)")
-        self.pub = self.create_publisher(TwistStamped if self.stamped else Twist, topics.CMD_VEL, qos.COMMAND)
+        self.pub = self.create_publisher(TwistStamped if self.stamped else Twist, topics.CMD_VEL, qos.COMMAND,
+                                         event_callbacks=qos.no_event_handlers_pub())
         self._avoid: dict[int, tuple] = {}             # stamp ns -> (stamp msg, (A1, A2))
         self._seek: dict[int, tuple[float, float]] = {}
         self._last_avoid_ns: int | None = None         # stamp of the newest avoidance suggestion

@@ -27,11 +27,12 @@ class AvoidNode(Node):
         self.threshold = declare(self, "threshold", DEFAULT_THRESHOLD,
                                  "raw IR value above which a sensor counts as 1 (the report's 100, about 0.061 m)")
         self.net = load_layer_network(path, len(epuck.FRONT_SIX), 2, "avoidance")
-        self.pub = self.create_publisher(JointState, topics.AVOID_SUGGESTION, qos.COMMAND)
+        self.pub = self.create_publisher(JointState, topics.AVOID_SUGGESTION, qos.COMMAND,
+                                         event_callbacks=qos.no_event_handlers_pub())
         self._pending: dict[int, dict[int, float]] = {}     # stamp ns -> {sensor index: range}
         for i, name in enumerate(epuck.FRONT_SIX):
             self.create_subscription(Range, topics.IR[name], lambda m, i=i: self._on_range(i, m),
-                                     qos.SENSOR_SUBSCRIBE)
+                                     qos.SENSOR_SUBSCRIBE, event_callbacks=qos.no_event_handlers_sub())
         self.get_logger().info(f"network {path}; inputs {' '.join(epuck.FRONT_SIX)} "
                                f"(raw IR > {self.threshold:g} is 1)")
 

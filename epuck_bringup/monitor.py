@@ -9,7 +9,7 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from std_msgs.msg import Bool, UInt32
 
-from epuck_common import topics
+from epuck_common import qos, topics
 from epuck_common.conversions import stamp_ns
 
 from .episode import Outcome
@@ -30,9 +30,15 @@ class RunMonitor(Node):
         self.last_ns: int | None = None
         self.restarts = 0
         self._t0 = time.monotonic()
-        self.truth_sub = self.create_subscription(Odometry, topics.SIM_GROUND_TRUTH, self._on_truth, TRAJECTORY_QOS)
-        self.create_subscription(UInt32, topics.SIM_COLLISIONS, self._on_collisions, TRAJECTORY_QOS)
-        self.create_subscription(Bool, topics.SIM_TARGET_REACHED, self._on_reached, TRAJECTORY_QOS)
+        # Readers of the simulator's own reliable topics: no mismatch possible, so no event
+        # handlers to wait on (see epuck_common.qos).
+        quiet = qos.no_event_handlers_sub
+        self.truth_sub = self.create_subscription(Odometry, topics.SIM_GROUND_TRUTH, self._on_truth, TRAJECTORY_QOS,
+                                                  event_callbacks=quiet())
+        self.create_subscription(UInt32, topics.SIM_COLLISIONS, self._on_collisions, TRAJECTORY_QOS,
+                                 event_callbacks=quiet())
+        self.create_subscription(Bool, topics.SIM_TARGET_REACHED, self._on_reached, TRAJECTORY_QOS,
+                                 event_callbacks=quiet())
 
     @property
     def sim_time(self) -> float:

@@ -62,7 +62,8 @@ class EpuckSimNode(Node):
         self.world = World(self.config, seed=self.seed, settings=self.settings)
         self.add_on_set_parameters_callback(self._on_parameters)
 
-        pub = self.create_publisher
+        def pub(msg_type, topic, profile):
+            return self.create_publisher(msg_type, topic, profile, event_callbacks=qos.no_event_handlers_pub())
         self.pub_clock = pub(ClockMsg, topics.CLOCK, qos.CLOCK)
         self.pub_ir = [pub(Range, topics.IR[name], qos.SENSOR_PUBLISH) for name in epuck.IR_NAMES]
         self.pub_image = pub(Image, topics.CAMERA_IMAGE, qos.SENSOR_PUBLISH)

@@ -27,8 +27,10 @@ class SeekNode(Node):
         except ValueError as err:
             raise AnnInputError(str(err), file="parameters", path="target_color") from None
         self.net = load_layer_network(path, SECTORS, 2, "seek")
-        self.pub = self.create_publisher(JointState, topics.SEEK_SUGGESTION, qos.COMMAND)
-        self.create_subscription(Image, topics.CAMERA_IMAGE, self._on_image, qos.SENSOR_SUBSCRIBE)
+        self.pub = self.create_publisher(JointState, topics.SEEK_SUGGESTION, qos.COMMAND,
+                                         event_callbacks=qos.no_event_handlers_pub())
+        self.create_subscription(Image, topics.CAMERA_IMAGE, self._on_image, qos.SENSOR_SUBSCRIBE,
+                                 event_callbacks=qos.no_event_handlers_sub())
         self.get_logger().info(f"network {path}; seeking {color} (V = rgb . {self.weights.round(3).tolist()} "
                                f"> {self.threshold:g})")
 

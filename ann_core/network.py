@@ -18,6 +18,7 @@ until `reset()`).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 
@@ -46,11 +47,6 @@ class Layer:
     def fire(self, u: np.ndarray) -> None:
         self.u = u
         self.y[:] = self._f(u)
-
-    def dfdu(self) -> np.ndarray:
-        """f'(u) (size,); ones where the activation is the plain identity."""
-        d = self._df(self.u, self.y)
-        return np.ones(self.size) if d is None else d
 
 
 @dataclass(eq=False)  # identity semantics: layers key dicts on the hot path
@@ -123,30 +119,21 @@ class Ann:
         """Run one input vector (input layer size,) and return the output activations."""
         self.input.fire(np.asarray(x, dtype=float))
         for layer in self._run_order:
-            if layer.recurrent or (training and not layer.spec.active_during_training):
-                self._run_special(layer, training)
-                continue
-            links = layer.incoming
-            u = links[0].W @ links[0].pre.out
-            for link in links[1:]:
-                u += link.W @ link.pre.out
-            layer.u = u
-            layer.y[:] = layer._f(u)
+            if training and not layer.spec.active_during_training:
+                layer.y[:] = 0.0
+                layer.u = np.zeros(layer.size)
+            elif layer.recurrent:
+                self._settle(layer)
+            else:
+                layer.fire(self._potential(layer))
         return self.output.y.copy()
-
-    def _run_special(self, layer: Layer, training: bool) -> None:
-        if training and not layer.spec.active_during_training:
-            layer.y[:] = 0.0
-            layer.u = np.zeros(layer.size)
-        else:
-            self._settle(layer)
 
     @staticmethod
     def _potential(layer: Layer) -> np.ndarray:
         links = layer.incoming
-        u = links[0].W @ links[0].pre.out
+        u = links[0].W @ links[0].pre.out          # a new array: adding in place is safe
         for link in links[1:]:
-            u = u + link.W @ link.pre.out
+            u += link.W @ link.pre.out
         return u
 
     def _settle(self, layer: Layer) -> None:
@@ -159,43 +146,17 @@ class Ann:
         layer.settling_rounds = rounds
 
     # ---- backpropagation -----------------------------------------------------------
-    def gradients(self, x: np.ndarray, target: np.ndarray) -> dict[str, np.ndarray]:
-        """dE/dW for every link, E = 1/2 * sum_k (target_k - y_k)^2 for this one input.
+    def _backpropagate(self, x: np.ndarray, target: np.ndarray,
+                       on_link: Callable[[Link, np.ndarray], None]) -> np.ndarray:
+        """Run x, pass the deltas of E = 1/2 * sum_k (target_k - y_k)^2 back, and call
+        on_link(link, delta of its post layer) for every feed-forward link, just after that
+        delta has gone back through the link's (still old) weights.  Returns y - target.
 
         Deltas: delta_out = (y - t) * f'(u_out); a layer's delta sums W^T delta over its
         outgoing feed-forward links (bias column dropped) times its own f'(u).  Recurrent
         links are treated as constant inputs (no backprop through time).
         """
-        y = self.run(x, training=True)
-        delta = {self.output.spec.name: (y - np.asarray(target, dtype=float)) * self.output.dfdu()}
-        grads: dict[str, np.ndarray] = {}
-        for layer in self._backward:
-            d = delta.get(layer.spec.name)
-            if d is None:
-                continue
-            for link in layer.incoming:
-                if link.recurrent:
-                    continue
-                g = np.outer(d, link.pre.out)
-                grads[link.spec.name] = g if link.mask is None else g * link.mask
-                pre = link.pre
-                if pre is self.input:
-                    continue
-                back = (link.W[:, : pre.size].T @ d) * pre.dfdu()
-                name = pre.spec.name
-                delta[name] = back if name not in delta else delta[name] + back
-        return grads
-
-    def backprop_step(self, x: np.ndarray, target: np.ndarray) -> float:
-        """One per-sample gradient step on every plastic backprop link; returns that
-        sample's squared error sum_k (t_k - y_k)^2, measured before the step.
-
-        The same deltas as `gradients` (which the finite-difference test checks), but each
-        link is updated as soon as the delta behind it has been passed back through its
-        old weights, with no dictionaries of intermediate matrices: this is the hot loop.
-        """
         e = self.run(x, training=True) - target          # (n_out,)
-        err = float(e @ e)
         d = self.output._df(self.output.u, self.output.y)
         delta = {self.output: e if d is None else e * d}
         for layer in self._backward:
@@ -212,10 +173,30 @@ class Ann:
                     if dp is not None:
                         back *= dp
                     delta[pre] = back if pre not in delta else delta[pre] + back
-                if link.trains_by_backprop:
-                    step = (link.spec.learning_rate * dl)[:, None] * pre.out
-                    link.W -= step if link.mask is None else step * link.mask
-        return err
+                on_link(link, dl)
+        return e
+
+    def gradients(self, x: np.ndarray, target: np.ndarray) -> dict[str, np.ndarray]:
+        """dE/dW for every feed-forward link, for this one input (see _backpropagate)."""
+        grads: dict[str, np.ndarray] = {}
+
+        def keep(link: Link, dl: np.ndarray) -> None:
+            g = np.outer(dl, link.pre.out)
+            grads[link.spec.name] = g if link.mask is None else g * link.mask
+        self._backpropagate(x, np.asarray(target, dtype=float), keep)
+        return grads
+
+    def backprop_step(self, x: np.ndarray, target: np.ndarray) -> float:
+        """One per-sample gradient step on every plastic backprop link; returns that
+        sample's squared error sum_k (t_k - y_k)^2, measured before the step."""
+        e = self._backpropagate(x, target, self._descend)
+        return float(e @ e)
+
+    @staticmethod
+    def _descend(link: Link, dl: np.ndarray) -> None:
+        if link.trains_by_backprop:
+            step = (link.spec.learning_rate * dl)[:, None] * link.pre.out
+            link.W -= step if link.mask is None else step * link.mask
 
     def train_epoch(self, inputs: np.ndarray, targets: np.ndarray) -> float:
         """One per-sample backprop pass over the rows; the total squared error seen."""

@@ -6,8 +6,9 @@ backpropagation stops at the epoch limit or as soon as an epoch ends with E belo
 threshold.  Each epoch sums the errors it sees on the way (each row just before its step);
 only when that running sum is below the threshold is the network re-measured with
 learning off, and training stops if that E is below too.  So the check costs nothing
-until training is nearly done, and the reported E is the one a testing task would see.  A testing task
-runs every row with learning off and passes when its E is within its threshold.
+until training is nearly done, and the reported E is the one a testing task would see.
+A testing task runs every row with learning off and passes when its E is within its
+threshold.
 """
 from __future__ import annotations
 

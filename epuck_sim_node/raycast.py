@@ -19,10 +19,11 @@ import pymunk
 class PolygonCaster:
     def __init__(self, shapes: list[pymunk.Poly]) -> None:
         self.shapes = shapes
-        self._static = [s.body.body_type == pymunk.Body.STATIC for s in shapes]
-        self._p, self._e, self._owner = self._edges(static_only=False)
+        self._moving = any(s.body.body_type != pymunk.Body.STATIC for s in shapes)
+        self._p, self._e, self._owner = self._edges()
 
-    def _edges(self, static_only: bool):
+    def _edges(self):
+        """(E, 2) edge starts, (E, 2) edge vectors, (E,) index of the shape of each edge."""
         p, e, owner = [], [], []
         for k, shape in enumerate(self.shapes):
             verts = [shape.body.local_to_world(v) for v in shape.get_vertices()]
@@ -35,9 +36,9 @@ class PolygonCaster:
         return np.array(p), np.array(e), np.array(owner)
 
     def refresh(self) -> None:
-        """Re-read the edges of shapes that can move (pushed blocks)."""
-        if not all(self._static):
-            self._p, self._e, self._owner = self._edges(static_only=False)
+        """Re-read the edges when some shape can move (a pushed block)."""
+        if self._moving:
+            self._p, self._e, self._owner = self._edges()
 
     def cast(self, origin: tuple[float, float], angles: np.ndarray, length: float):
         """First hits of rays from origin at the given world angles (n,).

@@ -41,6 +41,7 @@ def render(world: World, px_per_m: float = 400.0, trail: bool = True,
     img[:] = np.array([1.0, 1.0, 1.0])
     inside = (np.abs(X) <= c.arena_width / 2) & (np.abs(Y) <= c.arena_height / 2)
     img[inside] = c.floor_color
+
     def window(left, bottom, right, top):
         """Row and column slices of the pixels inside a world-frame box (for speed: each
         shape is tested only against the pixels near it)."""
@@ -55,6 +56,11 @@ def render(world: World, px_per_m: float = 400.0, trail: bool = True,
         sub = img[rs, cs]
         sub[test(X[rs, cs], Y[rs, cs])] = color
 
+    def ring(cx, cy, radius, width_px, color):
+        m = radius + 0.01
+        paint((cx - m, cy - m, cx + m, cy + m),
+              lambda x, y: np.abs(np.hypot(x - cx, y - cy) - radius) < width_px / px_per_m, color)
+
     for shape, surf in world.surfaces.items():          # walls and blocks: all polygons
         bb = shape.bb
         verts = [shape.body.local_to_world(v) for v in shape.get_vertices()]
@@ -63,13 +69,10 @@ def render(world: World, px_per_m: float = 400.0, trail: bool = True,
         bb = world.target_shape.bb
         cx, cy = (bb.left + bb.right) / 2, (bb.bottom + bb.top) / 2
         r = max(bb.right - bb.left, bb.top - bb.bottom) / 2 + c.reach_distance + epuck.BODY_RADIUS
-        paint((cx - r - 0.01, cy - r - 0.01, cx + r + 0.01, cy + r + 0.01),
-              lambda x, y: np.abs(np.hypot(x - cx, y - cy) - r) < 1.2 / px_per_m, TARGET_RING)
+        ring(cx, cy, r, 1.2, TARGET_RING)
     if trail and len(points) > 1:
         _draw_polyline(img, np.array(points), xs[0], ys[0], px_per_m, TRAIL_COLOR)
-        sx, sy = points[0]
-        paint((sx - 0.02, sy - 0.02, sx + 0.02, sy + 0.02),
-              lambda x, y: np.abs(np.hypot(x - sx, y - sy) - 0.012) < 1.5 / px_per_m, START_COLOR)
+        ring(*points[0], 0.012, 1.5, START_COLOR)
     x, y, th = world.pose if pose is None else pose
     R = epuck.BODY_RADIUS
     paint((x - R, y - R, x + R, y + R), lambda px, py: np.hypot(px - x, py - y) <= R, ROBOT_COLOR)

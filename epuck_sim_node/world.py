@@ -88,6 +88,9 @@ class World:
         self.camera = CameraModel()
         self._angles = self.camera.column_angles()
         self._cos_angles = np.cos(self._angles)
+        self._camera_reach = math.hypot(self.config.arena_width, self.config.arena_height) + 0.2
+        self._floor = np.asarray(self.config.floor_color, dtype=float)
+        self._background = np.asarray(self.config.background_color, dtype=float)
         self.substeps = max(1, math.ceil(settings.control_period / settings.physics_dt - 1e-9))
         self.dt = settings.control_period / self.substeps
         self.period_ns = round(settings.control_period * 1e9)
@@ -111,7 +114,6 @@ class World:
         self._touching: set[pymunk.Shape] = set()
         self._begun: set[pymunk.Shape] = set()
         self.trail: list[tuple[float, float]] = [self.pose[:2]]
-        self.path_length = 0.0
         for kind in (WALL, BLOCK, TARGET):
             self.space.on_collision(ROBOT, kind, begin=self._on_begin, separate=self._on_separate)
 
@@ -195,7 +197,7 @@ class World:
         v, omega = epuck.twist_from_wheels(*self.wheels)
         touching_before = set(self._touching)
         self._begun.clear()
-        x0, y0 = self.body.position
+        self.odom_twist = (v, omega)
         for _ in range(self.substeps):
             # Drive the control body in the robot's current heading (a diff drive moves
             # along its own x axis); the heading comes from the gear joint's target.
@@ -208,15 +210,12 @@ class World:
         # A contact counts once: when it begins in a step without having been there before.
         new = {s for s in self._begun if s not in touching_before}
         self.collisions += sum(1 for s in new if self.surfaces[s].kind in (WALL, BLOCK))
-        x1, y1 = self.body.position
-        self.path_length += math.hypot(x1 - x0, y1 - y0)
-        self.trail.append((x1, y1))
+        self.trail.append(self.pose[:2])
 
     def _integrate_odometry(self, v: float, omega: float, dt: float) -> None:
         x, y, th = self.odom
         mid = th + omega * dt / 2          # midpoint rule: exact for arcs up to O(dt^3)
         self.odom = (x + v * dt * math.cos(mid), y + v * dt * math.sin(mid), th + omega * dt)
-        self.odom_twist = (v, omega)
 
     # ---- time and ground truth ------------------------------------------------------
     @property
@@ -288,17 +287,15 @@ class World:
         """(39, 52, 3) uint8 RGB image from the robot's camera."""
         bx, by, th = self.pose
         origin = (bx + self.camera.x * math.cos(th), by + self.camera.x * math.sin(th))
-        reach = math.hypot(self.config.arena_width, self.config.arena_height) + 0.2
         self._caster.refresh()
-        dist, owner = self._caster.cast(origin, th + self._angles, reach)
+        dist, owner = self._caster.cast(origin, th + self._angles, self._camera_reach)
         hit = owner >= 0
         top = np.where(hit, self._heights[owner], 0.0)
         color = np.where(hit[:, None], self._colors[owner], 0.0)
         depth = np.maximum(dist * self._cos_angles, epuck.CAMERA_NEAR)
         # A little distance shading so that faces read as solid objects.
         color *= (1.0 - 0.3 * np.minimum(np.where(hit, dist, 0.0) / 1.5, 1.0))[:, None]
-        img = self.camera.render(depth, top, color, np.asarray(self.config.floor_color),
-                                 np.asarray(self.config.background_color))
+        img = self.camera.render(depth, top, color, self._floor, self._background)
         img *= 255.0
         if self.settings.camera_noise and self.config.camera_noise > 0:
             img += self.rng.normal(0.0, self.config.camera_noise, img.shape)

@@ -272,13 +272,14 @@ def with_seed_layout(cfg: WorldConfig, rng: np.random.Generator) -> WorldConfig:
 
     need_target = cfg.target is not None and cfg.block(cfg.target) is None
     size = 0.08
+    radius = size * 0.71                 # half the block's diagonal, rounded up
     for i in range(cfg.random.blocks + int(need_target)):
         is_target = need_target and i == cfg.random.blocks
-        x, y = place(size * 0.71, 0.08)
+        x, y = place(radius, 0.08)
         name = cfg.target if is_target else f"random{i}"
         color = target_color if is_target else palette[int(rng.integers(len(palette)))]
         blocks.append(Block(name, x, y, float(rng.uniform(-np.pi, np.pi)), size, size, color))
-        placed.append((x, y, size * 0.71))
+        placed.append((x, y, radius))
     x, y = place(BODY_RADIUS, 0.1)
     pose = (x, y, float(rng.uniform(-np.pi, np.pi)))
     return replace(cfg, blocks=tuple(blocks), robot_pose=pose, random=None)

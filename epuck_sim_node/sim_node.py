@@ -79,8 +79,7 @@ class EpuckSimNode(Node):
         self.create_service(Trigger, topics.SIM_RESET, self._on_reset)
         self.create_service(SetBool, topics.SIM_PAUSE, self._on_pause)
 
-        self._ranges = [self._range_template(name) for name in epuck.IR_NAMES]
-        self._last_frame: list = []
+        self._last_frame: list = []           # (publisher, message) of the frame last sent
         self._last_sent = 0.0
         self._info = self._camera_info()
         self.paused = start_paused
@@ -146,10 +145,9 @@ class EpuckSimNode(Node):
         if was_paused and not self.paused:
             # Whoever joined during the pause missed the current frame: send it again, and
             # give the lockstep answer its full time from now.
-            for pub, msg in self._last_frame:
-                pub.publish(msg)
+            self._resend()
             if self._awaiting_since is not None:
-                self._awaiting_since = self._last_sent = time.monotonic()
+                self._awaiting_since = time.monotonic()
         response.success = True
         response.message = "paused" if self.paused else "running"
         self.get_logger().info(f"simulation {response.message} at t = {self.world.time:.3f} s")
@@ -163,11 +161,7 @@ class EpuckSimNode(Node):
             now = time.monotonic()
             if now - self._awaiting_since < self.lockstep_timeout:
                 if now - self._last_sent > LOCKSTEP_RESEND:
-                    # A controller that joined late missed the frame: send it again, same
-                    # stamp and data (no new noise is drawn).
-                    for pub, msg in self._last_frame:
-                        pub.publish(msg)
-                    self._last_sent = now
+                    self._resend()           # a controller that joined late missed it
                 return
             self.get_logger().warn(f"lockstep: no command for the frame at t = {self.world.time:.3f} s "
                                    f"within {self.lockstep_timeout} s; stepping anyway",
@@ -177,6 +171,12 @@ class EpuckSimNode(Node):
         self.world.step()
         self._publish_frame()
 
+    def _resend(self) -> None:
+        """The last frame again, same stamp and data (no new noise is drawn)."""
+        for pub, msg in self._last_frame:
+            pub.publish(msg)
+        self._last_sent = time.monotonic()
+
     def _publish_frame(self) -> None:
         w = self.world
         now = stamp(w.time_ns)
@@ -184,24 +184,20 @@ class EpuckSimNode(Node):
         clock.clock = now
         frame = [(self.pub_clock, clock)]
         reading = w.read_ir()
-        for pub, template, r in zip(self.pub_ir, self._ranges, reading.range):
-            msg = Range()
-            msg.header.frame_id, msg.radiation_type = template.header.frame_id, template.radiation_type
-            msg.field_of_view, msg.min_range, msg.max_range = (template.field_of_view, template.min_range,
-                                                               template.max_range)
-            msg.header.stamp, msg.range = now, float(r)
-            frame.append((pub, msg))
+        frame += [(pub, self._range(name, now, r))
+                  for pub, name, r in zip(self.pub_ir, epuck.IR_NAMES, reading.range)]
         img = Image()
         img.header.stamp, img.header.frame_id = now, frames.CAMERA
         img.height, img.width = epuck.CAMERA_HEIGHT, epuck.CAMERA_WIDTH
         img.encoding, img.is_bigendian, img.step = "rgb8", 0, 3 * epuck.CAMERA_WIDTH
         img.data = w.camera_image().tobytes()
         self._info.header.stamp = now
+        distance = w.target_distance()
         frame += [(self.pub_image, img), (self.pub_info, self._info),
                   (self.pub_odom, self._odometry(now)), (self.pub_truth, self._ground_truth(now)),
                   (self.pub_collisions, UInt32(data=w.collisions)),
-                  (self.pub_distance, Float64(data=w.target_distance())),
-                  (self.pub_reached, Bool(data=w.target_reached()))]
+                  (self.pub_distance, Float64(data=distance)),
+                  (self.pub_reached, Bool(data=distance <= w.config.reach_distance))]
         for pub, msg in frame:
             pub.publish(msg)
         self._last_frame = frame
@@ -214,9 +210,10 @@ class EpuckSimNode(Node):
 
     # ---- messages --------------------------------------------------------------------
     @staticmethod
-    def _range_template(name: str) -> Range:
+    def _range(name: str, now, value: float) -> Range:
         msg = Range()
-        msg.header.frame_id = frames.ir(name)
+        msg.header.stamp, msg.header.frame_id = now, frames.ir(name)
+        msg.range = float(value)
         msg.radiation_type = Range.INFRARED
         msg.field_of_view = epuck.IR_APERTURE
         msg.min_range = float(epuck.IR_TABLE_DISTANCE[0])

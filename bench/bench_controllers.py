@@ -6,11 +6,11 @@ preprocessing, network, fusion, publish), without the DDS transport.  Run with `
 """
 from __future__ import annotations
 
-import os
 import time
 
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
+from epuck_common.ros_env import keep_dds_local, private_domain
+
+keep_dds_local(private_domain())
 
 import numpy as np  # noqa: E402
 import rclpy  # noqa: E402

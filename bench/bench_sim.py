@@ -10,13 +10,13 @@ Real-time factor = sim time / wall time.  Run with `make bench`.
 """
 from __future__ import annotations
 
-import os
 import tempfile
 import time
 from pathlib import Path
 
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
+from epuck_common.ros_env import keep_dds_local, private_domain
+
+keep_dds_local(private_domain())
 
 from epuck_common import epuck  # noqa: E402
 from epuck_sim_node.world import World  # noqa: E402

@@ -11,14 +11,14 @@ Run with `make bench`.
 """
 from __future__ import annotations
 
-import os
 import re
 import subprocess
 import sys
 import time
 
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
+from epuck_common.ros_env import keep_dds_local, private_domain
+
+keep_dds_local(private_domain())
 
 import numpy as np  # noqa: E402
 

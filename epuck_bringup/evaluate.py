@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 import tempfile
 from pathlib import Path
 
 from ann_core import atomic
+from epuck_common.ros_env import keep_dds_local, private_domain
 
 from .controllers import make
 from .episode import DEFAULT_BUDGET, Outcome, run_fast
@@ -84,8 +84,7 @@ def main(argv: list[str] | None = None) -> int:
         print("error: --ros runs the ROS nodes, which are the ann controller", file=sys.stderr)
         return 2
     if args.ros:
-        os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-        os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
+        keep_dds_local(private_domain())
     from tqdm import tqdm
     controller = None if args.ros else make(args.controller)
     outcomes = []

@@ -21,6 +21,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from epuck_common.ros_env import keep_dds_local
+
 DEFAULT_DOMAIN = "42"
 RESPAWN_DELAY = 0.5          # wall s before a dead node is started again
 STOP_GRACE = 5.0             # wall s a child gets to exit after SIGINT
@@ -233,8 +235,7 @@ def main(argv: list[str] | None = None) -> int:
             return 2
     if args.namespace and not args.namespace.startswith("/"):
         args.namespace = "/" + args.namespace
-    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    os.environ.setdefault("ROS_DOMAIN_ID", DEFAULT_DOMAIN)
+    keep_dds_local(DEFAULT_DOMAIN)
     say("launch", f"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']}, "
                   f"ROS_AUTOMATIC_DISCOVERY_RANGE={os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']}")
 

@@ -1,7 +1,6 @@
 """The launcher's observer: it follows the run on the simulator's ground-truth topics."""
 from __future__ import annotations
 
-import math
 import time
 
 from nav_msgs.msg import Odometry
@@ -10,16 +9,12 @@ from rclpy.qos import QoSProfile
 from std_msgs.msg import Bool, UInt32
 
 from epuck_common import qos, topics
-from epuck_common.conversions import stamp_ns
+from epuck_common.conversions import quaternion_yaw, stamp_ns
 
 from .episode import Outcome
 
 # Deep enough that no ground-truth frame is lost even when the simulator runs far ahead.
 TRAJECTORY_QOS = QoSProfile(depth=1000)
-
-
-def yaw_of(q) -> float:
-    return 2.0 * math.atan2(q.z, q.w)
 
 
 class RunMonitor(Node):
@@ -55,7 +50,7 @@ class RunMonitor(Node):
             return                                   # a lockstep frame sent again
         self.last_ns = t
         p = msg.pose.pose
-        self.outcome.record(t * 1e-9, p.position.x, p.position.y, yaw_of(p.orientation))
+        self.outcome.record(t * 1e-9, p.position.x, p.position.y, quaternion_yaw(p.orientation))
         self.outcome.sim_time_s = t * 1e-9
 
     def _on_collisions(self, msg: UInt32) -> None:

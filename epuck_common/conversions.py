@@ -21,3 +21,8 @@ def yaw_quaternion(yaw: float) -> Quaternion:
     q = Quaternion()
     q.z, q.w = math.sin(yaw / 2), math.cos(yaw / 2)
     return q
+
+
+def quaternion_yaw(q: Quaternion) -> float:
+    """The yaw of a rotation about z (the inverse of yaw_quaternion)."""
+    return 2.0 * math.atan2(q.z, q.w)

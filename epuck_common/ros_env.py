@@ -1,13 +1,23 @@
-"""Process set-up shared by every node's main()."""
+"""Process set-up shared by every node's main(), the launcher, the evaluation and benchmarks.
+
+Imports nothing from ROS: it must run before rclpy initialises.
+"""
 from __future__ import annotations
 
 import os
 
 
-def keep_dds_local() -> None:
-    """Keep DDS discovery on this machine unless the user chose otherwise.
+def private_domain() -> str:
+    """A ROS_DOMAIN_ID of this process's own (100..199; Fast DDS takes 0..232)."""
+    return str(100 + os.getpid() % 100)
 
-    Must run before rclpy initialises.  Set ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET yourself to
-    run the nodes on several machines.
+
+def keep_dds_local(domain: str | None = None) -> None:
+    """Keep DDS discovery on this machine unless the user chose otherwise, and use `domain`
+    unless ROS_DOMAIN_ID is already set.
+
+    Set ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET yourself to run the nodes on several machines.
     """
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    if domain is not None:
+        os.environ.setdefault("ROS_DOMAIN_ID", domain)

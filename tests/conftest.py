@@ -11,7 +11,9 @@ import os
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 # A private domain per test run (0..232 is valid for Fast DDS; keep clear of 0, the default).
-os.environ["ROS_DOMAIN_ID"] = str(100 + os.getpid() % 100)
+from epuck_common.ros_env import private_domain  # noqa: E402
+
+os.environ["ROS_DOMAIN_ID"] = private_domain()
 
 from typing import Callable  # noqa: E402
 

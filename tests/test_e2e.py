@@ -1,6 +1,5 @@
 """End to end: the whole system in one process and across processes, and its faults."""
 import json
-import math
 import signal
 import time
 from pathlib import Path
@@ -15,7 +14,7 @@ from epuck_bringup.controllers import AnnController
 from epuck_bringup.episode import run_fast
 from epuck_bringup.evaluate import episode_seed, write_worlds
 from epuck_bringup.inprocess import run_ros
-from epuck_common.conversions import yaw_quaternion
+from epuck_common.conversions import quaternion_yaw, yaw_quaternion
 
 from launch_helpers import Launched, alive
 
@@ -47,11 +46,7 @@ def test_fast_path_and_real_nodes_give_the_same_run(ros_context, executor, tmp_p
 
 def as_sent(rows):
     """Ground truth as it arrives over ROS: yaw through its quaternion."""
-    out = []
-    for t, x, y, yaw in rows:
-        q = yaw_quaternion(yaw)
-        out.append((t, x, y, 2.0 * math.atan2(q.z, q.w)))
-    return out
+    return [(t, x, y, quaternion_yaw(yaw_quaternion(yaw))) for t, x, y, yaw in rows]
 
 
 def test_one_process_and_four_processes_give_the_same_trajectory(ros_context, executor, tmp_path):

@@ -47,11 +47,14 @@ class BraitenbergController:
     """Obstacles push the wheel on their side forward (turning away); the target colour
     slows the wheel on its side (turning toward it)."""
     name = "braitenberg"
-    # per sensor ps5 ps6 ps7 ps0 ps1 ps2 (left to right): how much each near-ness speeds
-    # up the left wheel; the right wheel gets the mirror image
+    # weight of each sensor's near-ness, ps5 ps6 ps7 ps0 ps1 ps2 (left to right): the left
+    # three push the left wheel forward, the right three the right wheel
     avoid_gain: tuple[float, ...] = (0.6, 1.0, 1.6, 1.6, 1.0, 0.6)
     seek_gain: float = 0.5
     target_color: str = "green"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_weights", color_weights(parse_color(self.target_color)))
 
     def command(self, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
         r = np.asarray(ranges)[FRONT]
@@ -61,7 +64,7 @@ class BraitenbergController:
         push_right = float(near[3:] @ g[3:])
         left, right = 1.0 + push_left - push_right, 1.0 + push_right - push_left
         if push_left + push_right < 1e-9:
-            v = sector_values(rgb, color_weights(parse_color(self.target_color)))
+            v = sector_values(rgb, self._weights)
             seen = v > V_THRESHOLD
             if seen.any():
                 side = float((np.flatnonzero(seen).mean() - 2.0) / 2.0)   # -1 left .. +1 right

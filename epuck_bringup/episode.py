@@ -39,6 +39,20 @@ class Outcome:
             self.path_length_m += math.hypot(x - px, y - py)
         self.trajectory.append((t, x, y, yaw))
 
+    def observe(self, world: World, steps: int, until_target: bool) -> bool:
+        """Record the frame the world has just sent out; True when the run is over."""
+        self.record(world.time, *world.pose)
+        if world.target_reached() and self.time_to_target_s is None:
+            self.reached_target, self.time_to_target_s = True, world.time
+            if until_target:
+                return True
+        return world.steps >= steps
+
+    def finish(self, world: World, started: float) -> "Outcome":
+        self.collisions, self.sim_time_s = world.collisions, world.time
+        self.wall_time_s = time.perf_counter() - started
+        return self
+
 
 def run_fast(world_file: str | Path | None, seed: int, controller, budget_s: float = DEFAULT_BUDGET,
              until_target: bool = True) -> Outcome:
@@ -52,19 +66,9 @@ def run_fast(world_file: str | Path | None, seed: int, controller, budget_s: flo
     world = World(cfg, seed=seed)
     out = Outcome(world=str(world_file or cfg.file), seed=seed)
     steps = round(budget_s / world.settings.control_period)
-    for _ in range(steps + 1):
-        out.record(world.time, *world.pose)
-        if world.target_reached() and out.time_to_target_s is None:
-            out.reached_target, out.time_to_target_s = True, world.time
-            if until_target:
-                break
-        if world.steps == steps:
-            break
+    while not out.observe(world, steps, until_target):
         reading = world.read_ir()
         v, omega = controller.command(reading.range, world.camera_image())
         world.set_wheel_speeds(*epuck.wheels_from_twist(v, omega))
         world.step()
-    out.collisions = world.collisions
-    out.sim_time_s = world.time
-    out.wall_time_s = time.perf_counter() - t0
-    return out
+    return out.finish(world, t0)

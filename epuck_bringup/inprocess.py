@@ -43,15 +43,10 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
         while time.perf_counter() - t0 < wall_limit_s:
             if w.steps != recorded:                  # a new frame went out
                 recorded = w.steps
-                out.record(w.time, *w.pose)
-                if w.target_reached() and out.time_to_target_s is None:
-                    out.reached_target, out.time_to_target_s = True, w.time
-                    if until_target:
-                        break
-                if w.steps >= steps:
+                if out.observe(w, steps, until_target):
                     break
             ex.spin_once(timeout_sec=0.05)
-        out.collisions, out.sim_time_s = w.collisions, w.time
+        out.finish(w, t0)
     finally:
         for node in reversed(nodes):
             ex.remove_node(node)
@@ -59,5 +54,4 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
         if own:
             ex.shutdown()
             rclpy.try_shutdown(context=context)
-    out.wall_time_s = time.perf_counter() - t0
     return out

@@ -21,6 +21,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ann_core import atomic
 from epuck_common.ros_env import keep_dds_local
 
 DEFAULT_DOMAIN = "42"
@@ -146,7 +147,6 @@ class Starter:
 
 
 def write_report(folder: Path, outcome, world: str | None, seed: int) -> tuple[Path, Path]:
-    from ann_core import atomic
     from epuck_sim_node import topdown
     from epuck_sim_node.world import World
     from epuck_sim_node.world_config import load_world
@@ -188,11 +188,7 @@ def _trajectory_figure(image, outcome, file: Path) -> Path:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=100, bbox_inches="tight")
     plt.close(fig)
-    file.parent.mkdir(parents=True, exist_ok=True)
-    tmp = file.with_name(f".{file.name}.tmp")
-    tmp.write_bytes(buf.getvalue())
-    tmp.replace(file)
-    return file
+    return atomic.write_bytes(file, buf.getvalue())
 
 
 def summary_line(o) -> str:

@@ -116,11 +116,14 @@ def _draw_polyline(img, pts, x0, y0, px_per_m, color) -> None:
 
 
 def save_png(world: World, file: str | Path, px_per_m: float = 400.0, **kwargs) -> Path:
-    """Write the top-down picture to a PNG file (kwargs as for `render`)."""
+    """Write the top-down picture to a PNG file, atomically (kwargs as for `render`)."""
+    import io
+
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.image as mpimg
-    file = Path(file)
-    file.parent.mkdir(parents=True, exist_ok=True)
-    mpimg.imsave(file, render(world, px_per_m, **kwargs))
-    return file
+
+    from ann_core import atomic
+    buf = io.BytesIO()
+    mpimg.imsave(buf, render(world, px_per_m, **kwargs), format="png")
+    return atomic.write_bytes(file, buf.getvalue())

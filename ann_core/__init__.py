@@ -5,11 +5,11 @@ backpropagation, Hebbian and Oja learning; recurrent settling; safe serializatio
 No ROS here: the controller nodes build on this package.
 """
 from .case import Case, Task, load_case
-from .errors import AnnInputError
+from safeio.errors import InputError
 from .network import Ann, generate
 from .script import ScriptSpec, parse_script
 from .serialize import load, save
 from .training import TaskResult, run_case
 
-__all__ = ["Ann", "AnnInputError", "Case", "ScriptSpec", "Task", "TaskResult", "generate",
+__all__ = ["Ann", "InputError", "Case", "ScriptSpec", "Task", "TaskResult", "generate",
            "load", "load_case", "parse_script", "run_case", "save"]

@@ -22,11 +22,11 @@ from typing import Any
 
 import numpy as np
 
-from . import fields as F
+from safeio import fields as F
 from .defaults import defaults
-from .errors import AnnInputError
+from safeio.errors import InputError
 from .script import ScriptSpec, parse_script, with_input_size
-from .yamlfile import Source, parse_yaml, read_yaml
+from safeio.yamlfile import Source, parse_yaml, read_yaml
 
 MODES = ("training-backpropagation", "training-hebbian", "testing")
 
@@ -189,9 +189,5 @@ def parse_case(src: Source, script: ScriptSpec | None = None) -> Case:
                 tasks=tuple(tasks))
 
 
-def parse_case_text(text: str, file: str = "<case>") -> Case:
-    return parse_case(parse_yaml(text, file))
-
-
-__all__ = ["Case", "Task", "MODES", "load_case", "parse_case", "parse_case_text",
-           "resolve_script", "AnnInputError"]
+__all__ = ["Case", "Task", "MODES", "load_case", "parse_case",
+           "resolve_script", "InputError"]

@@ -13,12 +13,12 @@ import numpy as np
 
 from . import serialize
 from .case import Case, load_case, parse_row
-from .errors import AnnInputError
+from safeio.errors import InputError
 from .network import Ann, generate
 from .report import activations_text, testing_table, training_line, weights_text
 from .script import parse_script
 from .training import TaskResult, run_case
-from .yamlfile import Source, read_yaml
+from safeio.yamlfile import Source, read_yaml
 
 
 def _progress_bar():
@@ -84,7 +84,7 @@ def cmd_test(args: argparse.Namespace) -> int:
     net = serialize.load(args.net)
     case = load_case(args.case, script=net.spec)
     if not any(t.mode == "testing" for t in case.tasks):
-        raise AnnInputError("the case has no testing task", file=str(args.case), path="tasks")
+        raise InputError("the case has no testing task", file=str(args.case), path="tasks")
     return _report(_run(net, case, testing_only=True, quiet=True))
 
 
@@ -113,7 +113,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     for path in args.files:
         try:
             print(f"{path}: ok, {describe(path)}")
-        except AnnInputError as err:
+        except InputError as err:
             print(f"error: {err}", file=sys.stderr)
             code = 2
     return code
@@ -126,7 +126,7 @@ def cmd_show(args: argparse.Namespace) -> int:
     if args.input is not None:
         x, _ = parse_row(Source(file="--input", data=None), "", args.input)
         if len(x) != net.input.size:
-            raise AnnInputError(f"input has {len(x)} values, the network takes {net.input.size}",
+            raise InputError(f"input has {len(x)} values, the network takes {net.input.size}",
                                 file="--input")
         net.run(x)
     print(f"\nactivations{' for input ' + args.input if args.input else ' (all zero input)'}:")
@@ -170,7 +170,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except AnnInputError as err:
+    except InputError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     except BrokenPipeError:         # output piped into `head` and the like

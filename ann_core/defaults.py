@@ -5,7 +5,7 @@ from functools import lru_cache
 from importlib import resources
 from typing import Any
 
-from .yamlfile import parse_yaml
+from safeio.yamlfile import parse_yaml
 
 
 @lru_cache(maxsize=1)

@@ -73,8 +73,7 @@ class Link:
 class Ann:
     """A generated network.  Build it with `generate` (from a script) or `serialize.load`."""
 
-    def __init__(self, spec: ScriptSpec, seed: int = 0,
-                 weights: dict[str, np.ndarray] | None = None) -> None:
+    def __init__(self, spec: ScriptSpec, seed: int = 0) -> None:
         self.spec = spec
         self.seed = seed
         self.meta: dict = {}               # provenance, saved with the network
@@ -92,8 +91,6 @@ class Ann:
             pre, post = self.layers[ks.pre], self.layers[ks.post]
             mask = arc_mask(ks, pre.size, pre.spec.bias_node, post.size)
             W = initial_weights(ks, mask, pre.size, rng)
-            if weights and name in weights:
-                W = np.array(weights[name], dtype=float) * mask
             link = Link(spec=ks, pre=pre, post=post, W=W, mask=None if mask.all() else mask,
                         recurrent=position[ks.pre] >= position[ks.post])
             self.links[name] = link
@@ -104,6 +101,12 @@ class Ann:
         self._run_order = [self.layers[name] for name in spec.order[1:]]
         # Backprop runs over feed-forward links only, from the output back.
         self._backward = [layer for layer in reversed(self._run_order)]
+        # Inference on a network without recurrence is one matrix product and one
+        # activation per layer: (W, pre.out, layer) in order, nothing else looked up.
+        feedforward = not any(layer.recurrent for layer in self._run_order) and all(
+            len(layer.incoming) == 1 for layer in self._run_order)
+        self._plan = [(layer.incoming[0].W, layer.incoming[0].pre.out, layer)
+                      for layer in self._run_order] if feedforward else None
         self.reset()
 
     # ---- running -------------------------------------------------------------------
@@ -118,6 +121,11 @@ class Ann:
     def run(self, x: np.ndarray, training: bool = False) -> np.ndarray:
         """Run one input vector (input layer size,) and return the output activations."""
         self.input.fire(np.asarray(x, dtype=float))
+        if self._plan is not None and not training:
+            for W, pre_out, layer in self._plan:
+                layer.u = u = W @ pre_out          # W is the link's own array: training updates it in place
+                layer.y[:] = layer._f(u)
+            return self.output.y.copy()
         for layer in self._run_order:
             if training and not layer.spec.active_during_training:
                 layer.y[:] = 0.0

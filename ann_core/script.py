@@ -36,10 +36,10 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from . import activations
-from . import fields as F
+from safeio import fields as F
 from .defaults import defaults
-from .errors import did_you_mean
-from .yamlfile import Source
+from safeio.errors import did_you_mean
+from safeio.yamlfile import Source
 
 CONNECTION_TYPES = ("full", "one-to-one", "triangular", "stochastic", "custom")
 LEARNING_RULES = ("backprop", "hebbian", "oja", "none")

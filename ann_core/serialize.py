@@ -23,11 +23,11 @@ from typing import Any
 import numpy as np
 import yaml
 
-from . import atomic
-from .errors import AnnInputError
+from safeio import atomic
+from safeio.errors import InputError
 from .network import Ann
 from .script import parse_script
-from .yamlfile import read_yaml
+from safeio.yamlfile import read_yaml
 
 FORMAT = "ann_core-network"
 VERSION = 1
@@ -60,7 +60,7 @@ def save(net: Ann, path: str | Path, meta: dict[str, Any] | None = None) -> Path
     path = Path(path)
     for name, link in net.links.items():
         if not np.all(np.isfinite(link.W)):
-            raise AnnInputError("refusing to save non-finite weights", file=str(path),
+            raise InputError("refusing to save non-finite weights", file=str(path),
                                 path=f"links.{name}.weights")
     text = yaml.safe_dump(to_document(net, meta), sort_keys=False, default_flow_style=None,
                           width=100)
@@ -68,7 +68,7 @@ def save(net: Ann, path: str | Path, meta: dict[str, Any] | None = None) -> Path
 
 
 def load(path: str | Path) -> Ann:
-    """Read a network file written by `save`; any problem is one AnnInputError."""
+    """Read a network file written by `save`; any problem is one InputError."""
     src = read_yaml(path)
     data = src.data
     if not isinstance(data, dict) or data.get("format") != FORMAT:

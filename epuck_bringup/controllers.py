@@ -1,9 +1,8 @@
-"""The controllers as plain functions of one sensor frame (no ROS), for the evaluation.
+"""The controllers as plain objects of one sensor frame (no ROS), for the evaluation.
 
-`AnnController` is exactly what avoid_node, seek_node and arbiter_node compute together,
-built from the same modules and network files: a frame's eight ranges and camera image in,
-the Twist (v, omega) out.  One detail makes the two paths agree to the bit: a Range
-message carries its range as float32, so the ranges are rounded to float32 here as well.
+`AnnController` is the three controller nodes' own classes put together - `AvoidanceLayer`,
+`SeekLayer`, `Arbiter` - with nothing computed here: a frame's stamp, eight ranges and
+camera image in, the Twist (v, omega) out.
 
 `BraitenbergController` is a hand-written reactive baseline on the same sensors, with no
 learning, so the networks have something honest to beat.
@@ -14,32 +13,28 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ann_core import serialize
-from arbiter_node.fusion import Fusion
-from avoid_node.preprocess import DEFAULT_THRESHOLD as IR_THRESHOLD, binary_inputs as ir_inputs
+from arbiter_node.arbiter import Arbiter, ArbiterConfig
+from avoid_node.layer import FRONT, AvoidanceLayer
 from epuck_common import epuck
-from epuck_common.networks import packaged
-from seek_node.preprocess import (DEFAULT_THRESHOLD as V_THRESHOLD, binary_inputs as image_inputs,
-                                  color_weights, parse_color, sector_values)
-
-FRONT = [epuck.IR_NAMES.index(n) for n in epuck.FRONT_SIX]      # indices of ps5 ps6 ps7 ps0 ps1 ps2
+from seek_node.layer import SeekLayer
+from seek_node.preprocess import DEFAULT_THRESHOLD as V_THRESHOLD, color_weights, parse_color, sector_values
 
 
 class AnnController:
     name = "ann"
 
     def __init__(self, avoid_network: str | None = None, seek_network: str | None = None,
-                 target_color: str = "green", fusion: Fusion = Fusion()) -> None:
-        self.avoid = serialize.load(avoid_network or packaged("avoidance"))
-        self.seek = serialize.load(seek_network or packaged("seek"))
-        self.weights = color_weights(parse_color(target_color))
-        self.fusion = fusion
+                 target_color: str = "green", arbiter: ArbiterConfig = ArbiterConfig()) -> None:
+        self.avoid = AvoidanceLayer.from_file(avoid_network)
+        self.seek = SeekLayer.from_file(seek_network, target_color)
+        self.arbiter = Arbiter(arbiter)
 
-    def command(self, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
-        front = np.array([float(np.float32(r)) for r in np.asarray(ranges)[FRONT]])
-        A = self.avoid.run(ir_inputs(front, IR_THRESHOLD))
-        S = self.seek.run(image_inputs(rgb, self.weights, V_THRESHOLD))
-        return self.fusion.twist((float(A[0]), float(A[1])), (float(S[0]), float(S[1])))
+    def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
+        """The command answering the frame at `t` ns: both layers, then the arbiter."""
+        self.arbiter.seek(t, self.seek.suggest(rgb))
+        twist = self.arbiter.avoid(t, self.avoid.suggest_all(ranges), now=t)
+        assert twist is not None, "a frame with both suggestions is always answered"
+        return twist
 
 
 @dataclass(frozen=True)
@@ -56,8 +51,8 @@ class BraitenbergController:
     def __post_init__(self) -> None:
         object.__setattr__(self, "_weights", color_weights(parse_color(self.target_color)))
 
-    def command(self, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
-        r = np.asarray(ranges)[FRONT]
+    def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
+        r = np.asarray(ranges, dtype=float)[FRONT]
         near = np.where(np.isfinite(r), 1.0 - np.clip(r, 0.0, epuck.IR_MAX_RANGE) / epuck.IR_MAX_RANGE, 0.0)
         g = np.array(self.avoid_gain)
         push_left = float(near[:3] @ g[:3])        # obstacles on the left speed up the left wheel
@@ -73,9 +68,10 @@ class BraitenbergController:
         return epuck.twist_from_wheels(left / m * epuck.MAX_WHEEL_SPEED, right / m * epuck.MAX_WHEEL_SPEED)
 
 
+CONTROLLERS = {"ann": AnnController, "braitenberg": BraitenbergController}
+
+
 def make(name: str):
-    if name == "ann":
-        return AnnController()
-    if name == "braitenberg":
-        return BraitenbergController()
-    raise ValueError(f"unknown controller '{name}' (ann or braitenberg)")
+    if name not in CONTROLLERS:
+        raise ValueError(f"unknown controller '{name}' ({' or '.join(CONTROLLERS)})")
+    return CONTROLLERS[name]()

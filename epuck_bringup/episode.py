@@ -6,7 +6,7 @@ import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from epuck_common import epuck
+from epuck_sim_node.simulation import Simulation
 from epuck_sim_node.world import World
 from epuck_sim_node.world_config import load_world
 
@@ -56,19 +56,14 @@ class Outcome:
 
 def run_fast(world_file: str | Path | None, seed: int, controller, budget_s: float = DEFAULT_BUDGET,
              until_target: bool = True) -> Outcome:
-    """The frame loop of the simulator node with the controller called directly.
-
-    The order is the node's: publish a frame (read the IR, render the camera), get the
-    command for it, convert it to wheel speeds as the simulator does, step.
-    """
+    """The simulator node's frame loop (`Simulation`) with the controller called directly."""
     t0 = time.perf_counter()
     cfg = load_world(world_file)
-    world = World(cfg, seed=seed)
+    sim = Simulation(cfg, seed)
     out = Outcome(world=str(world_file or cfg.file), seed=seed)
-    steps = round(budget_s / world.settings.control_period)
-    while not out.observe(world, steps, until_target):
-        reading = world.read_ir()
-        v, omega = controller.command(reading.range, world.camera_image())
-        world.set_wheel_speeds(*epuck.wheels_from_twist(v, omega))
-        world.step()
-    return out.finish(world, t0)
+    steps = round(budget_s / sim.settings.control_period)
+    while not out.observe(sim.world, steps, until_target):
+        frame = sim.frame()
+        sim.command(*controller.command(frame.time_ns, frame.ir.range, frame.image))
+        sim.step()
+    return out.finish(sim.world, t0)

@@ -14,7 +14,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from ann_core import atomic
+from safeio import atomic
 from epuck_common.ros_env import keep_dds_local, private_domain
 
 from .controllers import make
@@ -86,7 +86,6 @@ def main(argv: list[str] | None = None) -> int:
     if args.ros:
         keep_dds_local(private_domain())
     from tqdm import tqdm
-    controller = None if args.ros else make(args.controller)
     outcomes = []
     with tempfile.TemporaryDirectory() as tmp:
         worlds = write_worlds(Path(tmp), args.seed, args.episodes)
@@ -97,7 +96,7 @@ def main(argv: list[str] | None = None) -> int:
                 from .inprocess import run_ros
                 out = run_ros(world, seed, args.budget)
             else:
-                out = run_fast(world, seed, controller, args.budget)
+                out = run_fast(world, seed, make(args.controller), args.budget)
             out.world = f"generated, layout seed {seed}"
             outcomes.append(out)
             bar.set_postfix_str(f"reached {sum(o.reached_target for o in outcomes)}/{len(outcomes)}")

@@ -21,8 +21,10 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ann_core import atomic
 from epuck_common.ros_env import keep_dds_local
+from safeio import atomic
+
+from .system import SYSTEM, RunOptions, ros_args
 
 DEFAULT_DOMAIN = "42"
 RESPAWN_DELAY = 0.5          # wall s before a dead node is started again
@@ -48,7 +50,6 @@ class Child:
     name: str
     argv: list[str]
     proc: subprocess.Popen | None = None
-    restarts: int = 0
     died_at: float | None = None
     _reader: threading.Thread | None = field(default=None, repr=False)
 
@@ -86,18 +87,11 @@ class Child:
 
 
 def node_commands(args: argparse.Namespace) -> list[Child]:
-    py = [sys.executable, "-m"]
-    ns = ["-r", f"__ns:={args.namespace}"] if args.namespace else []
-    sim = ["-p", f"seed:={args.seed}", "-p", f"real_time_factor:={args.rtf}",
-           "-p", f"lockstep:={'true' if args.lockstep else 'false'}", "-p", "start_paused:=true"]
-    if args.world:
-        sim += ["-p", f"world:={args.world}"]
-    sim_time = ["-p", "use_sim_time:=true"]
-    stamped = ["-p", "cmd_vel_stamped:=true"] if args.cmd_vel_stamped else []
-    return [Child("epuck_sim_node", py + ["epuck_sim_node", "--ros-args"] + sim + stamped + ns),
-            Child("avoid_node", py + ["avoid_node", "--ros-args"] + sim_time + ns),
-            Child("seek_node", py + ["seek_node", "--ros-args"] + sim_time + ns),
-            Child("arbiter_node", py + ["arbiter_node", "--ros-args"] + sim_time + stamped + ns)]
+    """One child per row of the system table, with this run's parameters."""
+    run = RunOptions(world=args.world, seed=args.seed, rtf=args.rtf, lockstep=args.lockstep,
+                     cmd_vel_stamped=args.cmd_vel_stamped, start_paused=True)
+    return [Child(spec.package, [sys.executable, "-m", spec.package] + ros_args(spec, run, args.namespace))
+            for spec in SYSTEM]
 
 
 class Starter:
@@ -110,11 +104,11 @@ class Starter:
     """
     WAIT = 30.0                  # wall s before starting anyway, with a warning
 
-    def __init__(self, monitor, executor) -> None:
+    def __init__(self, monitor) -> None:
         from std_srvs.srv import SetBool
 
         from epuck_common import topics
-        self.monitor, self.executor, self.topics = monitor, executor, topics
+        self.monitor, self.topics = monitor, topics
         self.client = monitor.create_client(SetBool, topics.SIM_PAUSE)
         self.request = SetBool.Request(data=False)
         self.reset()
@@ -208,7 +202,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--lockstep", action="store_true", help="the simulator waits for each frame's command")
     p.add_argument("--duration", type=float, help="stop after this many seconds of sim time")
     p.add_argument("--until-target", action="store_true", help="stop when the robot reaches the target")
-    p.add_argument("--report", help="write metrics.json and trajectory.png to this folder")
+    p.add_argument("--report", help="write metrics.json, trajectory.json and trajectory.png to this folder")
     p.add_argument("--namespace", default="", help="run every node in this namespace, e.g. /robot1")
     p.add_argument("--no-respawn", dest="respawn", action="store_false", help="do not restart nodes that die")
     p.add_argument("--cmd-vel-stamped", action="store_true",
@@ -216,19 +210,60 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+def check_args(args: argparse.Namespace) -> str | None:
+    """The first problem with the arguments, as one line, or None."""
     if args.world and not Path(args.world).is_file():
-        print(f"error: {args.world}: no such file", file=sys.stderr)
-        return 2
+        return f"{args.world}: no such file"
     if args.world:
-        from ann_core.errors import AnnInputError
         from epuck_sim_node.world_config import load_world
+        from safeio.errors import InputError
         try:
             load_world(args.world)
-        except AnnInputError as err:
-            print(f"error: {err}", file=sys.stderr)
-            return 2
+        except InputError as err:
+            return str(err)
+    return None
+
+
+def supervise(children: list[Child], monitor, starter: Starter, executor, args, stop: threading.Event) -> None:
+    """Spin the monitor and keep the children running until the run is over."""
+    while not stop.is_set():
+        executor.spin_once(timeout_sec=0.05)
+        starter.poll(children[0])
+        o = monitor.outcome
+        if args.until_target and o.reached_target:
+            say("launch", f"target reached at t = {o.time_to_target_s:.2f} s")
+            return
+        if args.duration is not None and monitor.sim_time >= args.duration:
+            say("launch", f"{args.duration:g} s of sim time done")
+            return
+        for child in children:
+            if child.alive():
+                continue
+            now = time.monotonic()
+            if child.died_at is None:
+                child.died_at = now
+                what = "was not restarted (--no-respawn)" if not args.respawn else "restarting it"
+                say("launch", f"{child.name} exited with code {child.proc.returncode}; {what}")
+            if args.respawn and now - child.died_at >= RESPAWN_DELAY:
+                child.start()
+                if child is children[0]:
+                    starter.reset()          # a new simulator starts paused again
+
+
+def stop_children(children: list[Child]) -> None:
+    for child in reversed(children):
+        child.stop()
+    deadline = time.monotonic() + STOP_GRACE
+    for child in reversed(children):
+        child.wait(deadline)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    problem = check_args(args)
+    if problem:
+        print(f"error: {problem}", file=sys.stderr)
+        return 2
     if args.namespace and not args.namespace.startswith("/"):
         args.namespace = "/" + args.namespace
     keep_dds_local(DEFAULT_DOMAIN)
@@ -247,54 +282,26 @@ def main(argv: list[str] | None = None) -> int:
     signal.signal(signal.SIGTERM, on_signal)
 
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
+
+    from epuck_common.node_main import make_executor
 
     from .monitor import RunMonitor
 
     children = node_commands(args)
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     monitor = RunMonitor(args.world or "default", args.seed, namespace=args.namespace or None)
-    executor = SingleThreadedExecutor()
+    executor = make_executor()
     executor.add_node(monitor)
-    code = 0
-    starter = Starter(monitor, executor)
     try:
         for child in children:
             child.start()
-        while not stop.is_set():
-            executor.spin_once(timeout_sec=0.05)
-            starter.poll(children[0])
-            o = monitor.outcome
-            if args.until_target and o.reached_target:
-                say("launch", f"target reached at t = {o.time_to_target_s:.2f} s")
-                break
-            if args.duration is not None and monitor.sim_time >= args.duration:
-                say("launch", f"{args.duration:g} s of sim time done")
-                break
-            for child in children:
-                if child.alive():
-                    continue
-                now = time.monotonic()
-                if child.died_at is None:
-                    child.died_at = now
-                    what = "was not restarted (--no-respawn)" if not args.respawn else "restarting it"
-                    say("launch", f"{child.name} exited with code {child.proc.returncode}; {what}")
-                if args.respawn and now - child.died_at >= RESPAWN_DELAY:
-                    child.restarts += 1
-                    child.start()
-                    if child is children[0]:
-                        starter.reset()          # a new simulator starts paused again
+        supervise(children, monitor, Starter(monitor), executor, args, stop)
     finally:
         if received:
             say("launch", f"{signal.Signals(received[0]).name}: stopping every node")
-        for child in reversed(children):
-            child.stop()
-        deadline = time.monotonic() + STOP_GRACE
-        for child in reversed(children):
-            child.wait(deadline)
-        # drain what the simulator sent last
-        for _ in range(5):
+        stop_children(children)
+        for _ in range(5):                   # drain what the simulator sent last
             executor.spin_once(timeout_sec=0.01)
         outcome = monitor.finish()
         executor.shutdown()
@@ -303,7 +310,5 @@ def main(argv: list[str] | None = None) -> int:
     say("launch", summary_line(outcome))
     if args.report:
         metrics, picture = write_report(Path(args.report), outcome, args.world, args.seed)
-        say("launch", f"wrote {metrics} and the picture {picture}")
-    if args.until_target and not outcome.reached_target:
-        code = 1
-    return code
+        say("launch", f"wrote {metrics}, {Path(args.report) / 'trajectory.json'} and the picture {picture}")
+    return 1 if args.until_target and not outcome.reached_target else 0

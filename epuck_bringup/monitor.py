@@ -23,7 +23,6 @@ class RunMonitor(Node):
         self.world, self.seed = world, seed
         self.outcome = Outcome(world=world, seed=seed)
         self.last_ns: int | None = None
-        self.restarts = 0
         self._t0 = time.monotonic()
         # Readers of the simulator's own reliable topics: no mismatch possible, so no event
         # handlers to wait on (see epuck_common.qos).
@@ -43,7 +42,6 @@ class RunMonitor(Node):
         t = stamp_ns(msg.header.stamp)
         if self.last_ns is not None and t < self.last_ns:
             # The simulator was restarted: its run begins again at t = 0.
-            self.restarts += 1
             self.get_logger().warn("the simulator restarted: the run starts over")
             self.outcome = Outcome(world=self.world, seed=self.seed)
         if self.last_ns is not None and t == self.last_ns:

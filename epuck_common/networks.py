@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ann_core import serialize
 from ann_core.network import Ann
-from ann_core.yamlfile import read_yaml
+from safeio.yamlfile import read_yaml
 
 
 def packaged(name: str) -> str:

@@ -1,6 +1,8 @@
-"""The one `main()` every node shares: set-up, spin, clean shutdown, exit codes."""
+"""The one `main()` every node shares: set-up, spin, clean shutdown, exit codes; and the
+executor every node, the launcher's monitor and the in-process runner spin on."""
 from __future__ import annotations
 
+import os
 import signal
 import sys
 import threading
@@ -8,12 +10,44 @@ from typing import Callable
 
 from .ros_env import keep_dds_local
 
+# rclpy's EventsExecutor (C++) hands a message to its callback in a fraction of the time
+# the Python SingleThreadedExecutor takes.  EPUCK_EXECUTOR=single switches back.
+EXECUTOR_ENV = "EPUCK_EXECUTOR"
+EXECUTORS = ("events", "single")
+
+
+def executor_kind() -> str:
+    kind = os.environ.get(EXECUTOR_ENV, "events") or "events"
+    if kind not in EXECUTORS:
+        raise ValueError(f"{EXECUTOR_ENV}={kind!r}: use one of {', '.join(EXECUTORS)}")
+    return kind
+
+
+def make_executor(context=None, kind: str | None = None):
+    """An executor of the chosen kind (default: $EPUCK_EXECUTOR, else events)."""
+    kind = kind or executor_kind()
+    if kind == "events":
+        from rclpy.experimental import EventsExecutor
+        # It turns on faulthandler for sys.stderr, which must then be a real file (it is
+        # not under a capturing test runner or a notebook).
+        saved = sys.stderr
+        try:
+            saved.fileno()
+        except (AttributeError, OSError, ValueError):
+            sys.stderr = sys.__stderr__
+        try:
+            return EventsExecutor(context=context)
+        finally:
+            sys.stderr = saved
+    from rclpy.executors import SingleThreadedExecutor
+    return SingleThreadedExecutor(context=context)
+
 
 def run_node(make_node: Callable[[], object], args=None) -> int:
     """Start a node and spin it until Ctrl-C, SIGTERM or shutdown.
 
-    Bad input found at start (a missing or malformed world or network file) is one line on
-    stderr and exit code 2, without a traceback.
+    Bad input found at start (a missing or malformed world or network file, an unknown
+    executor) is one line on stderr and exit code 2, without a traceback.
 
     Ctrl-C and SIGTERM only set a flag that the spin loop checks.  rclpy's own handler
     raises KeyboardInterrupt wherever the main thread happens to be, and inside a
@@ -22,11 +56,16 @@ def run_node(make_node: Callable[[], object], args=None) -> int:
     """
     keep_dds_local()
     import rclpy
-    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+    from rclpy.executors import ExternalShutdownException
     from rclpy.signals import SignalHandlerOptions
 
-    from ann_core.errors import AnnInputError
+    from safeio.errors import InputError
 
+    try:
+        kind = executor_kind()
+    except ValueError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
     stopping = threading.Event()
 
     def on_signal(signum, frame) -> None:
@@ -37,11 +76,11 @@ def run_node(make_node: Callable[[], object], args=None) -> int:
     signal.signal(signal.SIGTERM, on_signal)
     try:
         node = make_node()
-    except AnnInputError as err:
+    except InputError as err:
         print(f"error: {err}", file=sys.stderr)
         rclpy.try_shutdown()
         return 2
-    executor = SingleThreadedExecutor()
+    executor = make_executor(kind=kind)
     executor.add_node(node)
     try:
         while rclpy.ok() and not stopping.is_set():

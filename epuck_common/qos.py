@@ -1,12 +1,11 @@
 """QoS profiles (REP 2003): drivers publish reliable, consumers subscribe best effort."""
 from rclpy.qos import QoSProfile, qos_profile_sensor_data
 
-# Publisher side of sensor topics: the default profile (reliable, keep last 10).
-SENSOR_PUBLISH = QoSProfile(depth=10)
-# Subscriber side of sensor topics: best effort, small depth. Compatible with the above.
+# Publishers of every topic, and readers of commands and suggestions: the default profile
+# (reliable, volatile, keep last 10).
+RELIABLE = QoSProfile(depth=10)
+# Readers of sensor topics: best effort, small depth. Compatible with RELIABLE publishers.
 SENSOR_SUBSCRIBE = qos_profile_sensor_data
-# Commands and everything else: reliable, keep last 10.
-COMMAND = QoSProfile(depth=10)
 # /clock as rclpy's own TimeSource subscribes to it.
 CLOCK = QoSProfile(depth=1)
 
@@ -18,7 +17,7 @@ def no_event_handlers_pub():
     waitables in every wait of the executor.  On the simulator's seventeen publishers and
     the six IR subscriptions they cost a third of a lockstep step, and they can never fire
     there: a reliable, volatile publisher suits any reader, a best-effort reader any writer.
-    Endpoints where a mismatch can happen (`cmd_vel`, the suggestions) keep the defaults.
+    Readers where a mismatch can happen (`cmd_vel`, the suggestions) keep the defaults.
     """
     from rclpy.event_handler import PublisherEventCallbacks
     return PublisherEventCallbacks(use_default_callbacks=False)

@@ -26,7 +26,9 @@ from epuck_common.node_main import run_node
 from epuck_common.params import declare
 
 from . import topdown
-from .world import SimSettings, World
+from .simulation import Simulation
+from .stepper import Action, StepperConfig
+from .world import SimSettings
 from .world_config import load_world
 
 
@@ -59,54 +61,61 @@ class EpuckSimNode(Node):
                                "start the run once every node is up)")
         self.settings = SimSettings(control_period=self.control_period, ir_noise=noise, camera_noise=noise)
         self.config = load_world(self.world_file or None)
-        self.world = World(self.config, seed=self.seed, settings=self.settings)
+        self.sim = Simulation(self.config, self.seed, self.settings, StepperConfig(
+            lockstep=self.lockstep, lockstep_timeout=self.lockstep_timeout, resend_period=LOCKSTEP_RESEND,
+            cmd_timeout=self.cmd_timeout))
         self.add_on_set_parameters_callback(self._on_parameters)
-
-        def pub(msg_type, topic, profile):
-            return self.create_publisher(msg_type, topic, profile, event_callbacks=qos.no_event_handlers_pub())
-        self.pub_clock = pub(ClockMsg, topics.CLOCK, qos.CLOCK)
-        self.pub_ir = [pub(Range, topics.IR[name], qos.SENSOR_PUBLISH) for name in epuck.IR_NAMES]
-        self.pub_image = pub(Image, topics.CAMERA_IMAGE, qos.SENSOR_PUBLISH)
-        self.pub_info = pub(CameraInfo, topics.CAMERA_INFO, qos.SENSOR_PUBLISH)
-        self.pub_odom = pub(Odometry, topics.ODOM, qos.SENSOR_PUBLISH)
-        self.pub_truth = pub(Odometry, topics.SIM_GROUND_TRUTH, qos.SENSOR_PUBLISH)
-        self.pub_collisions = pub(UInt32, topics.SIM_COLLISIONS, qos.COMMAND)
-        self.pub_distance = pub(Float64, topics.SIM_TARGET_DISTANCE, qos.COMMAND)
-        self.pub_reached = pub(Bool, topics.SIM_TARGET_REACHED, qos.COMMAND)
-        self.pub_topdown = pub(Image, topics.SIM_TOPDOWN, qos.SENSOR_PUBLISH)
-        self.stamped = stamped
-        self.create_subscription(TwistStamped if stamped else Twist, topics.CMD_VEL, self._on_cmd, qos.COMMAND)
-        self.create_service(Trigger, topics.SIM_RESET, self._on_reset)
-        self.create_service(SetBool, topics.SIM_PAUSE, self._on_pause)
-
-        self._last_frame: list = []           # (publisher, message) of the frame last sent
-        self._last_sent = 0.0
+        self._make_endpoints(stamped)
         self._info = self._camera_info()
+        self._last_frame: list = []           # (publisher, message) of the frame last sent
+        self._last_topdown_ns = -10**18
         self.paused = start_paused
-        self._restart()
-        steady = Clock(clock_type=ClockType.STEADY_TIME)
-        if self.rtf > 0:
-            period = self.control_period / self.rtf
-        elif self.lockstep:
-            # Steps follow the answers (see _on_cmd); the timer only resends and times out,
-            # so the simulator does not spin a core away from the nodes it waits for.
-            period = LOCKSTEP_RESEND / 4
-        else:
-            period = 0.0
-        self.timer = self.create_timer(period, self._tick, clock=steady)
+        self._publish_frame()
+        self._start_stepping()
         self.get_logger().info(
             f"world {self.config.file} (seed {self.seed}), control period {self.control_period * 1e3:.0f} ms, "
             f"real-time factor {self.rtf or 'max'}{', lockstep' if self.lockstep else ''}"
             f"{', paused until sim/pause false' if start_paused else ''}; "
             f"cmd_vel as {'TwistStamped' if stamped else 'Twist'}")
 
-    # ---- state -----------------------------------------------------------------------
-    def _restart(self) -> None:
-        self._last_cmd_ns: int | None = None
-        self._awaiting_since: float | None = None
-        self._last_topdown_ns = -10**18
-        self._publish_frame()
+    @property
+    def world(self):
+        return self.sim.world
 
+    def _make_endpoints(self, stamped: bool) -> None:
+        def pub(msg_type, topic, profile=qos.RELIABLE):
+            return self.create_publisher(msg_type, topic, profile, event_callbacks=qos.no_event_handlers_pub())
+        self.pub_clock = pub(ClockMsg, topics.CLOCK, qos.CLOCK)
+        self.pub_ir = [pub(Range, topics.IR[name]) for name in epuck.IR_NAMES]
+        self.pub_image = pub(Image, topics.CAMERA_IMAGE)
+        self.pub_info = pub(CameraInfo, topics.CAMERA_INFO)
+        self.pub_odom = pub(Odometry, topics.ODOM)
+        self.pub_truth = pub(Odometry, topics.SIM_GROUND_TRUTH)
+        self.pub_collisions = pub(UInt32, topics.SIM_COLLISIONS)
+        self.pub_distance = pub(Float64, topics.SIM_TARGET_DISTANCE)
+        self.pub_reached = pub(Bool, topics.SIM_TARGET_REACHED)
+        self.pub_topdown = pub(Image, topics.SIM_TOPDOWN)
+        self.stamped = stamped
+        self.create_subscription(TwistStamped if stamped else Twist, topics.CMD_VEL, self._on_cmd, qos.RELIABLE)
+        self.create_service(Trigger, topics.SIM_RESET, self._on_reset)
+        self.create_service(SetBool, topics.SIM_PAUSE, self._on_pause)
+
+    def _start_stepping(self) -> None:
+        """Pace the steps: a steady-clock timer at real time x rtf; as fast as possible in
+        lockstep, a step the moment each answer arrives (the timer only resends and times
+        out); as fast as possible free-running, a guard condition that each step triggers
+        again, so the executor still serves everything else between steps."""
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._again = None
+        if self.rtf > 0:
+            self.timer = self.create_timer(self.control_period / self.rtf, self._tick, clock=steady)
+        elif self.lockstep:
+            self.timer = self.create_timer(LOCKSTEP_RESEND / 4, self._tick, clock=steady)
+        else:
+            self._again = self.create_guard_condition(self._tick)
+            self._again.trigger()
+
+    # ---- state -----------------------------------------------------------------------
     def _on_parameters(self, params) -> SetParametersResult:
         for p in params:
             if p.name == "seed":
@@ -118,23 +127,19 @@ class EpuckSimNode(Node):
     # ---- inputs ----------------------------------------------------------------------
     def _on_cmd(self, msg) -> None:
         twist = msg.twist if self.stamped else msg
-        v, omega = twist.linear.x, twist.angular.z
-        if not (math.isfinite(v) and math.isfinite(omega)):
-            self.get_logger().warn(f"ignoring a non-finite command on {topics.CMD_VEL} "
-                                   f"(linear.x {v}, angular.z {omega})", throttle_duration_sec=2.0)
+        try:
+            answered = self.sim.command(twist.linear.x, twist.angular.z,
+                                        stamp_ns(msg.header.stamp) if self.stamped else None)
+        except ValueError as err:
+            self.get_logger().warn(f"ignoring a command on {topics.CMD_VEL}: {err}", throttle_duration_sec=2.0)
             return
-        self.world.set_wheel_speeds(*epuck.wheels_from_twist(v, omega))
-        self._last_cmd_ns = self.world.time_ns
-        if self._awaiting_since is not None:
-            # A plain Twist answers the frame it follows; a stamped one must carry its stamp.
-            if not self.stamped or stamp_ns(msg.header.stamp) == self.world.time_ns:
-                self._awaiting_since = None
-                if self.rtf == 0:
-                    self._tick()         # as fast as possible: step the moment the answer is in
+        if answered and self.rtf == 0:
+            self._tick()             # as fast as possible: step the moment the answer is in
 
     def _on_reset(self, request, response):
-        self.world = World(self.config, seed=self.seed, settings=self.settings)
-        self._restart()
+        self.sim.reset(self.seed)
+        self._last_topdown_ns = -10**18
+        self._publish_frame()
         response.success = True
         response.message = f"reset to the start of {self.config.file} with seed {self.seed}"
         self.get_logger().info(response.message)
@@ -146,8 +151,9 @@ class EpuckSimNode(Node):
             # Whoever joined during the pause missed the current frame: send it again, and
             # give the lockstep answer its full time from now.
             self._resend()
-            if self._awaiting_since is not None:
-                self._awaiting_since = time.monotonic()
+            self.sim.stepper.resumed(time.monotonic())
+            if self._again is not None:
+                self._again.trigger()
         response.success = True
         response.message = "paused" if self.paused else "running"
         self.get_logger().info(f"simulation {response.message} at t = {self.world.time:.3f} s")
@@ -157,56 +163,53 @@ class EpuckSimNode(Node):
     def _tick(self) -> None:
         if self.paused:
             return
-        if self._awaiting_since is not None:
-            now = time.monotonic()
-            if now - self._awaiting_since < self.lockstep_timeout:
-                if now - self._last_sent > LOCKSTEP_RESEND:
-                    self._resend()           # a controller that joined late missed it
-                return
+        action = self.sim.stepper.next_action(time.monotonic())
+        if action is Action.WAIT:
+            return
+        if action is Action.RESEND:
+            self._resend()           # a controller that joined late missed it
+            return
+        if action is Action.STEP_LATE:
             self.get_logger().warn(f"lockstep: no command for the frame at t = {self.world.time:.3f} s "
                                    f"within {self.lockstep_timeout} s; stepping anyway",
                                    throttle_duration_sec=5.0)
-        if self._last_cmd_ns is None or self.world.time_ns - self._last_cmd_ns > self.cmd_timeout * 1e9:
-            self.world.set_wheel_speeds(0.0, 0.0)        # command watchdog, as the Webots driver
-        self.world.step()
+        self.sim.step()
         self._publish_frame()
+        if self._again is not None:
+            self._again.trigger()
 
     def _resend(self) -> None:
         """The last frame again, same stamp and data (no new noise is drawn)."""
         for pub, msg in self._last_frame:
             pub.publish(msg)
-        self._last_sent = time.monotonic()
+        self.sim.stepper.resent(time.monotonic())
 
     def _publish_frame(self) -> None:
-        w = self.world
-        now = stamp(w.time_ns)
+        f = self.sim.frame()
+        now = stamp(f.time_ns)
         clock = ClockMsg()
         clock.clock = now
         frame = [(self.pub_clock, clock)]
-        reading = w.read_ir()
-        frame += [(pub, self._range(name, now, r))
-                  for pub, name, r in zip(self.pub_ir, epuck.IR_NAMES, reading.range)]
+        frame += [(pub, self._range(name, now, r)) for pub, name, r in zip(self.pub_ir, epuck.IR_NAMES, f.ir.range)]
         img = Image()
         img.header.stamp, img.header.frame_id = now, frames.CAMERA
         img.height, img.width = epuck.CAMERA_HEIGHT, epuck.CAMERA_WIDTH
         img.encoding, img.is_bigendian, img.step = "rgb8", 0, 3 * epuck.CAMERA_WIDTH
-        img.data = w.camera_image().tobytes()
+        img.data = f.image.tobytes()
         self._info.header.stamp = now
-        distance = w.target_distance()
         frame += [(self.pub_image, img), (self.pub_info, self._info),
                   (self.pub_odom, self._odometry(now)), (self.pub_truth, self._ground_truth(now)),
-                  (self.pub_collisions, UInt32(data=w.collisions)),
-                  (self.pub_distance, Float64(data=distance)),
-                  (self.pub_reached, Bool(data=distance <= w.config.reach_distance))]
+                  (self.pub_collisions, UInt32(data=self.world.collisions)),
+                  (self.pub_distance, Float64(data=f.target_distance)),
+                  (self.pub_reached, Bool(data=f.target_reached))]
         for pub, msg in frame:
             pub.publish(msg)
         self._last_frame = frame
         if (self.topdown_period > 0 and self.pub_topdown.get_subscription_count() > 0
-                and w.time_ns - self._last_topdown_ns >= self.topdown_period * 1e9):
-            self._last_topdown_ns = w.time_ns
+                and f.time_ns - self._last_topdown_ns >= self.topdown_period * 1e9):
+            self._last_topdown_ns = f.time_ns
             self.pub_topdown.publish(self._topdown(now))
-        if self.lockstep:
-            self._awaiting_since = self._last_sent = time.monotonic()
+        self.sim.stepper.frame_sent(time.monotonic())
 
     # ---- messages --------------------------------------------------------------------
     @staticmethod

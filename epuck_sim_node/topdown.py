@@ -123,7 +123,7 @@ def save_png(world: World, file: str | Path, px_per_m: float = 400.0, **kwargs) 
     matplotlib.use("Agg")
     import matplotlib.image as mpimg
 
-    from ann_core import atomic
+    from safeio import atomic
     buf = io.BytesIO()
     mpimg.imsave(buf, render(world, px_per_m, **kwargs), format="png")
     return atomic.write_bytes(file, buf.getvalue())

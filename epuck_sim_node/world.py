@@ -66,7 +66,7 @@ def _wall_box(a, b, half: float, outward: bool) -> list[tuple[float, float]]:
 @dataclass(frozen=True)
 class IrReading:
     raw: np.ndarray              # (8,) raw values ps0..ps7, 0..4095
-    range: np.ndarray            # (8,) m, +inf when nothing is within range
+    range: np.ndarray            # (8,) float32 m, +inf when nothing is within range (Range's precision)
     true_distance: np.ndarray    # (8,) m, the ray's exact hit distance (inf: none)
 
 
@@ -279,8 +279,9 @@ class World:
             raw = raw * (1.0 + epuck.ir_noise_fraction(d) * self.rng.standard_normal(raw.shape))
         raw = np.clip(raw, 0.0, epuck.IR_TABLE_RAW[0])
         # The Webots driver's range: the noisy raw value read back through the table;
-        # +inf where nothing is within range (REP 117).
-        ranges = np.where(np.isfinite(dist), epuck.ir_distance(raw), math.inf)
+        # +inf where nothing is within range (REP 117).  In float32, as sensor_msgs/Range
+        # carries it: every consumer sees the same value, in a message or not.
+        ranges = np.where(np.isfinite(dist), epuck.ir_distance(raw), math.inf).astype(np.float32)
         return IrReading(raw=raw, range=ranges, true_distance=dist)
 
     def camera_image(self) -> np.ndarray:

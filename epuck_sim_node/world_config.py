@@ -30,12 +30,12 @@ from typing import Any
 
 import numpy as np
 
-from ann_core import fields as F
+from safeio import fields as F
 from epuck_common.epuck import BODY_RADIUS
-from ann_core.errors import AnnInputError, did_you_mean
-from ann_core.yamlfile import Source, read_yaml
+from safeio.errors import InputError, did_you_mean
+from safeio.yamlfile import Source, read_yaml
 
-InputError = AnnInputError
+InputError = InputError
 
 COLORS = {
     "red": (0.9, 0.1, 0.1), "green": (0.1, 0.8, 0.1), "blue": (0.1, 0.2, 0.9),

@@ -4,7 +4,7 @@ from __future__ import annotations
 import textwrap
 
 from ann_core.script import ScriptSpec, parse_script
-from ann_core.yamlfile import parse_yaml
+from safeio.yamlfile import parse_yaml
 
 
 def script(text: str, file: str = "test-script.yml") -> ScriptSpec:

@@ -5,9 +5,9 @@ from hypothesis import strategies as st
 
 from ann_core.case import parse_row
 from ann_core.cli import main
-from ann_core.errors import AnnInputError
+from safeio.errors import InputError
 from ann_core.script import parse_script
-from ann_core.yamlfile import Source, parse_yaml
+from safeio.yamlfile import Source, parse_yaml
 
 GOOD_SCRIPT = """\
 layers:
@@ -166,7 +166,7 @@ def test_rows_round_trip(values):
 def test_any_row_text_parses_or_is_a_clean_error(text):
     try:
         row, _ = parse_row(Source("f", None), "r", text)
-    except AnnInputError as err:
+    except InputError as err:
         assert str(err).startswith("f: r: ")
     else:
         assert len(row) >= 1 and all(abs(v) < float("inf") for v in row)
@@ -196,6 +196,6 @@ def test_any_value_anywhere_gives_a_script_or_a_clean_error(section, value):
     text = yaml.safe_dump(data)
     try:
         parse_script(parse_yaml(text, "fuzz.yml"))
-    except AnnInputError as err:
+    except InputError as err:
         assert str(err).startswith("fuzz.yml")
         assert "\n" not in str(err)

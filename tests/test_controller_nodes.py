@@ -22,7 +22,7 @@ from seek_node.seek_node import SeekNode
 from test_controller_logic import image_for
 
 
-def first(node, msg_type, topic, n=1, qos_profile=qos.COMMAND, where=lambda m: True):
+def first(node, msg_type, topic, n=1, qos_profile=qos.RELIABLE, where=lambda m: True):
     fut, got = Future(), []
 
     def cb(msg):
@@ -35,7 +35,7 @@ def first(node, msg_type, topic, n=1, qos_profile=qos.COMMAND, where=lambda m: T
 
 
 def ranges(probe):
-    return {name: probe.create_publisher(Range, name, qos.SENSOR_PUBLISH) for name in epuck.IR_NAMES}
+    return {name: probe.create_publisher(Range, name, qos.RELIABLE) for name in epuck.IR_NAMES}
 
 
 def send_frame(pubs, t: Time, row, skip=()):
@@ -82,7 +82,7 @@ def test_avoid_node_waits_for_all_six_readings(add_node, spin_until, executor):
     probe = add_node("probe")
     pubs = ranges(probe)
     got = []
-    probe.create_subscription(JointState, "avoid/wheels", got.append, qos.COMMAND)
+    probe.create_subscription(JointState, "avoid/wheels", got.append, qos.RELIABLE)
     # wait until all six subscriptions are matched
     ready = Future()
     spin_until(ready, timeout=10.0, on_tick=lambda: all(p.get_subscription_count() for n, p in pubs.items()
@@ -127,7 +127,7 @@ def send_image(pub, t, row, encoding="rgb8", data=None, step=None):
 def test_seek_node_answers_an_image_with_its_stamp(add_node, spin_until, encoding):
     add_node(SeekNode)
     probe = add_node("probe")
-    pub = probe.create_publisher(Image, "camera/image_raw", qos.SENSOR_PUBLISH)
+    pub = probe.create_publisher(Image, "camera/image_raw", qos.RELIABLE)
     out = first(probe, JointState, "seek/wheels")
     row = [0, 0, 0, 0, 1]                                  # green block on the right
     [msg] = spin_until(out, timeout=10.0, on_tick=repeat_until(out, lambda: send_image(pub, Time(sec=7), row, encoding)))
@@ -139,7 +139,7 @@ def test_seek_node_answers_an_image_with_its_stamp(add_node, spin_until, encodin
 def test_seek_node_refuses_malformed_images_and_runs_on(add_node, spin_until):
     add_node(SeekNode)
     probe = add_node("probe")
-    pub = probe.create_publisher(Image, "camera/image_raw", qos.SENSOR_PUBLISH)
+    pub = probe.create_publisher(Image, "camera/image_raw", qos.RELIABLE)
     out = first(probe, JointState, "seek/wheels")
 
     def send():
@@ -156,19 +156,15 @@ def arbiter(add_node, **params):
 
 
 def test_arbiter_fuses_the_pair_of_one_frame(add_node, spin_until):
-    node = arbiter(add_node)
+    arbiter(add_node)
     probe = add_node("probe")
-    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.COMMAND)
-    seek = probe.create_publisher(JointState, "seek/wheels", qos.COMMAND)
+    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.RELIABLE)
+    seek = probe.create_publisher(JointState, "seek/wheels", qos.RELIABLE)
     t = Time(sec=5)
     out = first(probe, Twist, "cmd_vel")
-    # The seek layer must have been heard from: until then the arbiter drives on avoidance
-    # alone rather than wait for a layer that may not exist.
-    heard = Future()
-    spin_until(heard, timeout=10.0, on_tick=repeat_until(heard, lambda: (
-        seek.publish(suggestion.make(Time(sec=4, nanosec=936_000_000), 0.0, 0.0)),   # the frame before
-        node._last_seek_ns is not None and heard.set_result(1))))
 
+    # Whichever arrives first, the frame waits for its partner: a seek layer never heard
+    # from gets its grace counted from the first frame.  Resent pairs are answered once.
     def send():
         seek.publish(suggestion.make(t, 1.0, 0.3))
         avoid.publish(suggestion.make(t, 0.0, 0.0))
@@ -181,10 +177,10 @@ def test_arbiter_fuses_the_pair_of_one_frame(add_node, spin_until):
 def test_arbiter_waits_for_the_seek_answer_of_the_same_frame(add_node, spin_until, executor):
     arbiter(add_node, cmd_vel_stamped=True)
     probe = add_node("probe")
-    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.COMMAND)
-    seek = probe.create_publisher(JointState, "seek/wheels", qos.COMMAND)
+    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.RELIABLE)
+    seek = probe.create_publisher(JointState, "seek/wheels", qos.RELIABLE)
     got = []
-    probe.create_subscription(TwistStamped, "cmd_vel", got.append, qos.COMMAND)
+    probe.create_subscription(TwistStamped, "cmd_vel", got.append, qos.RELIABLE)
     ready = Future()
     spin_until(ready, timeout=10.0, on_tick=lambda: avoid.get_subscription_count() and seek.get_subscription_count()
                and not ready.done() and ready.set_result(1))
@@ -203,11 +199,11 @@ def test_arbiter_waits_for_the_seek_answer_of_the_same_frame(add_node, spin_unti
 
 
 def test_arbiter_drives_on_avoidance_alone_when_seek_is_stale(add_node, spin_until):
-    node = arbiter(add_node)
+    arbiter(add_node, cmd_vel_stamped=True)
     probe = add_node("probe")
-    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.COMMAND)
+    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.RELIABLE)
     got = []
-    probe.create_subscription(Twist, "cmd_vel", got.append, qos.COMMAND)
+    probe.create_subscription(TwistStamped, "cmd_vel", got.append, qos.RELIABLE)
     frame = [0]
 
     def send():
@@ -218,18 +214,19 @@ def test_arbiter_drives_on_avoidance_alone_when_seek_is_stale(add_node, spin_unt
     done = Future()
     tick = repeat_until(done, send)
     spin_until(done, timeout=10.0, on_tick=lambda: (tick(), got and not done.done() and done.set_result(1)))
-    assert node._last_sent_ns - node._first_avoid_ns > 0.5e9
-    assert (got[0].linear.x, got[0].angular.z) == pytest.approx(Fusion().twist((1.0, 0.7), (0.0, 0.0)))
+    first_sent = 4 * 10**9 + 64_000_000
+    assert got[0].header.stamp.sec * 10**9 + got[0].header.stamp.nanosec - first_sent > 0.5e9
+    assert (got[0].twist.linear.x, got[0].twist.angular.z) == pytest.approx(Fusion().twist((1.0, 0.7), (0.0, 0.0)))
 
 
 def test_watchdog_stops_the_robot_and_resumes(add_node, spin_until, executor, capfd):
-    node = arbiter(add_node)
+    arbiter(add_node)
     probe = add_node("probe")
     clock = probe.create_publisher(Clock, "/clock", qos.CLOCK)
-    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.COMMAND)
+    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.RELIABLE)
     cmds = []
-    probe.create_subscription(Twist, "cmd_vel", cmds.append, qos.COMMAND)
-    now = [0]
+    probe.create_subscription(Twist, "cmd_vel", cmds.append, qos.RELIABLE)
+    now, last_avoid = [0], [0]
 
     def tick(avoid_alive: bool):
         now[0] += 64_000_000
@@ -237,6 +234,7 @@ def test_watchdog_stops_the_robot_and_resumes(add_node, spin_until, executor, ca
         clock.publish(Clock(clock=t))
         if avoid_alive:
             avoid.publish(suggestion.make(t, 0.0, 0.0))
+            last_avoid[0] = now[0]
 
     def phase(avoid_alive: bool, done):
         """Advance sim time one frame every few spins (so that nothing queues up), until done()."""
@@ -251,14 +249,13 @@ def test_watchdog_stops_the_robot_and_resumes(add_node, spin_until, executor, ca
         return spin_until(fut, timeout=10.0, on_tick=on_tick)
 
     phase(True, lambda: cmds and cmds[-1].linear.x > 0.1)
-    assert not node.stopped
-    stopped_at = phase(False, lambda: node.stopped and cmds[-1].linear.x == 0.0)
-    assert stopped_at - node._last_avoid_ns > 0.5e9           # only after the timeout
+    stopped_at = phase(False, lambda: cmds[-1].linear.x == 0.0)
+    assert stopped_at - last_avoid[0] > 0.5e9               # only after the timeout
     assert cmds[-1].angular.z == 0.0
-    phase(True, lambda: not node.stopped and cmds[-1].linear.x > 0.1)
+    phase(True, lambda: cmds[-1].linear.x > 0.1)
     n = len(cmds)
     phase(True, lambda: len(cmds) >= n + 5)
-    assert not node.stopped and all(c.linear.x > 0.1 for c in cmds[n:])
+    assert all(c.linear.x > 0.1 for c in cmds[n:])
     log = capfd.readouterr().err
     assert log.count("stopping the robot") == 1 and log.count("the avoidance layer is back") == 1
 
@@ -266,7 +263,7 @@ def test_watchdog_stops_the_robot_and_resumes(add_node, spin_until, executor, ca
 def test_arbiter_ignores_malformed_suggestions(add_node, spin_until):
     arbiter(add_node)
     probe = add_node("probe")
-    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.COMMAND)
+    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.RELIABLE)
     out = first(probe, Twist, "cmd_vel")
 
     frame = [0]

@@ -145,7 +145,7 @@ def test_killing_avoid_node_stops_the_robot_then_it_is_restarted_and_drives_on(a
         assert run.wait_exit() == 0
         metrics = json.loads((tmp_path / "metrics.json").read_text())
         assert metrics["reached_target"] is True
-        assert not any("Traceback" in line for line in run.lines)
+        assert not any("Traceback" in line for line in run.lines), "\n".join(run.lines)
     finally:
         run.kill()
 

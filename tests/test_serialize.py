@@ -6,7 +6,7 @@ import pytest
 
 from ann_core import serialize
 from ann_core.case import load_case
-from ann_core.errors import AnnInputError
+from safeio.errors import InputError
 from ann_core.network import Ann, generate
 
 from helpers import script
@@ -83,7 +83,7 @@ def _saved_text(tmp_path) -> str:
 def test_bad_network_files_are_refused(tmp_path, mutate, field, words):
     bad = tmp_path / "bad.yml"
     bad.write_text(mutate(_saved_text(tmp_path)))
-    with pytest.raises(AnnInputError) as err:
+    with pytest.raises(InputError) as err:
         serialize.load(bad)
     assert err.value.path == field and words in str(err.value)
     assert str(bad) in str(err.value)
@@ -94,7 +94,7 @@ def test_nan_weights_are_refused(tmp_path):
     import re
     bad = tmp_path / "nan.yml"
     bad.write_text(re.sub(r"(weights:\n\s*- \[)[-0-9.e]+", r"\1.nan", text, count=1))
-    with pytest.raises(AnnInputError) as err:
+    with pytest.raises(InputError) as err:
         serialize.load(bad)
     assert "finite" in str(err.value) and err.value.path.startswith("links.input_hidden.weights")
     assert err.value.line is not None
@@ -105,7 +105,7 @@ def test_saving_nan_leaves_the_old_file_and_no_temporaries(tmp_path):
     path = serialize.save(net, tmp_path / "net.yml")
     before = path.read_bytes()
     net.links["hidden_output"].W[0, 0] = np.nan
-    with pytest.raises(AnnInputError):
+    with pytest.raises(InputError):
         serialize.save(net, path)
     assert path.read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["net.yml"]
@@ -118,7 +118,7 @@ def test_save_is_atomic_when_writing_fails(tmp_path, monkeypatch):
 
     def broken_replace(src, dst):
         raise OSError(28, "No space left on device")
-    from ann_core import atomic
+    from safeio import atomic
     monkeypatch.setattr(atomic.os, "replace", broken_replace)
     net.links["hidden_output"].W[0, 0] += 1.0
     with pytest.raises(OSError):

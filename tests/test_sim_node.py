@@ -10,6 +10,7 @@ import pytest
 from geometry_msgs.msg import Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, Range
@@ -92,7 +93,7 @@ def test_a_twist_moves_the_robot(add_node, spin_until):
     # use_sim_time must not stall the simulator: its own timer runs on the steady clock
     s = sim(add_node, use_sim_time=True)
     probe = add_node("probe")
-    cmd = probe.create_publisher(Twist, "cmd_vel", qos.COMMAND)
+    cmd = probe.create_publisher(Twist, "cmd_vel", qos.RELIABLE)
     x0 = s.world.pose[0]
     moved = Future()
 
@@ -111,7 +112,7 @@ def test_ground_truth_and_odometry_follow_the_robot(add_node, spin_until):
     sim(add_node, world=str(os.path.join(os.path.dirname(epuck.__file__), "..", "epuck_sim_node",
                                               "worlds", "walls_only.yml")))
     probe = add_node("probe")
-    cmd = probe.create_publisher(Twist, "cmd_vel", qos.COMMAND)
+    cmd = probe.create_publisher(Twist, "cmd_vel", qos.RELIABLE)
     t = Twist()
     t.angular.z = 1.0
     truth = collect(probe, Odometry, "sim/ground_truth", n=40)
@@ -130,17 +131,19 @@ def test_ground_truth_and_odometry_follow_the_robot(add_node, spin_until):
 def test_reset_returns_to_the_start_with_a_new_seed(add_node, spin_until, executor):
     s = sim(add_node)
     probe = add_node("probe")
-    s.world.set_wheel_speeds(5.0, 5.0)
-    s._last_cmd_ns = 0
-    for _ in range(5):
-        s._tick()
-    assert s.world.time > 0
+    cmd = probe.create_publisher(Twist, "cmd_vel", qos.RELIABLE)
+    go = Twist()
+    go.linear.x = 0.1
+    start = tuple(map(float, s.config.robot_pose))
+    moved = Future()
+    spin_until(moved, timeout=10.0, on_tick=lambda: (cmd.publish(go), s.world.pose[:2] != start[:2]
+                                                       and not moved.done() and moved.set_result(1)))
     s.set_parameters([Parameter("seed", value=9)])
     client = probe.create_client(Trigger, "sim/reset")
     assert client.wait_for_service(timeout_sec=5.0)
     resp = spin_until(client.call_async(Trigger.Request()))
     assert resp.success and "seed 9" in resp.message
-    assert s.world.seed == 9 and s.world.pose == tuple(map(float, s.config.robot_pose))
+    assert s.world.seed == 9 and s.world.pose == start
 
 
 def test_pause_stops_time(add_node, spin_until):
@@ -162,38 +165,45 @@ def test_pause_stops_time(add_node, spin_until):
 def test_malformed_commands_are_ignored_and_the_node_runs_on(add_node, spin_until):
     s = sim(add_node)
     probe = add_node("probe")
-    cmd = probe.create_publisher(Twist, "cmd_vel", qos.COMMAND)
+    cmd = probe.create_publisher(Twist, "cmd_vel", qos.RELIABLE)
+    truth = collect(probe, Odometry, "sim/ground_truth", n=20)
     bad = Twist()
     bad.linear.x = float("nan")
     bad.angular.z = float("inf")
-    t0 = s.world.time
-    later = Future()
-
-    def tick():
-        cmd.publish(bad)
-        if s.world.time > t0 + 1.0 and not later.done():
-            later.set_result(True)
-    spin_until(later, timeout=10.0, on_tick=tick)
-    assert list(s.world.wheels) == [0.0, 0.0] and s._last_cmd_ns is None
+    spin_until(truth, timeout=10.0, on_tick=lambda: cmd.publish(bad))
+    last = truth.result()[-1]
+    assert last.header.stamp.sec * 10**9 + last.header.stamp.nanosec > 0       # time runs on
+    x, y, _ = s.config.robot_pose
+    assert (last.pose.pose.position.x, last.pose.pose.position.y) == pytest.approx((x, y), abs=1e-9)
+    assert last.twist.twist.linear.x == pytest.approx(0.0, abs=1e-9)
 
 
 def test_wheels_stop_when_commands_stop(add_node, spin_until):
-    s = sim(add_node)
-    s.world.set_wheel_speeds(5.0, 5.0)
-    s._last_cmd_ns = s.world.time_ns
-    # The first step that begins more than 0.5 s after the last command runs with the
-    # wheels stopped: steps begin at 0, 64, ..., 448 ms with the command, at 512 ms without.
-    for _ in range(8):
-        s._tick()
-    assert list(s.world.wheels) == [5.0, 5.0] and s.world.time_ns == 512_000_000
-    s._tick()
-    assert list(s.world.wheels) == [0.0, 0.0]
+    sim(add_node, real_time_factor=4.0)
+    probe = add_node("probe")
+    cmd = probe.create_publisher(Twist, "cmd_vel", qos.RELIABLE)
+    speeds = []
+
+    def on_truth(msg):
+        speeds.append((msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec, msg.twist.twist.linear.x))
+    probe.create_subscription(Odometry, "sim/ground_truth", on_truth, QoSProfile(depth=100))
+    go = Twist()
+    go.linear.x = 0.1
+    moving = Future()
+    spin_until(moving, timeout=10.0, on_tick=lambda: (cmd.publish(go), speeds and speeds[-1][1] > 0.09
+                                                        and not moving.done() and moving.set_result(1)))
+    last_cmd = speeds[-1][0]
+    stopped = Future()
+    spin_until(stopped, timeout=10.0, on_tick=lambda: speeds[-1][1] < 1e-3 and not stopped.done()
+               and stopped.set_result(speeds[-1][0]))
+    # the watchdog stops the wheels 0.5 s of sim time after the last command, not before
+    assert 0.5e9 <= stopped.result() - last_cmd <= 0.5e9 + 8 * 64_000_000
 
 
 def test_lockstep_waits_for_the_answer_to_each_frame(add_node, spin_until):
     s = sim(add_node, lockstep=True, lockstep_timeout=30.0)
     probe = add_node("probe")
-    cmd = probe.create_publisher(Twist, "cmd_vel", qos.COMMAND)
+    cmd = probe.create_publisher(Twist, "cmd_vel", qos.RELIABLE)
     frames = []
     answered = Future()
     answering = [True]
@@ -223,7 +233,7 @@ def test_stamped_commands_and_namespaces(add_node, spin_until):
                  parameter_overrides=[Parameter("real_time_factor", value=0.0),
                                       Parameter("cmd_vel_stamped", value=True)])
     probe = add_node("probe")
-    cmd = probe.create_publisher(TwistStamped, "/robot1/cmd_vel", qos.COMMAND)
+    cmd = probe.create_publisher(TwistStamped, "/robot1/cmd_vel", qos.RELIABLE)
     r = collect(probe, Range, "/robot1/ps3")
     spin_until(r)
     moved = Future()

@@ -4,12 +4,12 @@ import math
 import numpy as np
 import pytest
 
-from ann_core.errors import AnnInputError
+from safeio.errors import InputError
 from epuck_common import epuck
 from epuck_sim_node import topdown
 from epuck_sim_node.world import SimSettings, World
 from epuck_sim_node.world_config import Block, Wall, WorldConfig, load_world, parse_world, with_seed_layout
-from ann_core.yamlfile import parse_yaml
+from safeio.yamlfile import parse_yaml
 
 QUIET = SimSettings(ir_noise=False, camera_noise=False)
 
@@ -201,7 +201,7 @@ def test_the_default_world_is_the_reports_arena():
     ("robots: {pose: [0, 0]}\n", "robots", 1, "did you mean 'robot'"),
 ])
 def test_bad_world_files(text, path, line, words):
-    with pytest.raises(AnnInputError) as err:
+    with pytest.raises(InputError) as err:
         parse_world(parse_yaml(text, "w.yml"))
     assert err.value.path == path and err.value.line == line and words in str(err.value)
     assert str(err.value).startswith(f"w.yml:{line}: {path}: ")

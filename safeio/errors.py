@@ -1,6 +1,6 @@
-"""The one error type of ann_core: bad input, reported as a single line.
+"""The one error type: bad input, reported as a single line.
 
-Every problem with a script, case or network file is raised as `AnnInputError`, which
+Every problem with an input file (script, case, network, world) is raised as `InputError`, which
 knows the file, the YAML path of the field (`links.input_hidden.pre`) and, where the
 loader could find it, the line.  The command line prints `str(err)` and exits 2.
 """
@@ -10,7 +10,7 @@ import difflib
 from typing import Iterable
 
 
-class AnnInputError(Exception):
+class InputError(Exception):
     """Bad input: one line naming the file, the field and the line."""
 
     def __init__(self, message: str, *, file: str | None = None, path: str = "",

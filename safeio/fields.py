@@ -1,7 +1,7 @@
-"""Typed field readers shared by the script, case and network parsers.
+"""Typed field readers shared by the script, case, network and world parsers.
 
 Each reader takes the Source (for the error's file and line), the dotted path of the
-field and its raw value, and returns the typed value or raises one AnnInputError.
+field and its raw value, and returns the typed value or raises one InputError.
 """
 from __future__ import annotations
 

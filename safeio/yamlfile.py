@@ -14,7 +14,7 @@ from typing import Any
 
 import yaml
 
-from .errors import AnnInputError
+from .errors import InputError
 
 
 @dataclass
@@ -34,8 +34,8 @@ class Source:
                 return self.lines.get(path)
             path = path.rsplit(".", 1)[0]
 
-    def error(self, path: str, message: str) -> AnnInputError:
-        return AnnInputError(message, file=self.file, path=path, line=self.line(path))
+    def error(self, path: str, message: str) -> InputError:
+        return InputError(message, file=self.file, path=path, line=self.line(path))
 
 
 def _index(node: yaml.Node, prefix: str, lines: dict[str, int]) -> None:
@@ -52,7 +52,7 @@ def _index(node: yaml.Node, prefix: str, lines: dict[str, int]) -> None:
 
 
 def parse_yaml(text: str, file: str) -> Source:
-    """Parse YAML text; a syntax error becomes an AnnInputError with its line."""
+    """Parse YAML text; a syntax error becomes an InputError with its line."""
     try:
         data = yaml.safe_load(text)
         root = yaml.compose(text, Loader=yaml.SafeLoader)
@@ -60,9 +60,9 @@ def parse_yaml(text: str, file: str) -> Source:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else None
         problem = exc.problem or exc.context or "invalid YAML"
-        raise AnnInputError(f"invalid YAML: {problem}", file=file, line=line) from None
+        raise InputError(f"invalid YAML: {problem}", file=file, line=line) from None
     except yaml.YAMLError as exc:
-        raise AnnInputError(f"invalid YAML: {exc}", file=file) from None
+        raise InputError(f"invalid YAML: {exc}", file=file) from None
     lines: dict[str, int] = {}
     if root is not None:
         _index(root, "", lines)
@@ -70,12 +70,12 @@ def parse_yaml(text: str, file: str) -> Source:
 
 
 def read_yaml(path: str | Path) -> Source:
-    """Read and parse a YAML file; a missing or unreadable file is an AnnInputError."""
+    """Read and parse a YAML file; a missing or unreadable file is an InputError."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise AnnInputError("no such file", file=str(path)) from None
+        raise InputError("no such file", file=str(path)) from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise AnnInputError(f"cannot read: {exc}", file=str(path)) from None
+        raise InputError(f"cannot read: {exc}", file=str(path)) from None
     return parse_yaml(text, str(path))

@@ -1,0 +1,104 @@
+"""The arbiter as plain logic: pairing, staleness, resynchronisation and the watchdog.
+
+The clock is passed in (sim time in ns, as the node reads it), so the same class runs in
+the node, in the evaluation's fast path and in unit tests without ROS.
+
+Pairing: suggestions of one sensor frame carry the frame's stamp.  A frame's command is
+due as soon as both have arrived; when the seek layer is stale (nothing from it for
+`seek_timeout` s of stamps, or nothing at all for that long since the first frame), on the
+avoidance suggestion alone (S = 0).  Each frame is answered once.
+
+Time going backwards (a simulator reset, a replayed bag): an avoidance suggestion older
+than the last frame answered means a new run; the arbiter forgets the old one and says so.
+(Avoidance suggestions arrive in stamp order.  A seek suggestion older than the last frame
+answered may be a late one or the first of a new run: it is kept, and forgotten with the
+frames that can no longer complete.)
+
+Safety beyond the report: when no avoidance suggestion has arrived for `avoid_timeout` s
+(by the clock, whatever the stamps say), the robot must not drive: `watchdog()` says
+stop, and the arbiter drives on as soon as the layer is back.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+from epuck_common.stamp_join import StampJoin
+
+from .fusion import Fusion
+
+NO_SEEK = (0.0, 0.0)
+AVOID, SEEK = "avoid", "seek"
+
+
+@dataclass(frozen=True)
+class ArbiterConfig:
+    fusion: Fusion = field(default_factory=Fusion)
+    avoid_timeout: float = 0.5      # s without an avoidance suggestion before the robot stops
+    seek_timeout: float = 0.5       # s of stamps without a seek suggestion: drive on avoidance alone
+
+
+class Arbiter:
+    def __init__(self, config: ArbiterConfig = ArbiterConfig(), log: Callable[[str, str], None] = lambda level, text: None) -> None:
+        self.config = config
+        self.log = log                     # log(level, text), level "info" or "warn": the node's logger
+        self.stopped = False               # the watchdog is holding the robot
+        self._heard_ns: int | None = None  # clock time of the newest avoidance suggestion
+        self._join = StampJoin(parts=2)
+        self._start_run()
+
+    def _start_run(self) -> None:
+        self._first_ns: int | None = None        # stamp of the first avoidance suggestion
+        self._last_seek_ns: int | None = None    # stamp of the newest seek suggestion
+        self._last_sent_ns: int | None = None    # stamp of the last frame answered
+
+    # ---- inputs: each returns the frame's (v, omega) when it is due, else None -------
+    def avoid(self, t: int, values: tuple[float, float], now: int) -> tuple[float, float] | None:
+        if self._last_sent_ns is not None and t < self._last_sent_ns:
+            self.log("info", f"stamps went back from {self._last_sent_ns * 1e-9:.3f} s to {t * 1e-9:.3f} s: "
+                     f"a new run, pairing starts over")
+            self._join.forget_after(t)           # the old run's; the new run's seek parts stay
+            self._start_run()
+        self._heard_ns = now
+        if self.stopped:
+            self.stopped = False
+            self.log("info", "the avoidance layer is back: driving on")
+        if self._first_ns is None:
+            self._first_ns = t
+        return self._offer(t, AVOID, values)
+
+    def seek(self, t: int, values: tuple[float, float]) -> tuple[float, float] | None:
+        self._last_seek_ns = t if self._last_seek_ns is None else max(t, self._last_seek_ns)
+        return self._offer(t, SEEK, values)
+
+    def watchdog(self, now: int) -> bool:
+        """True when the robot must be stopped: the avoidance layer has been silent too long
+        (a layer never heard from gets its timeout counted from clock 0)."""
+        since = self._heard_ns if self._heard_ns is not None else 0
+        if now - since <= self.config.avoid_timeout * 1e9:
+            return False
+        if not self.stopped:
+            self.stopped = True
+            what = ("no avoidance suggestion yet" if self._heard_ns is None else
+                    f"no avoidance suggestion for {(now - self._heard_ns) * 1e-9:.2f} s")
+            self.log("warn", f"{what} (timeout {self.config.avoid_timeout:g} s): stopping the robot")
+        return True
+
+    # ---- pairing ----------------------------------------------------------------------
+    def _seek_stale(self, t: int) -> bool:
+        # A seek layer never heard from gets the same grace, counted from the first frame:
+        # so the first frames of a run wait for it too, and a run is the same every time.
+        last = self._last_seek_ns if self._last_seek_ns is not None else self._first_ns
+        return t - last > self.config.seek_timeout * 1e9
+
+    def _offer(self, t: int, part: str, values) -> tuple[float, float] | None:
+        frame = self._join.add(t, part, values)
+        if self._last_sent_ns is not None and t <= self._last_sent_ns:
+            return None                              # answered already (or older)
+        if AVOID not in frame:
+            return None
+        if SEEK not in frame and not self._seek_stale(t):
+            return None                              # the seek layer's answer is on its way
+        self._join.take(t)
+        self._last_sent_ns = t
+        return self.config.fusion.twist(frame[AVOID], frame.get(SEEK, NO_SEEK))

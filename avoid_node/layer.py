@@ -1,0 +1,38 @@
+"""Layer 1 of the report's controller, as plain logic: six IR ranges in, a suggestion out.
+
+The node, the evaluation's fast path and the in-process runner all call this class; no
+copy of the rule lives anywhere else.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ann_core.network import Ann
+from epuck_common import epuck
+from epuck_common.networks import load_layer_network, packaged
+
+from .preprocess import DEFAULT_THRESHOLD, binary_inputs
+
+INPUTS = epuck.FRONT_SIX                        # ps5 ps6 ps7 ps0 ps1 ps2, left to right
+# indices of those sensors in the simulator's ps0..ps7 order
+FRONT = np.array([epuck.IR_NAMES.index(n) for n in INPUTS])
+
+
+class AvoidanceLayer:
+    def __init__(self, network: Ann, threshold: float = DEFAULT_THRESHOLD) -> None:
+        self.net = network
+        self.threshold = threshold
+
+    @classmethod
+    def from_file(cls, path: str | None = None, threshold: float = DEFAULT_THRESHOLD) -> "AvoidanceLayer":
+        """The network in `path` (default: the shipped one), checked to be 6-in 2-out."""
+        return cls(load_layer_network(path or packaged("avoidance"), len(INPUTS), 2, "avoidance"), threshold)
+
+    def suggest(self, ranges: np.ndarray) -> tuple[float, float]:
+        """(6,) ranges in m, in INPUTS order -> (left, right), the network's outputs."""
+        left, right = self.net.run(binary_inputs(ranges, self.threshold))
+        return float(left), float(right)
+
+    def suggest_all(self, ranges8: np.ndarray) -> tuple[float, float]:
+        """The same from all eight ranges in ps0..ps7 order."""
+        return self.suggest(np.asarray(ranges8)[FRONT])

@@ -1,0 +1,80 @@
+"""The system in one table: which nodes, from which package, with which parameters.
+
+The launcher (four processes), the in-process runner (one executor) and the evaluation's
+`--ros` path all build the system from `SYSTEM`; adding a layer is one row here.
+"""
+from __future__ import annotations
+
+import importlib
+import math
+from dataclasses import dataclass
+from typing import Any, Callable
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """What a run is asked for: the launcher's options, the in-process runner's arguments."""
+    world: str | None = None          # world file; None: the packaged default world
+    seed: int = 0
+    rtf: float = 1.0                  # real-time factor; 0: as fast as possible
+    lockstep: bool = False
+    cmd_vel_stamped: bool = False
+    start_paused: bool = False        # the launcher starts the run once every node is up
+
+
+@dataclass(frozen=True)
+class NodeSpec:
+    name: str                                        # the node's name in the graph
+    package: str                                     # started as `python -m <package>`
+    node_class: str                                  # "module:Class", a Node taking **kwargs
+    sim_time: bool                                   # runs on the simulator's /clock
+    params: Callable[[RunOptions], dict[str, Any]]   # its parameters for a run
+
+    def parameters(self, run: RunOptions) -> dict[str, Any]:
+        p = dict(self.params(run))
+        if self.sim_time:
+            p["use_sim_time"] = True
+        return p
+
+    def load(self) -> type:
+        module, cls = self.node_class.split(":")
+        return getattr(importlib.import_module(module), cls)
+
+
+def _sim(run: RunOptions) -> dict[str, Any]:
+    p = {"seed": run.seed, "real_time_factor": float(run.rtf), "lockstep": run.lockstep,
+         "start_paused": run.start_paused, "cmd_vel_stamped": run.cmd_vel_stamped}
+    if run.world:
+        p["world"] = str(run.world)
+    return p
+
+
+SYSTEM: tuple[NodeSpec, ...] = (
+    NodeSpec("epuck_sim", "epuck_sim_node", "epuck_sim_node.sim_node:EpuckSimNode", False, _sim),
+    NodeSpec("avoid_node", "avoid_node", "avoid_node.avoid_node:AvoidNode", True, lambda run: {}),
+    NodeSpec("seek_node", "seek_node", "seek_node.seek_node:SeekNode", True, lambda run: {}),
+    NodeSpec("arbiter_node", "arbiter_node", "arbiter_node.arbiter_node:ArbiterNode", True,
+             lambda run: {"cmd_vel_stamped": run.cmd_vel_stamped}),
+)
+
+
+def yaml_value(value: Any) -> str:
+    """A parameter value as `-p name:=VALUE` wants it: rcl reads VALUE as YAML, so a string
+    is single-quoted (any file name then stays a string: `123`, `a b`, `x#y`, `it's`)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value) if math.isfinite(value) else {math.inf: ".inf", -math.inf: "-.inf"}.get(value, ".nan")
+    if isinstance(value, int):
+        return str(value)
+    return "'" + str(value).replace("'", "''") + "'"
+
+
+def ros_args(spec: NodeSpec, run: RunOptions, namespace: str = "") -> list[str]:
+    """`--ros-args -p k:=v ... [-r __ns:=NS]` for one node of a run."""
+    args = ["--ros-args"]
+    for name, value in spec.parameters(run).items():
+        args += ["-p", f"{name}:={yaml_value(value)}"]
+    if namespace:
+        args += ["-r", f"__ns:={namespace}"]
+    return args

@@ -1,0 +1,64 @@
+"""The simulator's frame loop without ROS: one World, the commands it takes, when it steps.
+
+The node and the evaluation's fast path both run this loop:
+
+    frame = sim.frame()          # read the sensors (one draw of the noise): what goes out
+    sim.command(v, omega)        # the controller's answer, as a Twist would bring it
+    sim.step()                   # the command watchdog, then one control period
+
+so the fast path is the node's loop with the controller called directly.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from epuck_common import epuck
+
+from .stepper import Stepper, StepperConfig
+from .world import IrReading, SimSettings, World
+from .world_config import WorldConfig
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One sensor frame, as the node publishes it."""
+    time_ns: int
+    ir: IrReading              # .range (8,) float32 m, ps0..ps7
+    image: np.ndarray          # (39, 52, 3) uint8 RGB
+    target_distance: float     # m, body edge to target block
+    target_reached: bool
+
+
+class Simulation:
+    def __init__(self, config: WorldConfig, seed: int = 0, settings: SimSettings = SimSettings(),
+                 stepper: StepperConfig = StepperConfig()) -> None:
+        self.config, self.settings = config, settings
+        self.stepper = Stepper(stepper)
+        self.reset(seed)
+
+    def reset(self, seed: int) -> None:
+        """Back to the start of the world, with new noise from `seed`."""
+        self.seed = seed
+        self.world = World(self.config, seed=seed, settings=self.settings)
+        self.stepper.restart()
+
+    def frame(self) -> Frame:
+        w = self.world
+        distance = w.target_distance()
+        return Frame(w.time_ns, w.read_ir(), w.camera_image(), distance, distance <= w.config.reach_distance)
+
+    def command(self, v: float, omega: float, stamp_ns: int | None = None) -> bool:
+        """Take a velocity command (m/s, rad/s); True when it answers the frame lockstep
+        waits for.  ValueError for a non-finite one (the wheels keep their speeds)."""
+        if not (math.isfinite(v) and math.isfinite(omega)):
+            raise ValueError(f"non-finite command (linear.x {v}, angular.z {omega})")
+        self.world.set_wheel_speeds(*epuck.wheels_from_twist(v, omega))
+        return self.stepper.command(self.world.time_ns, stamp_ns)
+
+    def step(self) -> None:
+        if self.stepper.wheels_stop(self.world.time_ns):
+            self.world.set_wheel_speeds(0.0, 0.0)
+        self.world.step()

@@ -1,0 +1,81 @@
+"""When the simulator steps, resends a frame, or stops the wheels (no ROS here).
+
+Two decisions, both plain logic with the clocks passed in:
+- *lockstep*: after a frame goes out, step only once the command answering it has
+  arrived (a Twist received after the frame, or a TwistStamped carrying its stamp); send
+  the frame again every `resend_period` wall s while waiting (a controller that joined
+  late missed it), and step anyway after `lockstep_timeout` wall s;
+- *command watchdog*, as the Webots driver: no command for `cmd_timeout` s of sim time
+  and the wheels stop.
+"""
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+from epuck_common import epuck
+
+
+@dataclass(frozen=True)
+class StepperConfig:
+    lockstep: bool = False
+    lockstep_timeout: float = 1.0           # wall s to wait for a frame's command
+    resend_period: float = 0.2              # wall s between resends of an unanswered frame
+    cmd_timeout: float = epuck.COMMAND_TIMEOUT   # sim s without a command before the wheels stop
+
+
+class Action(enum.Enum):
+    WAIT = "wait"               # the frame's answer is on its way
+    RESEND = "resend"           # send the frame again, then wait
+    STEP = "step"
+    STEP_LATE = "step late"     # lockstep gave up waiting: step anyway (and warn)
+
+
+class Stepper:
+    def __init__(self, config: StepperConfig = StepperConfig()) -> None:
+        self.config = config
+        self.restart()
+
+    def restart(self) -> None:
+        self._last_cmd_ns: int | None = None       # sim time of the newest command
+        self._awaiting_since: float | None = None  # wall time the unanswered frame went out
+        self._last_sent = 0.0                      # wall time the frame was last sent
+
+    @property
+    def awaiting(self) -> bool:
+        return self._awaiting_since is not None
+
+    def frame_sent(self, wall: float) -> None:
+        if self.config.lockstep:
+            self._awaiting_since = wall
+        self._last_sent = wall
+
+    def resent(self, wall: float) -> None:
+        self._last_sent = wall
+
+    def resumed(self, wall: float) -> None:
+        """After a pause the waiting frame gets its full time again."""
+        if self._awaiting_since is not None:
+            self._awaiting_since = wall
+
+    def command(self, frame_ns: int, stamp_ns: int | None) -> bool:
+        """A command arrived while the frame at `frame_ns` is out (`stamp_ns`: its stamp, if
+        stamped).  True when it answers that frame's lockstep wait."""
+        self._last_cmd_ns = frame_ns
+        if self._awaiting_since is not None and (stamp_ns is None or stamp_ns == frame_ns):
+            self._awaiting_since = None
+            return True
+        return False
+
+    def next_action(self, wall: float) -> Action:
+        if self._awaiting_since is None:
+            return Action.STEP
+        if wall - self._awaiting_since >= self.config.lockstep_timeout:
+            return Action.STEP_LATE
+        if wall - self._last_sent > self.config.resend_period:
+            return Action.RESEND
+        return Action.WAIT
+
+    def wheels_stop(self, time_ns: int) -> bool:
+        """True when the command watchdog stops the wheels for the step from `time_ns`."""
+        return self._last_cmd_ns is None or time_ns - self._last_cmd_ns > self.config.cmd_timeout * 1e9

@@ -1,0 +1,32 @@
+"""Layer 2 of the report's controller, as plain logic: an RGB image in, a suggestion out.
+
+The node, the evaluation's fast path and the in-process runner all call this class.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ann_core.network import Ann
+from epuck_common.networks import load_layer_network, packaged
+
+from .preprocess import DEFAULT_THRESHOLD, SECTORS, binary_inputs, color_weights, parse_color
+
+
+class SeekLayer:
+    def __init__(self, network: Ann, target_color: str = "green", threshold: float = DEFAULT_THRESHOLD) -> None:
+        self.net = network
+        self.target_color = target_color
+        self.weights = color_weights(parse_color(target_color))   # (3,): V = rgb . weights
+        self.threshold = threshold
+
+    @classmethod
+    def from_file(cls, path: str | None = None, target_color: str = "green",
+                  threshold: float = DEFAULT_THRESHOLD) -> "SeekLayer":
+        """The network in `path` (default: the shipped one), checked to be 5-in 2-out.
+        ValueError for a colour that cannot be sought."""
+        return cls(load_layer_network(path or packaged("seek"), SECTORS, 2, "seek"), target_color, threshold)
+
+    def suggest(self, rgb: np.ndarray) -> tuple[float, float]:
+        """(H, W, 3) uint8 RGB -> (left, right), the network's outputs."""
+        left, right = self.net.run(binary_inputs(rgb, self.weights, self.threshold))
+        return float(left), float(right)

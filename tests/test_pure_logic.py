@@ -1,0 +1,167 @@
+"""The plain logic behind the nodes, without ROS: stamp join, arbiter, stepper, layers."""
+import numpy as np
+import pytest
+
+from ann_core import serialize
+from arbiter_node.arbiter import Arbiter, ArbiterConfig
+from arbiter_node.fusion import Fusion
+from avoid_node.layer import AvoidanceLayer
+from epuck_common.networks import packaged
+from epuck_common.stamp_join import StampJoin
+from epuck_sim_node.simulation import Simulation
+from epuck_sim_node.stepper import Action, Stepper, StepperConfig
+from epuck_sim_node.world_config import load_world
+from seek_node.layer import SeekLayer
+
+MS = 1_000_000
+FRAME = 64 * MS
+
+
+# ---- StampJoin --------------------------------------------------------------------------
+def test_stamp_join_completes_a_frame_whatever_the_order_and_forgets_older_ones():
+    j = StampJoin(parts=3)
+    j.add(1, "a", 10)
+    assert not j.complete(j.add(2, "b", 21))
+    j.add(2, "a", 20)
+    assert j.complete(j.add(2, "c", 22))
+    assert j.take(2) == {"a": 20, "b": 21, "c": 22}
+    assert len(j) == 0                      # frame 1 can never complete now
+
+
+def test_stamp_join_keeps_at_most_pending_frames():
+    j = StampJoin(parts=2, pending=3)
+    for t in range(10):
+        j.add(t, "a", t)
+    assert len(j) == 3 and j.take(9) == {"a": 9}
+
+
+# ---- Arbiter ----------------------------------------------------------------------------
+def log_into(lines):
+    return lambda level, text: lines.append((level, text))
+
+
+def test_arbiter_answers_a_frame_once_both_layers_are_in():
+    a = Arbiter()
+    assert a.avoid(0, (0.0, 0.0), now=0) is None            # seek's answer is due
+    cmd = a.seek(0, (1.0, 0.3))
+    assert cmd == Fusion().twist((0.0, 0.0), (1.0, 0.3))
+    assert a.seek(0, (1.0, 0.3)) is None and a.avoid(0, (0.0, 0.0), now=0) is None   # once only
+
+
+def test_arbiter_goes_on_avoidance_alone_after_the_seek_timeout():
+    a = Arbiter(ArbiterConfig(seek_timeout=0.5))
+    sent = [t for t in range(0, 20 * FRAME, FRAME) if a.avoid(t, (1.0, 0.7), now=t) is not None]
+    assert sent[0] == 8 * FRAME                              # 512 ms > 0.5 s after the first frame
+    assert sent == list(range(8 * FRAME, 20 * FRAME, FRAME))
+    assert a.avoid(20 * FRAME, (1.0, 0.7), now=0) == Fusion().twist((1.0, 0.7), (0.0, 0.0))
+
+
+def test_arbiter_resynchronises_when_stamps_go_back_and_says_so():
+    lines = []
+    a = Arbiter(log=log_into(lines))
+    for t in (100 * FRAME, 101 * FRAME):
+        a.seek(t, (0.0, 0.0))
+        assert a.avoid(t, (0.0, 0.0), now=t) is not None
+    # a reset: time starts again at 0; the first new frame is answered as usual
+    a.seek(0, (0.0, 0.0))
+    assert a.avoid(0, (0.0, 0.0), now=0) is not None
+    assert any("stamps went back" in text for _, text in lines)
+
+
+def test_a_stamp_far_in_the_future_does_not_silence_the_arbiter():
+    a = Arbiter()
+    a.seek(10**18, (0.0, 0.0))
+    assert a.avoid(10**18, (0.0, 0.0), now=0) is not None
+    a.seek(FRAME, (0.0, 0.0))
+    assert a.avoid(FRAME, (0.0, 0.0), now=FRAME) is not None
+    assert not a.watchdog(now=2 * FRAME)
+
+
+def test_a_late_seek_suggestion_of_an_answered_frame_is_only_dropped():
+    a = Arbiter()
+    a.seek(FRAME, (0.0, 0.0))
+    a.avoid(FRAME, (0.0, 0.0), now=FRAME)
+    assert a.seek(0, (1.0, 1.0)) is None
+    a.seek(2 * FRAME, (0.0, 0.0))
+    assert a.avoid(2 * FRAME, (0.0, 0.0), now=2 * FRAME) is not None
+
+
+def test_watchdog_stops_after_the_timeout_by_the_clock_and_resumes():
+    lines = []
+    a = Arbiter(ArbiterConfig(avoid_timeout=0.5), log=log_into(lines))
+    assert not a.watchdog(now=500 * MS)                       # a new layer gets its time
+    assert a.watchdog(now=501 * MS) and a.stopped
+    a.avoid(0, (0.0, 0.0), now=600 * MS)                      # back (whatever its stamp says)
+    assert not a.stopped and not a.watchdog(now=1100 * MS) and a.watchdog(now=1101 * MS)
+    assert [level for level, _ in lines] == ["warn", "info", "warn"]
+
+
+# ---- Stepper and Simulation -------------------------------------------------------------
+def test_lockstep_waits_resends_and_gives_up():
+    s = Stepper(StepperConfig(lockstep=True, lockstep_timeout=1.0, resend_period=0.2))
+    s.frame_sent(wall=10.0)
+    assert s.next_action(10.1) is Action.WAIT
+    assert s.next_action(10.25) is Action.RESEND
+    s.resent(10.25)
+    assert s.next_action(10.3) is Action.WAIT
+    assert s.next_action(11.0) is Action.STEP_LATE
+    assert s.command(frame_ns=0, stamp_ns=None) and s.next_action(11.0) is Action.STEP
+
+
+def test_a_stamped_command_answers_only_its_own_frame():
+    s = Stepper(StepperConfig(lockstep=True))
+    s.frame_sent(wall=0.0)
+    assert not s.command(frame_ns=FRAME, stamp_ns=0)         # the previous frame's answer
+    assert s.awaiting and s.command(frame_ns=FRAME, stamp_ns=FRAME)
+
+
+def test_free_running_always_steps():
+    s = Stepper(StepperConfig(lockstep=False))
+    s.frame_sent(wall=0.0)
+    assert s.next_action(0.0) is Action.STEP
+
+
+def test_wheels_stop_on_the_first_step_beginning_past_the_command_timeout():
+    sim = Simulation(load_world(None), seed=0)
+    sim.command(0.1, 0.0)
+    # Steps begin at 0, 64, ..., 448 ms with the command, at 512 ms without.
+    for _ in range(8):
+        sim.step()
+    assert list(sim.world.wheels) == pytest.approx([5.0, 5.0]) and sim.world.time_ns == 512 * MS
+    sim.step()
+    assert list(sim.world.wheels) == [0.0, 0.0]
+
+
+def test_non_finite_commands_are_refused_and_change_nothing():
+    sim = Simulation(load_world(None), seed=0)
+    sim.command(0.05, 0.0)
+    with pytest.raises(ValueError, match="non-finite"):
+        sim.command(float("nan"), 1.0)
+    assert list(sim.world.wheels) == pytest.approx([2.5, 2.5])
+
+
+def test_sensor_ranges_come_in_the_precision_a_range_message_carries():
+    frame = Simulation(load_world(None), seed=0).frame()
+    assert frame.ir.range.dtype == np.float32 and frame.image.dtype == np.uint8
+
+
+# ---- layers -----------------------------------------------------------------------------
+def test_avoidance_layer_is_the_network_on_thresholded_ranges():
+    layer = AvoidanceLayer.from_file()
+    net = serialize.load(packaged("avoidance"))
+    ranges = np.array([0.03, np.inf, np.inf, np.inf, 0.065, 0.01])     # near, none, none, none, far, near
+    assert layer.suggest(ranges) == pytest.approx(tuple(net.run(np.array([1, 0, 0, 0, 0, 1.0]))))
+    # all eight in ps0..ps7 order: ps5 ps6 ps7 ps0 ps1 ps2 are indices 5 6 7 0 1 2
+    eight = np.full(8, np.inf)
+    eight[5] = 0.03
+    assert layer.suggest_all(eight) == pytest.approx(tuple(net.run(np.array([1, 0, 0, 0, 0, 0.0]))))
+
+
+def test_seek_layer_sees_its_colour_in_the_right_sector():
+    layer = SeekLayer.from_file(target_color="red")
+    img = np.zeros((39, 52, 3), dtype=np.uint8)
+    img[10:20, 45:52] = (200, 0, 0)                          # a red block on the right
+    net = serialize.load(packaged("seek"))
+    assert layer.suggest(img) == pytest.approx(tuple(net.run(np.array([0, 0, 0, 0, 1.0]))))
+    with pytest.raises(ValueError):
+        SeekLayer.from_file(target_color="white")

@@ -55,12 +55,12 @@ def node_loop(steps):
     from epuck_sim_node.sim_node import EpuckSimNode
     ctx = Context()
     rclpy.init(context=ctx)
-    node = EpuckSimNode(context=ctx, parameter_overrides=[Parameter("real_time_factor", value=0.0)])
-    node.world.set_wheel_speeds(5.0, 4.0)
+    node = EpuckSimNode(context=ctx, parameter_overrides=[Parameter("real_time_factor", value=0.0),
+                                                          Parameter("free_run", value=True)])
     try:
         for _ in range(steps):
-            node._last_cmd_ns = node.world.time_ns       # keep the command fresh
-            node._tick()
+            node.sim.command(0.1, 0.4)                   # a command for every frame, as a controller sends
+            node.tick()
     finally:
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)

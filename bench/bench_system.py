@@ -1,20 +1,25 @@
-"""Benchmark: the whole system across four processes.
+"""Benchmark: the whole system across four processes, next to the transport's own limit.
 
   latency   from a sensor frame to the cmd_vel that answers it, at real time: a probe takes
             the wall time at which each frame's first message (its /clock tick or its ps5
             reading, whichever comes first) and the TwistStamped carrying the same stamp
-            arrive (p50, p99)
-  lockstep  sim time per wall time of a lockstep run at full speed, four processes, next
-            to the same run with all four nodes in one process
+            arrive (p50, p99); also with one core kept busy by a background load
+  lockstep  sim time per wall time of a lockstep run at full speed, four processes, and the
+            same run with all four nodes in one process
   evaluate  episodes per second of the evaluation's fast path, next to its --ros path
+The peer, measured in the same run the same way: `minimal_chain.py`, four processes shaped
+like the project's frame with no computation.  Prints ratios; writes out/bench/system.json.
 Run with `make bench`.
 """
 from __future__ import annotations
 
+import json
+import multiprocessing
 import re
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 from epuck_common.ros_env import keep_dds_local, private_domain
 
@@ -22,8 +27,17 @@ keep_dds_local(private_domain())
 
 import numpy as np  # noqa: E402
 
+HERE = Path(__file__).resolve().parent
+CHAIN = [[sys.executable, str(HERE / "minimal_chain.py"), role] for role in ("ranges", "image", "pair", "source")]
 
-def latency(seconds: float = 30.0) -> np.ndarray:
+
+def _busy(stop_at: float) -> None:
+    while time.monotonic() < stop_at:
+        pass
+
+
+def latency(commands: list[list[str]], seconds: float = 30.0, busy: bool = False) -> np.ndarray:
+    """ms from each frame's first message to its cmd_vel, as seen by a probe process."""
     import rclpy
     from geometry_msgs.msg import TwistStamped
     from rclpy.qos import QoSProfile
@@ -31,11 +45,17 @@ def latency(seconds: float = 30.0) -> np.ndarray:
     from sensor_msgs.msg import Range
 
     from epuck_common.conversions import stamp_ns
+    from epuck_common.node_main import make_executor
 
-    proc = subprocess.Popen([sys.executable, "-m", "epuck_bringup", "--rtf", "1.0", "--cmd-vel-stamped",
-                             "--duration", str(seconds + 5)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    load = None
+    if busy:
+        load = multiprocessing.Process(target=_busy, args=(time.monotonic() + seconds + 30,), daemon=True)
+        load.start()
+    procs = [subprocess.Popen(c, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for c in commands]
     rclpy.init()
     node = rclpy.create_node("latency_probe")
+    ex = make_executor()
+    ex.add_node(node)
     seen, answered = {}, {}
     node.create_subscription(Clock, "/clock", lambda m: seen.setdefault(stamp_ns(m.clock), time.perf_counter()),
                              QoSProfile(depth=50))
@@ -46,18 +66,32 @@ def latency(seconds: float = 30.0) -> np.ndarray:
                              QoSProfile(depth=50))
     t0 = time.monotonic()
     try:
-        while time.monotonic() - t0 < seconds + 8 and proc.poll() is None:
-            rclpy.spin_once(node, timeout_sec=0.05)
+        while time.monotonic() - t0 < seconds + 8 and procs[-1].poll() is None:
+            ex.spin_once(timeout_sec=0.05)
     finally:
-        proc.terminate()
-        proc.wait(timeout=30)
+        for p in procs:
+            p.terminate()
+        for p in procs:
+            p.wait(timeout=30)
+        ex.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
+        if load is not None:
+            load.terminate()
     both = sorted(set(seen) & set(answered))[20:]            # skip the start-up
     return np.array([answered[s] - seen[s] for s in both]) * 1e3
 
 
-def lockstep_rtf(duration: float = 60.0) -> tuple[float, float]:
+def project_latency(seconds: float, busy: bool) -> np.ndarray:
+    return latency([[sys.executable, "-m", "epuck_bringup", "--rtf", "1.0", "--cmd-vel-stamped",
+                     "--duration", str(seconds + 5)]], seconds, busy)
+
+
+def chain_latency(seconds: float, busy: bool) -> np.ndarray:
+    return latency([c + ["--seconds", str(seconds + 3)] for c in CHAIN], seconds, busy)
+
+
+def project_lockstep(duration: float = 60.0) -> tuple[float, float]:
     out = subprocess.run([sys.executable, "-m", "epuck_bringup", "--lockstep", "--rtf", "0", "--duration",
                           str(duration)], capture_output=True, text=True, timeout=900).stdout
     four = float(re.search(r"\(([\d.]+) s wall, ([\d.]+)x real time\)", out).group(2))
@@ -66,9 +100,19 @@ def lockstep_rtf(duration: float = 60.0) -> tuple[float, float]:
     return four, one.sim_time_s / one.wall_time_s
 
 
-def evaluation_speed(episodes: int = 10) -> tuple[float, float]:
+def chain_lockstep(seconds: float = 20.0) -> float:
+    procs = [subprocess.Popen(c + ["--lockstep", "--seconds", str(seconds)], stdout=subprocess.PIPE,
+                              stderr=subprocess.DEVNULL, text=True) for c in CHAIN]
+    out = procs[-1].communicate(timeout=seconds + 60)[0]
+    for p in procs[:-1]:
+        p.terminate()
+        p.wait(timeout=30)
+    frames, wall = re.search(r"frames (\d+) wall ([\d.]+)", out).groups()
+    return int(frames) * 0.064 / float(wall)
+
+
+def evaluation_speed(episodes: int = 6) -> tuple[float, float]:
     import tempfile
-    from pathlib import Path
 
     from epuck_bringup.controllers import AnnController
     from epuck_bringup.episode import run_fast
@@ -76,29 +120,47 @@ def evaluation_speed(episodes: int = 10) -> tuple[float, float]:
     from epuck_bringup.inprocess import run_ros
     with tempfile.TemporaryDirectory() as tmp:
         worlds = write_worlds(Path(tmp), 0, episodes)
-        c = AnnController()
         t0 = time.perf_counter()
         for i, w in enumerate(worlds):
-            run_fast(w, episode_seed(0, i), c)
+            run_fast(w, episode_seed(0, i), AnnController())
         fast = episodes / (time.perf_counter() - t0)
         t0 = time.perf_counter()
-        for i, w in enumerate(worlds[:3]):
+        for i, w in enumerate(worlds):
             run_ros(w, episode_seed(0, i))
-        ros = 3 / (time.perf_counter() - t0)
+        ros = episodes / (time.perf_counter() - t0)
     return fast, ros
 
 
+def pct(ms: np.ndarray) -> dict:
+    return {"frames": int(len(ms)), "p50_ms": round(float(np.percentile(ms, 50)), 3),
+            "p99_ms": round(float(np.percentile(ms, 99)), 3)}
+
+
 def main() -> None:
-    ms = latency()
-    print(f"latency frame -> cmd_vel, four processes at real time, {len(ms)} frames: "
-          f"p50 {np.percentile(ms, 50):.2f} ms, p99 {np.percentile(ms, 99):.2f} ms "
-          f"(control period 64 ms; target p99 < 5 ms)")
-    four, one = lockstep_rtf()
-    print(f"lockstep at full speed: four processes {four:.1f}x real time, one process {one:.1f}x "
-          f"({four / one:.2f} of one process; target 20x)")
+    r: dict = {"date": time.strftime("%Y-%m-%d"), "cpus": multiprocessing.cpu_count()}
+    for busy in (False, True):
+        key = "latency_busy_core" if busy else "latency"
+        r[key] = {"project": pct(project_latency(30.0, busy)), "minimal_chain": pct(chain_latency(30.0, busy))}
+        r[key]["p99_ratio"] = round(r[key]["project"]["p99_ms"] / r[key]["minimal_chain"]["p99_ms"], 3)
+        p, c = r[key]["project"], r[key]["minimal_chain"]
+        print(f"{key}: project p50 {p['p50_ms']:.2f} / p99 {p['p99_ms']:.2f} ms, minimal chain p50 "
+              f"{c['p50_ms']:.2f} / p99 {c['p99_ms']:.2f} ms: p99 {r[key]['p99_ratio']:.2f}x the chain "
+              f"(target <= 1.25x)")
+    four, one = project_lockstep()
+    chain = chain_lockstep()
+    r["lockstep"] = {"project_four_processes_rtf": round(four, 2), "project_one_process_rtf": round(one, 2),
+                     "minimal_chain_rtf": round(chain, 2), "ratio_to_chain": round(four / chain, 3)}
+    print(f"lockstep at full speed: four processes {four:.1f}x real time, minimal chain {chain:.1f}x "
+          f"({four / chain:.2f} of the chain; target >= 0.8); one process {one:.1f}x (target >= 60x)")
     fast, ros = evaluation_speed()
+    r["evaluate"] = {"fast_episodes_per_s": round(fast, 3), "ros_episodes_per_s": round(ros, 3),
+                     "ros_to_fast": round(ros / fast, 3)}
     print(f"evaluation: fast path {fast:.2f} episodes/s, --ros path {ros:.2f} episodes/s "
-          f"({fast / ros:.1f}x faster)")
+          f"({ros / fast:.2f} of the fast path; target >= 0.33)")
+    out = Path("out/bench/system.json")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(r, indent=2) + "\n")
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":

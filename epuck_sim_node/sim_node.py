@@ -34,6 +34,8 @@ from .world_config import load_world
 
 # Lockstep: wall seconds before an unanswered frame is sent again.
 LOCKSTEP_RESEND = 0.2
+# Free-running at real_time_factor 0: wall seconds between steps (at most 64x real time).
+FREE_RUN_PERIOD = 0.001
 
 
 class EpuckSimNode(Node):
@@ -46,8 +48,14 @@ class EpuckSimNode(Node):
                                      "sim time per step and sensor frame, s")
         self.rtf = declare(self, "real_time_factor", 1.0, "sim time per wall time; 0: as fast as possible")
         noise = declare(self, "sensor_noise", True, "IR (and camera, if the world sets it) noise on/off")
-        self.lockstep = declare(self, "lockstep", False,
-                               "advance only after the command answering the last sensor frame arrived")
+        lockstep = declare(self, "lockstep", False,
+                           "advance only after the command answering the last sensor frame arrived "
+                           "(always on at real_time_factor 0 unless free_run)")
+        free_run = declare(self, "free_run", False,
+                           "at real_time_factor 0: step without waiting for commands, at most one step "
+                           "per millisecond of wall time (controllers may fall behind)")
+        # As fast as possible means as fast as the slowest node answers: lockstep.
+        self.lockstep = lockstep or (self.rtf == 0 and not free_run)
         self.lockstep_timeout = declare(self, "lockstep_timeout", 1.0,
                                        "lockstep: wall seconds to wait for that command before stepping anyway")
         stamped = declare(self, "cmd_vel_stamped", False,
@@ -67,7 +75,7 @@ class EpuckSimNode(Node):
         self.add_on_set_parameters_callback(self._on_parameters)
         self._make_endpoints(stamped)
         self._info = self._camera_info()
-        self._last_frame: list = []           # (publisher, message) of the frame last sent
+        self._last_frame = self._frame_messages()     # (publisher, message), rewritten every frame
         self._last_topdown_ns = -10**18
         self.paused = start_paused
         self._publish_frame()
@@ -101,19 +109,16 @@ class EpuckSimNode(Node):
         self.create_service(SetBool, topics.SIM_PAUSE, self._on_pause)
 
     def _start_stepping(self) -> None:
-        """Pace the steps: a steady-clock timer at real time x rtf; as fast as possible in
+        """Pace the steps on the steady clock: at real time x rtf; as fast as possible in
         lockstep, a step the moment each answer arrives (the timer only resends and times
-        out); as fast as possible free-running, a guard condition that each step triggers
-        again, so the executor still serves everything else between steps."""
-        steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self._again = None
+        out); free-running at rtf 0, one step per FREE_RUN_PERIOD."""
         if self.rtf > 0:
-            self.timer = self.create_timer(self.control_period / self.rtf, self._tick, clock=steady)
+            period = self.control_period / self.rtf
         elif self.lockstep:
-            self.timer = self.create_timer(LOCKSTEP_RESEND / 4, self._tick, clock=steady)
+            period = LOCKSTEP_RESEND / 4
         else:
-            self._again = self.create_guard_condition(self._tick)
-            self._again.trigger()
+            period = FREE_RUN_PERIOD
+        self.timer = self.create_timer(period, self.tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     # ---- state -----------------------------------------------------------------------
     def _on_parameters(self, params) -> SetParametersResult:
@@ -134,7 +139,7 @@ class EpuckSimNode(Node):
             self.get_logger().warn(f"ignoring a command on {topics.CMD_VEL}: {err}", throttle_duration_sec=2.0)
             return
         if answered and self.rtf == 0:
-            self._tick()             # as fast as possible: step the moment the answer is in
+            self.tick()             # as fast as possible: step the moment the answer is in
 
     def _on_reset(self, request, response):
         self.sim.reset(self.seed)
@@ -152,15 +157,13 @@ class EpuckSimNode(Node):
             # give the lockstep answer its full time from now.
             self._resend()
             self.sim.stepper.resumed(time.monotonic())
-            if self._again is not None:
-                self._again.trigger()
         response.success = True
         response.message = "paused" if self.paused else "running"
         self.get_logger().info(f"simulation {response.message} at t = {self.world.time:.3f} s")
         return response
 
     # ---- stepping --------------------------------------------------------------------
-    def _tick(self) -> None:
+    def tick(self) -> None:
         if self.paused:
             return
         action = self.sim.stepper.next_action(time.monotonic())
@@ -175,8 +178,6 @@ class EpuckSimNode(Node):
                                    throttle_duration_sec=5.0)
         self.sim.step()
         self._publish_frame()
-        if self._again is not None:
-            self._again.trigger()
 
     def _resend(self) -> None:
         """The last frame again, same stamp and data (no new noise is drawn)."""
@@ -184,27 +185,44 @@ class EpuckSimNode(Node):
             pub.publish(msg)
         self.sim.stepper.resent(time.monotonic())
 
+    def _frame_messages(self) -> list:
+        """(publisher, message) of every topic of a frame, built once: each frame only
+        writes its values into them (rclpy serialises at publish, so reuse is safe; a
+        resend sends the same frame again)."""
+        def stamped(msg, frame_id: str):
+            msg.header.frame_id = frame_id
+            return msg
+        ranges = [stamped(Range(radiation_type=Range.INFRARED, field_of_view=epuck.IR_APERTURE,
+                                min_range=float(epuck.IR_TABLE_DISTANCE[0]), max_range=epuck.IR_MAX_RANGE),
+                          frames.ir(name)) for name in epuck.IR_NAMES]
+        image = stamped(Image(height=epuck.CAMERA_HEIGHT, width=epuck.CAMERA_WIDTH, encoding="rgb8",
+                              is_bigendian=0, step=3 * epuck.CAMERA_WIDTH), frames.CAMERA)
+        odom = stamped(Odometry(child_frame_id=frames.BASE_LINK), frames.ODOM)
+        truth = stamped(Odometry(child_frame_id=frames.BASE_LINK), frames.WORLD)
+        return ([(self.pub_clock, ClockMsg())] + list(zip(self.pub_ir, ranges))
+                + [(self.pub_image, image), (self.pub_info, self._info), (self.pub_odom, odom),
+                   (self.pub_truth, truth), (self.pub_collisions, UInt32()), (self.pub_distance, Float64()),
+                   (self.pub_reached, Bool())])
+
     def _publish_frame(self) -> None:
         f = self.sim.frame()
         now = stamp(f.time_ns)
-        clock = ClockMsg()
+        frame = self._last_frame
+        (_, clock), ir = frame[0], frame[1:9]
+        (_, img), (_, info), (_, odom), (_, truth), (_, collisions), (_, distance), (_, reached) = frame[9:]
         clock.clock = now
-        frame = [(self.pub_clock, clock)]
-        frame += [(pub, self._range(name, now, r)) for pub, name, r in zip(self.pub_ir, epuck.IR_NAMES, f.ir.range)]
-        img = Image()
-        img.header.stamp, img.header.frame_id = now, frames.CAMERA
-        img.height, img.width = epuck.CAMERA_HEIGHT, epuck.CAMERA_WIDTH
-        img.encoding, img.is_bigendian, img.step = "rgb8", 0, 3 * epuck.CAMERA_WIDTH
+        for (_, msg), r in zip(ir, f.ir.range.tolist()):
+            msg.header.stamp = now
+            msg.range = r
+        img.header.stamp = info.header.stamp = now
         img.data = f.image.tobytes()
-        self._info.header.stamp = now
-        frame += [(self.pub_image, img), (self.pub_info, self._info),
-                  (self.pub_odom, self._odometry(now)), (self.pub_truth, self._ground_truth(now)),
-                  (self.pub_collisions, UInt32(data=self.world.collisions)),
-                  (self.pub_distance, Float64(data=f.target_distance)),
-                  (self.pub_reached, Bool(data=f.target_reached))]
+        self._odometry(odom, now)
+        self._ground_truth(truth, now)
+        collisions.data = self.world.collisions
+        distance.data = f.target_distance
+        reached.data = f.target_reached
         for pub, msg in frame:
             pub.publish(msg)
-        self._last_frame = frame
         if (self.topdown_period > 0 and self.pub_topdown.get_subscription_count() > 0
                 and f.time_ns - self._last_topdown_ns >= self.topdown_period * 1e9):
             self._last_topdown_ns = f.time_ns
@@ -212,17 +230,6 @@ class EpuckSimNode(Node):
         self.sim.stepper.frame_sent(time.monotonic())
 
     # ---- messages --------------------------------------------------------------------
-    @staticmethod
-    def _range(name: str, now, value: float) -> Range:
-        msg = Range()
-        msg.header.stamp, msg.header.frame_id = now, frames.ir(name)
-        msg.range = float(value)
-        msg.radiation_type = Range.INFRARED
-        msg.field_of_view = epuck.IR_APERTURE
-        msg.min_range = float(epuck.IR_TABLE_DISTANCE[0])
-        msg.max_range = epuck.IR_MAX_RANGE
-        return msg
-
     def _camera_info(self) -> CameraInfo:
         cam = self.world.camera
         info = CameraInfo()
@@ -236,33 +243,27 @@ class EpuckSimNode(Node):
         info.p = [f, 0.0, cx, 0.0, 0.0, f, cy, 0.0, 0.0, 0.0, 1.0, 0.0]
         return info
 
-    def _odometry(self, now) -> Odometry:
+    def _odometry(self, msg: Odometry, now) -> None:
         # REP 105: the odom frame starts where the robot started.
         x0, y0, th0 = self.world.config.robot_pose
         x, y, th = self.world.odom
         c, s = math.cos(-th0), math.sin(-th0)
-        msg = Odometry()
-        msg.header.stamp, msg.header.frame_id = now, frames.ODOM
-        msg.child_frame_id = frames.BASE_LINK
+        msg.header.stamp = now
         msg.pose.pose.position.x = c * (x - x0) - s * (y - y0)
         msg.pose.pose.position.y = s * (x - x0) + c * (y - y0)
         msg.pose.pose.orientation = yaw_quaternion(th - th0)
         msg.twist.twist.linear.x, msg.twist.twist.angular.z = self.world.odom_twist
-        return msg
 
-    def _ground_truth(self, now) -> Odometry:
+    def _ground_truth(self, msg: Odometry, now) -> None:
         x, y, th = self.world.pose
         vx, vy, wz = self.world.velocity
-        msg = Odometry()
-        msg.header.stamp, msg.header.frame_id = now, frames.WORLD
-        msg.child_frame_id = frames.BASE_LINK
+        msg.header.stamp = now
         msg.pose.pose.position.x, msg.pose.pose.position.y = x, y
         msg.pose.pose.orientation = yaw_quaternion(th)
         # twist in the child frame (body axes), as nav_msgs/Odometry specifies
         msg.twist.twist.linear.x = math.cos(th) * vx + math.sin(th) * vy
         msg.twist.twist.linear.y = -math.sin(th) * vx + math.cos(th) * vy
         msg.twist.twist.angular.z = wz
-        return msg
 
     def _topdown(self, now) -> Image:
         pic = topdown.render(self.world, px_per_m=200)

@@ -35,9 +35,10 @@ def ros_context():
 
 @pytest.fixture
 def executor(ros_context):
-    from rclpy.executors import SingleThreadedExecutor
+    """The executor the nodes run on (EventsExecutor unless EPUCK_EXECUTOR=single)."""
+    from epuck_common.node_main import make_executor
 
-    ex = SingleThreadedExecutor(context=ros_context)
+    ex = make_executor(ros_context)
     try:
         yield ex
     finally:

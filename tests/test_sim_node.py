@@ -21,7 +21,7 @@ from epuck_sim_node.sim_node import EpuckSimNode
 
 
 def sim(add_node, **params):
-    defaults = {"real_time_factor": 0.0}
+    defaults = {"real_time_factor": 0.0, "free_run": True}     # nobody answers here
     defaults.update(params)
     return add_node(EpuckSimNode, parameter_overrides=[Parameter(k, value=v) for k, v in defaults.items()])
 

@@ -1,0 +1,95 @@
+"""Both executors the nodes can spin on (events, the default, and single-threaded) do what
+the system needs: sim-time timers, the same lockstep run, clean stops, a clear error."""
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Twist
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.task import Future
+from rosgraph_msgs.msg import Clock
+
+from arbiter_node.arbiter_node import ArbiterNode
+from epuck_bringup.inprocess import run_ros
+from epuck_common import qos
+from epuck_common.node_main import make_executor
+
+KINDS = ("events", "single")
+
+
+@pytest.fixture(params=KINDS)
+def kind(request):
+    return request.param
+
+
+def test_sim_time_timers_follow_the_published_clock(ros_context, kind):
+    """The arbiter's watchdog is a sim-time timer: with /clock advancing and no avoidance
+    layer it must fire (and command a stop) after 0.5 s of sim time."""
+    ex = make_executor(ros_context, kind)
+    node = ArbiterNode(context=ros_context, parameter_overrides=[Parameter("use_sim_time", value=True)])
+    probe = Node("probe", context=ros_context)
+    ex.add_node(node)
+    ex.add_node(probe)
+    try:
+        clock = probe.create_publisher(Clock, "/clock", qos.CLOCK)
+        stops = []
+        probe.create_subscription(Twist, "cmd_vel", stops.append, qos.RELIABLE)
+        now = [0]
+        done = Future()
+        deadline = time.monotonic() + 15.0
+        while not done.done() and time.monotonic() < deadline:
+            now[0] += 64_000_000
+            clock.publish(Clock(clock=Time(sec=now[0] // 10**9, nanosec=now[0] % 10**9)))
+            for _ in range(3):
+                ex.spin_once(timeout_sec=0.01)
+            if stops and not done.done():
+                done.set_result(now[0])
+        assert done.done(), "the sim-time watchdog never fired"
+        assert done.result() > 0.5e9                      # not before 0.5 s of sim time
+        assert stops[-1].linear.x == 0.0 and stops[-1].angular.z == 0.0
+    finally:
+        for n in (probe, node):
+            ex.remove_node(n)
+            n.destroy_node()
+        ex.shutdown()
+
+
+def test_both_executors_give_the_same_lockstep_run(ros_context):
+    runs = {}
+    for k in KINDS:
+        ex = make_executor(ros_context, k)
+        try:
+            runs[k] = run_ros(None, seed=1, budget_s=6.0, until_target=False, context=ros_context, executor=ex)
+        finally:
+            ex.shutdown()
+    assert len(runs["events"].trajectory) == round(6.0 / 0.064) + 1
+    assert runs["events"].trajectory == runs["single"].trajectory
+
+
+def test_a_node_stops_cleanly_on_sigint_and_sigterm(kind):
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        proc = subprocess.Popen([sys.executable, "-m", "avoid_node"], stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True, env={**os.environ, "EPUCK_EXECUTOR": kind})
+        try:
+            deadline = time.monotonic() + 30
+            line = ""
+            while "network" not in line and time.monotonic() < deadline:
+                line = proc.stdout.readline()
+            assert "network" in line, "the node did not start"
+            proc.send_signal(sig)
+            out, _ = proc.communicate(timeout=10)
+        finally:
+            proc.kill()
+        assert proc.returncode == 0 and "Traceback" not in out
+
+
+def test_an_unknown_executor_is_one_line_and_exit_2():
+    proc = subprocess.run([sys.executable, "-m", "seek_node"], capture_output=True, text=True, timeout=30,
+                          env={**os.environ, "EPUCK_EXECUTOR": "multi"})
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines() == ["error: EPUCK_EXECUTOR='multi': use one of events, single"]

@@ -26,7 +26,7 @@ from safeio import fields as F
 from .defaults import defaults
 from safeio.errors import InputError
 from .script import ScriptSpec, parse_script, with_input_size
-from safeio.yamlfile import Source, parse_yaml, read_yaml
+from safeio.yamlfile import Source, read_yaml
 
 MODES = ("training-backpropagation", "training-hebbian", "testing")
 

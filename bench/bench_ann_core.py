@@ -15,6 +15,8 @@ import numpy as np
 from ann_core.case import load_case
 from ann_core.network import generate
 
+import results
+
 PKG = Path(__file__).resolve().parents[1] / "ann_core"
 EPOCHS = 200
 
@@ -86,11 +88,31 @@ def main() -> None:
     torch.set_num_threads(1)
     print(f"numpy {np.__version__}, torch {torch.__version__} (CPU, 1 thread), {EPOCHS} epochs, best of 3")
     print(f"{'task':<10} {'ann_core us/epoch':>18} {'torch us/epoch':>15} {'torch/ann_core':>15}")
+    figures: dict = {"epoch_us": {}}
     for name in ("learn_xor", "avoidance", "seek"):
         a, t = ann_core_epoch_cost(name), torch_epoch_cost(name)
         print(f"{name:<10} {a * 1e6:>18.1f} {t * 1e6:>15.1f} {t / a:>14.1f}x")
+        figures["epoch_us"][name] = {"ann_core": round(a * 1e6, 2), "torch": round(t * 1e6, 2),
+                                     "torch_to_ann_core": round(t / a, 2)}
     fa, ft = forward_cost_us()
-    print(f"avoidance forward pass: ann_core {fa:.1f} us, torch {ft:.1f} us ({ft / fa:.1f}x)")
+    fn = numpy_forward_us()
+    print(f"avoidance forward pass: ann_core {fa:.1f} us, a plain numpy loop {fn:.1f} us, torch {ft:.1f} us "
+          f"(target <= 5 us)")
+    figures["forward_us"] = {"ann_core": round(fa, 2), "plain_numpy": round(fn, 2), "torch": round(ft, 2)}
+    results.write("ann_core", figures)
+
+
+def numpy_forward_us(n: int = 20000) -> float:
+    """The same forward pass written directly: two products, a bias, a sigmoid."""
+    case = load_case(PKG / "cases" / "avoidance.yml")
+    net = generate(case.script, seed=0)
+    W1, W2 = net.links["input_hidden"].W, net.links["hidden_output"].W
+    x = np.append(case.tasks[0].inputs[3], 1.0)             # the same input, with its bias node
+
+    def forward():
+        h = 0.5 + 0.5 * np.tanh(0.5 * (W1 @ x))
+        return W2 @ np.append(h, 1.0)
+    return best_of(lambda: [forward() for _ in range(n)]) / n * 1e6
 
 
 if __name__ == "__main__":

@@ -25,6 +25,8 @@ from epuck_common import epuck, suggestion  # noqa: E402
 from epuck_common.networks import packaged  # noqa: E402
 from seek_node.seek_node import SeekNode  # noqa: E402
 
+import results  # noqa: E402
+
 N = 3000
 
 
@@ -84,6 +86,9 @@ def main() -> None:
             net = f"{net_us:>11.1f} us" if net_us else f"{'-':>14}"
             ratio = f"{node_us / net_us:>14.1f}x" if net_us else f"{'-':>15}"
             print(f"{name:<14} {node_us:>13.1f} us {net} {ratio}")
+        results.write("controllers", {name: {"frame_us": round(node_us, 2),
+                                             "network_us": round(net_us, 2) if net_us else None}
+                                      for name, node_us, net_us in rows})
     finally:
         for node in (arb, seek, avoid):
             node.destroy_node()

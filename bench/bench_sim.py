@@ -22,6 +22,8 @@ from epuck_common import epuck  # noqa: E402
 from epuck_sim_node.world import World  # noqa: E402
 from epuck_sim_node.world_config import load_world  # noqa: E402
 
+import results  # noqa: E402
+
 STEPS = 1500
 
 
@@ -109,22 +111,24 @@ def irsim_loop():
 
 
 def main() -> None:
-    results = {
+    results_of = {
         "world, IR only": rtf(world_loop(camera=False)),
         "world, IR + camera": rtf(world_loop(camera=True)),
-        "node, all topics": rtf(node_loop, steps=600),
+        "node, all topics": rtf(node_loop),
     }
     peer = irsim_loop()
     if peer is not None:
-        results["ir-sim 2-D lidar (peer)"] = rtf(peer)
+        results_of["ir-sim 2-D lidar (peer)"] = rtf(peer)
     print(f"{STEPS} control steps of {epuck.CONTROL_PERIOD * 1e3:.0f} ms, best of 3")
     print(f"{'what':<26} {'real-time factor':>17} {'vs ir-sim':>10}")
-    base = results.get("ir-sim 2-D lidar (peer)")
-    for name, value in results.items():
+    base = results_of.get("ir-sim 2-D lidar (peer)")
+    for name, value in results_of.items():
         ratio = f"{value / base:.2f}x" if base else "-"
         print(f"{name:<26} {value:>16.0f}x {ratio:>10}")
     if base is None:
         print("ir-sim is not installed: `pip install ir-sim` to measure the peer")
+    results.write("sim", {"steps": STEPS, "real_time_factor": {k: round(v, 1) for k, v in results_of.items()},
+                          "node_to_irsim": round(results_of["node, all topics"] / base, 3) if base else None})
 
 
 if __name__ == "__main__":

@@ -13,7 +13,6 @@ Run with `make bench`.
 """
 from __future__ import annotations
 
-import json
 import multiprocessing
 import re
 import subprocess
@@ -26,6 +25,8 @@ from epuck_common.ros_env import keep_dds_local, private_domain
 keep_dds_local(private_domain())
 
 import numpy as np  # noqa: E402
+
+import results  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 CHAIN = [[sys.executable, str(HERE / "minimal_chain.py"), role] for role in ("ranges", "image", "pair", "source")]
@@ -137,7 +138,7 @@ def pct(ms: np.ndarray) -> dict:
 
 
 def main() -> None:
-    r: dict = {"date": time.strftime("%Y-%m-%d"), "cpus": multiprocessing.cpu_count()}
+    r: dict = {}
     for busy in (False, True):
         key = "latency_busy_core" if busy else "latency"
         r[key] = {"project": pct(project_latency(30.0, busy)), "minimal_chain": pct(chain_latency(30.0, busy))}
@@ -157,10 +158,7 @@ def main() -> None:
                      "ros_to_fast": round(ros / fast, 3)}
     print(f"evaluation: fast path {fast:.2f} episodes/s, --ros path {ros:.2f} episodes/s "
           f"({ros / fast:.2f} of the fast path; target >= 0.33)")
-    out = Path("out/bench/system.json")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(r, indent=2) + "\n")
-    print(f"wrote {out}")
+    results.write("system", r)
 
 
 if __name__ == "__main__":

@@ -21,6 +21,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from epuck_common.node_main import EXECUTOR_ENV, EXECUTORS
 from epuck_common.ros_env import keep_dds_local
 from safeio import atomic
 
@@ -89,7 +90,7 @@ class Child:
 def node_commands(args: argparse.Namespace) -> list[Child]:
     """One child per row of the system table, with this run's parameters."""
     run = RunOptions(world=args.world, seed=args.seed, rtf=args.rtf, lockstep=args.lockstep,
-                     cmd_vel_stamped=args.cmd_vel_stamped, start_paused=True)
+                     free_run=args.free_run, cmd_vel_stamped=args.cmd_vel_stamped, start_paused=True)
     return [Child(spec.package, [sys.executable, "-m", spec.package] + ros_args(spec, run, args.namespace))
             for spec in SYSTEM]
 
@@ -199,7 +200,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--world", help="world file (default: the packaged default world)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--rtf", type=float, default=1.0, help="real-time factor, 0 for as fast as possible (default 1)")
-    p.add_argument("--lockstep", action="store_true", help="the simulator waits for each frame's command")
+    p.add_argument("--lockstep", action="store_true",
+                   help="the simulator waits for each frame's command (always, at --rtf 0, unless --free-run)")
+    p.add_argument("--free-run", action="store_true",
+                   help="at --rtf 0, step without waiting for the controllers (they may fall behind)")
+    p.add_argument("--executor", choices=EXECUTORS,
+                   help="executor of every node: events (rclpy's EventsExecutor, the default) or single")
     p.add_argument("--duration", type=float, help="stop after this many seconds of sim time")
     p.add_argument("--until-target", action="store_true", help="stop when the robot reaches the target")
     p.add_argument("--report", help="write metrics.json, trajectory.json and trajectory.png to this folder")
@@ -267,6 +273,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.namespace and not args.namespace.startswith("/"):
         args.namespace = "/" + args.namespace
     keep_dds_local(DEFAULT_DOMAIN)
+    if args.executor:
+        os.environ[EXECUTOR_ENV] = args.executor      # the children inherit it
     say("launch", f"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']}, "
                   f"ROS_AUTOMATIC_DISCOVERY_RANGE={os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']}")
 

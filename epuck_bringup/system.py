@@ -18,6 +18,7 @@ class RunOptions:
     seed: int = 0
     rtf: float = 1.0                  # real-time factor; 0: as fast as possible
     lockstep: bool = False
+    free_run: bool = False            # at rtf 0: do not wait for commands
     cmd_vel_stamped: bool = False
     start_paused: bool = False        # the launcher starts the run once every node is up
 
@@ -43,7 +44,7 @@ class NodeSpec:
 
 def _sim(run: RunOptions) -> dict[str, Any]:
     p = {"seed": run.seed, "real_time_factor": float(run.rtf), "lockstep": run.lockstep,
-         "start_paused": run.start_paused, "cmd_vel_stamped": run.cmd_vel_stamped}
+         "free_run": run.free_run, "start_paused": run.start_paused, "cmd_vel_stamped": run.cmd_vel_stamped}
     if run.world:
         p["world"] = str(run.world)
     return p

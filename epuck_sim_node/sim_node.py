@@ -223,8 +223,8 @@ class EpuckSimNode(Node):
         reached.data = f.target_reached
         for pub, msg in frame:
             pub.publish(msg)
-        if (self.topdown_period > 0 and self.pub_topdown.get_subscription_count() > 0
-                and f.time_ns - self._last_topdown_ns >= self.topdown_period * 1e9):
+        if (self.topdown_period > 0 and f.time_ns - self._last_topdown_ns >= self.topdown_period * 1e9
+                and self.pub_topdown.get_subscription_count() > 0):
             self._last_topdown_ns = f.time_ns
             self.pub_topdown.publish(self._topdown(now))
         self.sim.stepper.frame_sent(time.monotonic())

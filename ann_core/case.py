@@ -15,6 +15,7 @@ error* over the task's rows: E = sum_rows sum_outputs (target - actual)^2.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -59,6 +60,15 @@ class Case:
         return Path(self.file).name.split(".")[0]
 
 
+# Bounds: one task's training may not run past epochs x rows; inputs and targets are kept
+# within a range the networks can represent.
+MAX_EPOCH_ROWS = 10_000_000
+MAX_ROWS = 100_000
+MAX_VALUE = 1e6
+# A script reference is a file name, never a path (it resolves only to the documented places).
+SCRIPT_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
+
+
 def parse_row(src: Source, path: str, raw: Any) -> tuple[np.ndarray, str]:
     """'1 -.3  # comment' (or a bare number, or a list) -> (array([1., -0.3]), 'comment')."""
     label = ""
@@ -73,21 +83,24 @@ def parse_row(src: Source, path: str, raw: Any) -> tuple[np.ndarray, str]:
                 v = float(tok)
             except ValueError:
                 raise src.error(path, f"'{tok}' is not a number (row '{raw.strip()}')") from None
-            if not math.isfinite(v):
-                raise src.error(path, f"'{tok}' is not a finite number (row '{raw.strip()}')")
+            if not math.isfinite(v) or abs(v) > MAX_VALUE:
+                raise src.error(path, f"'{tok}' is not a finite number within +-{MAX_VALUE:g} "
+                                      f"(row '{raw.strip()}')")
             values.append(v)
     elif isinstance(raw, list):
         if not raw:
             raise src.error(path, "empty row")
-        values = [F.number(src, f"{path}.{i}", v) for i, v in enumerate(raw)]
+        values = [F.number(src, f"{path}.{i}", v, MAX_VALUE) for i, v in enumerate(raw)]
     else:
-        values = [F.number(src, path, raw)]
+        values = [F.number(src, path, raw, MAX_VALUE)]
     return np.array(values), label.strip()
 
 
 def _rows(src: Source, path: str, raw: Any, width: int | None, what: str) -> tuple[np.ndarray, tuple[str, ...]]:
     if not isinstance(raw, list) or not raw:
         raise src.error(path, f"expected a non-empty list of {what} rows")
+    if len(raw) > MAX_ROWS:
+        raise src.error(path, f"at most {MAX_ROWS:,} rows, got {len(raw):,}")
     rows, labels = [], []
     for i, item in enumerate(raw):
         row, label = parse_row(src, f"{path}.{i}", item)
@@ -137,6 +150,9 @@ def parse_case(src: Source, script: ScriptSpec | None = None) -> Case:
     if "script" not in top:
         raise src.error("script", "missing 'script' (the name of the script file to use)")
     script_name = F.text(src, "script", top["script"])
+    if not SCRIPT_NAME.fullmatch(script_name):
+        raise src.error("script", f"'{script_name}' is not a script name: give the name of a script "
+                                  f"next to the case, in ../scripts or among the packaged ones, not a path")
     if script is None:
         found = resolve_script(script_name, src.file)
         if found is None:
@@ -174,6 +190,9 @@ def parse_case(src: Source, script: ScriptSpec | None = None) -> Case:
         if "input" not in body:
             raise src.error(f"{path}.input", "missing 'input' rows")
         inputs, labels = _rows(src, f"{path}.input", body["input"], None, "input")
+        if mode != "testing" and epochs * len(inputs) > MAX_EPOCH_ROWS:
+            raise src.error(f"{path}.epochs", f"{epochs:,} epochs x {len(inputs)} rows is more than "
+                                              f"{MAX_EPOCH_ROWS:,} training steps")
         script = with_input_size(script, src, inputs.shape[1], f"{path}.input.0")
         outputs = None
         if body.get("output") is not None:

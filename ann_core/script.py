@@ -42,6 +42,16 @@ from safeio.errors import did_you_mean
 from safeio.yamlfile import Source
 
 CONNECTION_TYPES = ("full", "one-to-one", "triangular", "stochastic", "custom")
+
+# Bounds checked at load time, so that no script or network file can exhaust memory or
+# time, or overflow: each is refused with one line naming the field.
+MAX_LAYERS = 100
+MAX_LINKS = 1000
+MAX_LAYER_SIZE = 10_000            # nodes in one layer
+MAX_LINK_WEIGHTS = 1_000_000       # arcs of one link (post x pre, bias included)
+MAX_SETTLING_ROUNDS = 10_000
+MAX_WEIGHT = 1e6                   # |weight|, initial or trained
+MAX_PARAMETER = 1e6                # |gain|, |threshold|, learning_rate, quiescence_threshold
 LEARNING_RULES = ("backprop", "hebbian", "oja", "none")
 
 
@@ -113,6 +123,8 @@ def parse_script(src: Source, *, network_file: bool = False) -> ScriptSpec:
     layers_raw = F.mapping(src, "layers", top["layers"])
     if not layers_raw:
         raise src.error("layers", "no layers")
+    if len(layers_raw) > MAX_LAYERS:
+        raise src.error("layers", f"at most {MAX_LAYERS} layers, got {len(layers_raw)}")
     layers = {str(name): _layer(src, f"layers.{name}", str(name), body)
               for name, body in layers_raw.items()}
 
@@ -137,6 +149,8 @@ def parse_script(src: Source, *, network_file: bool = False) -> ScriptSpec:
                                                    "may take its size from the case)")
 
     links_raw = F.mapping(src, "links", top.get("links") or {}) if "links" in top else {}
+    if len(links_raw) > MAX_LINKS:
+        raise src.error("links", f"at most {MAX_LINKS} links, got {len(links_raw)}")
     links = {str(name): _link(src, f"links.{name}", str(name), body, layers, network_file)
              for name, body in links_raw.items()}
 
@@ -161,26 +175,26 @@ def _layer(src: Source, path: str, name: str, body: Any) -> LayerSpec:
     body = {} if body is None else F.mapping(src, path, body)
     F.check_keys(src, path, body, d)
     v = {**d, **body}
-    size = None if v["size"] is None else F.positive_int(src, f"{path}.size", v["size"])
+    size = None if v["size"] is None else F.positive_int(src, f"{path}.size", v["size"], maximum=MAX_LAYER_SIZE)
     act = F.choice(src, f"{path}.activation_function", v["activation_function"],
                    activations.NAMES, "activation function")
     return LayerSpec(
         name=name, size=size,
         activation_function=activations.canonical(act),
-        gain=F.number(src, f"{path}.gain", v["gain"]),
-        threshold=F.number(src, f"{path}.threshold", v["threshold"]),
+        gain=F.number(src, f"{path}.gain", v["gain"], MAX_PARAMETER),
+        threshold=F.number(src, f"{path}.threshold", v["threshold"], MAX_PARAMETER),
         bias_node=F.boolean(src, f"{path}.bias_node", v["bias_node"]),
         quiescence_threshold=_non_negative(src, f"{path}.quiescence_threshold",
                                            v["quiescence_threshold"]),
         max_settling_rounds=F.positive_int(src, f"{path}.max_settling_rounds",
-                                           v["max_settling_rounds"]),
+                                           v["max_settling_rounds"], maximum=MAX_SETTLING_ROUNDS),
         active_during_training=F.boolean(src, f"{path}.active_during_training",
                                          v["active_during_training"]),
     )
 
 
 def _non_negative(src: Source, path: str, value: Any) -> float:
-    x = F.number(src, path, value)
+    x = F.number(src, path, value, MAX_PARAMETER)
     if x < 0:
         raise src.error(path, f"must not be negative, got {value}")
     return x
@@ -236,23 +250,27 @@ def _link(src: Source, path: str, name: str, body: Any, layers: dict[str, LayerS
 def _arcs(src: Source, path: str, raw: Any) -> tuple[tuple[int, int, float], ...]:
     if not isinstance(raw, list) or not raw:
         raise src.error(path, "expected a non-empty list of [pre, post, weight]")
+    if len(raw) > MAX_LINK_WEIGHTS:
+        raise src.error(path, f"at most {MAX_LINK_WEIGHTS:,} arcs, got {len(raw):,}")
     out = []
     for i, arc in enumerate(raw):
         p = f"{path}.{i}"
         if not isinstance(arc, list) or len(arc) != 3:
             raise src.error(p, "expected [pre, post, weight]")
-        pre = -1 if arc[0] == "bias" else F.positive_int(src, f"{p}.0", arc[0], minimum=0)
-        post = F.positive_int(src, f"{p}.1", arc[1], minimum=0)
-        out.append((pre, post, F.number(src, f"{p}.2", arc[2])))
+        pre = -1 if arc[0] == "bias" else F.positive_int(src, f"{p}.0", arc[0], minimum=0, maximum=MAX_LAYER_SIZE)
+        post = F.positive_int(src, f"{p}.1", arc[1], minimum=0, maximum=MAX_LAYER_SIZE)
+        out.append((pre, post, F.number(src, f"{p}.2", arc[2], MAX_WEIGHT)))
     return tuple(out)
 
 
 def _matrix(src: Source, path: str, raw: list, binary: bool = False) -> tuple[tuple[float, ...], ...]:
     if not isinstance(raw, list) or not raw or not all(isinstance(r, list) for r in raw):
         raise src.error(path, "expected a matrix: a list of rows")
+    if sum(len(r) for r in raw) > MAX_LINK_WEIGHTS:
+        raise src.error(path, f"at most {MAX_LINK_WEIGHTS:,} values")
     rows = []
     for i, row in enumerate(raw):
-        vals = tuple(F.number(src, f"{path}.{i}.{j}", x) for j, x in enumerate(row))
+        vals = tuple(F.number(src, f"{path}.{i}.{j}", x, MAX_WEIGHT) for j, x in enumerate(row))
         if binary and any(x not in (0.0, 1.0) for x in vals):
             raise src.error(f"{path}.{i}", "a mask holds only 0 and 1")
         rows.append(vals)
@@ -268,12 +286,12 @@ def _weights(src: Source, path: str, raw: Any) -> Any:
     if isinstance(raw, list):
         if len(raw) != 2:
             raise src.error(path, "expected a number, a range [low, high] or a matrix")
-        low = F.number(src, f"{path}.0", raw[0])
-        high = F.number(src, f"{path}.1", raw[1])
+        low = F.number(src, f"{path}.0", raw[0], MAX_WEIGHT)
+        high = F.number(src, f"{path}.1", raw[1], MAX_WEIGHT)
         if low > high:
             raise src.error(path, f"range [{low}, {high}] has low above high")
         return (low, high)
-    return F.number(src, path, raw)
+    return F.number(src, path, raw, MAX_WEIGHT)
 
 
 def _check_shapes(src: Source, path: str, link: LinkSpec, spec: ScriptSpec) -> None:
@@ -283,6 +301,9 @@ def _check_shapes(src: Source, path: str, link: LinkSpec, spec: ScriptSpec) -> N
     if m is None:
         return
     cols = m + int(pre.bias_node)
+    if n * cols > MAX_LINK_WEIGHTS:
+        raise src.error(path, f"{n} x {cols} = {n * cols:,} arcs, more than the {MAX_LINK_WEIGHTS:,} "
+                              f"a link may have")
     if link.connection_type == "one-to-one" and m != n:
         raise src.error(f"{path}.connection_type",
                         f"one-to-one needs layers of equal size, '{link.pre}' has {m} and "

@@ -76,6 +76,9 @@ def load(path: str | Path) -> Ann:
     if data.get("version") != VERSION:
         raise src.error("version", f"network file version {data.get('version')!r} is not "
                                    f"supported (this ann_core reads version {VERSION})")
+    for key in ("layers", "links", "meta"):
+        if data.get(key) is not None and not isinstance(data[key], dict):
+            raise src.error(key, f"expected a mapping of names, got {type(data[key]).__name__}")
     for name, body in (data.get("links") or {}).items():
         w = body.get("weights") if isinstance(body, dict) else None
         if not (isinstance(w, list) and w and all(isinstance(r, list) for r in w)):

@@ -19,6 +19,10 @@ START_COLOR = np.array([0.1, 0.5, 0.1])
 TARGET_RING = np.array([0.0, 0.55, 0.0])
 
 
+# The longest side of a picture, pixels: a large arena is drawn at a smaller scale.
+MAX_SIDE_PX = 1600
+
+
 def render(world: World, px_per_m: float = 400.0, trail: bool = True,
            path: list[tuple[float, float]] | None = None,
            pose: tuple[float, float, float] | None = None) -> np.ndarray:
@@ -32,6 +36,7 @@ def render(world: World, px_per_m: float = 400.0, trail: bool = True,
     c = world.config
     margin = c.wall_thickness + 0.01
     w_m, h_m = c.arena_width + 2 * margin, c.arena_height + 2 * margin
+    px_per_m = min(px_per_m, MAX_SIDE_PX / max(w_m, h_m))      # bounded whatever the arena
     W, H = int(round(w_m * px_per_m)), int(round(h_m * px_per_m))
     # world coordinates of each pixel centre
     xs = -w_m / 2 + (np.arange(W) + 0.5) / px_per_m

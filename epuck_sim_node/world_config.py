@@ -108,15 +108,26 @@ def default_world_path() -> Path:
     return Path(str(resources.files("epuck_sim_node").joinpath("worlds", "default.yml")))
 
 
+# Bounds of a world file, each refused with one line naming the field.
+MAX_ARENA_SIDE = 20.0          # m
+MAX_BLOCKS = 500               # listed plus random.blocks
+MAX_WALLS = 500
+MAX_OBJECT_HEIGHT = 10.0       # m, blocks and walls
+MAX_MASS = 1000.0              # kg
+MAX_CAMERA_NOISE = 255.0
+
+
 def load_world(path: str | Path | None = None) -> WorldConfig:
     """Read a world file (the packaged default world when path is None or '')."""
     return parse_world(read_yaml(path or default_world_path()))
 
 
-def _positive(src: Source, path: str, value: Any) -> float:
+def _positive(src: Source, path: str, value: Any, most: float | None = None) -> float:
     x = F.number(src, path, value)
     if x <= 0:
         raise src.error(path, f"must be positive, got {value}")
+    if most is not None and x > most:
+        raise src.error(path, f"must be at most {most:g}, got {value}")
     return x
 
 
@@ -149,17 +160,18 @@ def parse_world(src: Source) -> WorldConfig:
     if "arena" in top:
         arena = F.mapping(src, "arena", top["arena"])
         F.check_keys(src, "arena", arena, ("width", "height", "wall_thickness", "wall_height", "wall_color"))
-        for key, field in (("width", "arena_width"), ("height", "arena_height"),
-                           ("wall_thickness", "wall_thickness"), ("wall_height", "wall_height")):
+        for key, field, most in (("width", "arena_width", MAX_ARENA_SIDE), ("height", "arena_height", MAX_ARENA_SIDE),
+                                 ("wall_thickness", "wall_thickness", 1.0),
+                                 ("wall_height", "wall_height", MAX_OBJECT_HEIGHT)):
             if key in arena:
-                kw[field] = _positive(src, f"arena.{key}", arena[key])
+                kw[field] = _positive(src, f"arena.{key}", arena[key], most)
         if "wall_color" in arena:
             kw["wall_color"] = _color(src, "arena.wall_color", arena["wall_color"])
     for key in ("floor_color", "background_color"):
         if key in top:
             kw[key] = _color(src, key, top[key])
     walls = []
-    for i, raw in enumerate(_list(src, "walls", top.get("walls"))):
+    for i, raw in enumerate(_list(src, "walls", top.get("walls"), MAX_WALLS)):
         p = f"walls.{i}"
         w = F.mapping(src, p, raw)
         F.check_keys(src, p, w, ("from", "to", "thickness", "color"))
@@ -168,18 +180,22 @@ def parse_world(src: Source) -> WorldConfig:
                 raise src.error(f"{p}.{key}", f"missing '{key}' ([x, y])")
         a = _vector(src, f"{p}.from", w["from"], 2, "[x, y]")
         b = _vector(src, f"{p}.to", w["to"], 2, "[x, y]")
+        if np.hypot(b[0] - a[0], b[1] - a[1]) < 1e-6:
+            raise src.error(f"{p}.to", "the wall has no length: 'from' and 'to' are the same point")
         walls.append(Wall(a[0], a[1], b[0], b[1],
-                          _positive(src, f"{p}.thickness", w.get("thickness", 0.02)),
+                          _positive(src, f"{p}.thickness", w.get("thickness", 0.02), 1.0),
                           _color(src, f"{p}.color", w.get("color", "gray"))))
     kw["walls"] = tuple(walls)
     blocks: list[Block] = []
-    for i, raw in enumerate(_list(src, "blocks", top.get("blocks"))):
+    names: set[str] = set()
+    for i, raw in enumerate(_list(src, "blocks", top.get("blocks"), MAX_BLOCKS)):
         p = f"blocks.{i}"
         b = F.mapping(src, p, raw)
         F.check_keys(src, p, b, ("name", "pose", "size", "color", "movable", "height", "mass"))
         name = F.text(src, f"{p}.name", b.get("name", f"block{i}"))
-        if any(o.name == name for o in blocks):
+        if name in names:
             raise src.error(f"{p}.name", f"two blocks are named '{name}'")
+        names.add(name)
         if "pose" not in b:
             raise src.error(f"{p}.pose", "missing 'pose' ([x, y] or [x, y, yaw])")
         pose = b["pose"]
@@ -188,12 +204,12 @@ def parse_world(src: Source) -> WorldConfig:
         x, y, th = _vector(src, f"{p}.pose", pose, 3, "[x, y] or [x, y, yaw]")
         sx, sy = _vector(src, f"{p}.size", b.get("size", [0.08, 0.08]), 2, "[size_x, size_y]")
         for j, s in enumerate((sx, sy)):
-            if s <= 0:
-                raise src.error(f"{p}.size.{j}", f"must be positive, got {s}")
+            if not 0 < s <= MAX_ARENA_SIDE:
+                raise src.error(f"{p}.size.{j}", f"must be positive and at most {MAX_ARENA_SIDE:g} m, got {s}")
         blocks.append(Block(name, x, y, th, sx, sy, _color(src, f"{p}.color", b.get("color", "red")),
                             F.boolean(src, f"{p}.movable", b.get("movable", False)),
-                            _positive(src, f"{p}.height", b.get("height", 0.05)),
-                            _positive(src, f"{p}.mass", b.get("mass", 0.2))))
+                            _positive(src, f"{p}.height", b.get("height", 0.05), MAX_OBJECT_HEIGHT),
+                            _positive(src, f"{p}.mass", b.get("mass", 0.2), MAX_MASS)))
     kw["blocks"] = tuple(blocks)
     if "robot" in top:
         r = F.mapping(src, "robot", top["robot"])
@@ -204,31 +220,34 @@ def parse_world(src: Source) -> WorldConfig:
         kw["robot_pose"] = _vector(src, "robot.pose", pose, 3, "[x, y] or [x, y, yaw]")
     if "target" in top and top["target"] is not None:
         kw["target"] = F.text(src, "target", top["target"])
-    for key in ("reach_distance",):
-        if key in top:
-            kw[key] = _positive(src, key, top[key])
+    if "reach_distance" in top:
+        kw["reach_distance"] = _positive(src, "reach_distance", top["reach_distance"], 1.0)
     if "camera_noise" in top:
         kw["camera_noise"] = F.number(src, "camera_noise", top["camera_noise"])
-        if kw["camera_noise"] < 0:
-            raise src.error("camera_noise", "must not be negative")
+        if not 0 <= kw["camera_noise"] <= MAX_CAMERA_NOISE:
+            raise src.error("camera_noise", f"must be in 0..{MAX_CAMERA_NOISE:g}, got {kw['camera_noise']}")
     if "ir_color_scaling" in top:
         kw["ir_color_scaling"] = F.boolean(src, "ir_color_scaling", top["ir_color_scaling"])
     if top.get("random") is not None:
         r = F.mapping(src, "random", top["random"])
         F.check_keys(src, "random", r, ("blocks", "seed"))
         seed = r.get("seed")
-        kw["random"] = RandomSpec(F.positive_int(src, "random.blocks", r.get("blocks", 5), minimum=0),
-                                  None if seed is None else F.positive_int(src, "random.seed", seed, minimum=0))
+        n = F.positive_int(src, "random.blocks", r.get("blocks", 5), minimum=0)
+        if n + len(blocks) > MAX_BLOCKS:
+            raise src.error("random.blocks", f"at most {MAX_BLOCKS} blocks in all, got {len(blocks)} + {n}")
+        kw["random"] = RandomSpec(n, None if seed is None else F.positive_int(src, "random.seed", seed, minimum=0))
     cfg = WorldConfig(**kw)
     _check_geometry(src, cfg)
     return cfg
 
 
-def _list(src: Source, path: str, value: Any) -> list:
+def _list(src: Source, path: str, value: Any, most: int) -> list:
     if value is None:
         return []
     if not isinstance(value, list):
         raise src.error(path, "expected a list")
+    if len(value) > most:
+        raise src.error(path, f"at most {most} entries, got {len(value)}")
     return value
 
 
@@ -242,9 +261,30 @@ def _check_geometry(src: Source, cfg: WorldConfig) -> None:
     if cfg.random is None:
         if not (-hw + BODY_RADIUS < x < hw - BODY_RADIUS and -hh + BODY_RADIUS < y < hh - BODY_RADIUS):
             raise src.error("robot.pose", f"the robot at ({x}, {y}) does not fit inside the arena")
+        for b in cfg.blocks:
+            if _box_distance(b, x, y) < BODY_RADIUS:
+                raise src.error("robot.pose", f"the robot at ({x}, {y}) overlaps block '{b.name}'")
+        for i, w in enumerate(cfg.walls):
+            if _segment_distance(w, x, y) < BODY_RADIUS + w.thickness / 2:
+                raise src.error("robot.pose", f"the robot at ({x}, {y}) overlaps wall {i}")
     if cfg.target is not None and cfg.block(cfg.target) is None and cfg.random is None:
         raise src.error("target", f"no block named '{cfg.target}'"
                                   f"{did_you_mean(cfg.target, [b.name for b in cfg.blocks])}")
+
+
+def _box_distance(b: Block, x: float, y: float) -> float:
+    """Distance from (x, y) to the (rotated) block, 0 inside it."""
+    c, s = np.cos(-b.theta), np.sin(-b.theta)
+    lx, ly = c * (x - b.x) - s * (y - b.y), s * (x - b.x) + c * (y - b.y)
+    dx, dy = max(abs(lx) - b.sx / 2, 0.0), max(abs(ly) - b.sy / 2, 0.0)
+    return float(np.hypot(dx, dy))
+
+
+def _segment_distance(w: Wall, x: float, y: float) -> float:
+    """Distance from (x, y) to the wall's centre line."""
+    ax, ay, bx, by = w.x0, w.y0, w.x1, w.y1
+    t = np.clip(((x - ax) * (bx - ax) + (y - ay) * (by - ay)) / ((bx - ax) ** 2 + (by - ay) ** 2), 0.0, 1.0)
+    return float(np.hypot(x - (ax + t * (bx - ax)), y - (ay + t * (by - ay))))
 
 
 def with_seed_layout(cfg: WorldConfig, rng: np.random.Generator) -> WorldConfig:
@@ -262,10 +302,11 @@ def with_seed_layout(cfg: WorldConfig, rng: np.random.Generator) -> WorldConfig:
                if name in ("red", "blue", "yellow", "orange", "purple", "white", "black", "cyan")]
 
     def place(radius: float, clearance: float) -> tuple[float, float]:
-        for _ in range(10_000):
+        P = np.array(placed, dtype=float).reshape(-1, 3)                 # (n, 3): x, y, radius
+        for _ in range(2_000):
             x = rng.uniform(-hw + margin + radius, hw - margin - radius)
             y = rng.uniform(-hh + margin + radius, hh - margin - radius)
-            if all(np.hypot(x - px, y - py) > radius + pr + clearance for px, py, pr in placed):
+            if np.all(np.hypot(x - P[:, 0], y - P[:, 1]) > radius + P[:, 2] + clearance):
                 return float(x), float(y)
         raise InputError("cannot place everything without overlaps: too many blocks for the arena",
                          file=cfg.file, path="random.blocks")

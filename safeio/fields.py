@@ -26,20 +26,29 @@ def check_keys(src: Source, path: str, value: Mapping[str, Any], allowed: Iterab
             raise src.error(where, f"unknown key '{key}'{did_you_mean(key, allowed)}")
 
 
-def number(src: Source, path: str, value: Any) -> float:
+def number(src: Source, path: str, value: Any, magnitude: float | None = None) -> float:
+    """A finite number; with `magnitude`, at most that in absolute value."""
     # bool is an int in Python; `true` is never a number here.
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise src.error(path, f"expected a number, got {_kind(value)}")
-    if not math.isfinite(value):
+    try:
+        x = float(value)
+    except OverflowError:                 # an int too large for a float
+        raise src.error(path, "expected a finite number, got a huge one") from None
+    if not math.isfinite(x):
         raise src.error(path, f"expected a finite number, got {value}")
-    return float(value)
+    if magnitude is not None and abs(x) > magnitude:
+        raise src.error(path, f"must be within +-{magnitude:g}, got {value:g}")
+    return x
 
 
-def positive_int(src: Source, path: str, value: Any, minimum: int = 1) -> int:
+def positive_int(src: Source, path: str, value: Any, minimum: int = 1, maximum: int | None = None) -> int:
     if isinstance(value, bool) or not isinstance(value, int):
         raise src.error(path, f"expected a whole number, got {_kind(value)}")
     if value < minimum:
         raise src.error(path, f"must be at least {minimum}, got {value}")
+    if maximum is not None and value > maximum:
+        raise src.error(path, f"must be at most {maximum:,}, got {value:,}")
     return value
 
 

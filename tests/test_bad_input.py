@@ -152,7 +152,7 @@ def test_a_failed_run_keeps_the_existing_output_file(tmp_path, capsys):
 
 
 # ---- property-based ------------------------------------------------------------------
-finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
+finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, width=64)     # the documented range
 
 
 @given(st.lists(finite, min_size=1, max_size=8))
@@ -160,6 +160,13 @@ def test_rows_round_trip(values):
     text = " ".join(repr(v) for v in values) + "  # a comment"
     row, label = parse_row(Source("f", None), "r", text)
     assert list(row) == values and label == "a comment"
+
+
+@given(st.floats(min_value=1e6, exclude_min=True, allow_nan=False))
+def test_row_values_beyond_the_limit_are_refused(big):
+    for v in (big, -big):
+        with pytest.raises(InputError, match="within"):
+            parse_row(Source("f", None), "r", f"0 {v!r}")
 
 
 @given(st.text(max_size=30))

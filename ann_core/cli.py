@@ -11,6 +11,8 @@ from typing import Sequence
 
 import numpy as np
 
+from safeio import atomic
+
 from . import serialize
 from .case import Case, load_case, parse_row
 from safeio.errors import InputError
@@ -19,6 +21,9 @@ from .report import activations_text, testing_table, training_line, weights_text
 from .script import parse_script
 from .training import TaskResult, run_case
 from safeio.yamlfile import Source, read_yaml
+
+
+DEFAULT_RESTARTS = 5
 
 
 def _progress_bar():
@@ -62,15 +67,43 @@ def _run(net: Ann, case: Case, testing_only: bool, quiet: bool) -> list[TaskResu
         close()
 
 
+def _train_with_restarts(case: Case, seed: int, restarts: int, quiet: bool) -> tuple[Ann, list[TaskResult]]:
+    """Train a fresh network from `seed`; while a training task ends above its threshold
+    (backprop's local minima: XOR has them), start again from the next seed, at most
+    `restarts` times, and say so."""
+    for attempt in range(restarts + 1):
+        net = generate(case.script, seed=seed + attempt)
+        results = _run(net, case, testing_only=False, quiet=quiet)
+        stuck = [r for r in results if r.task.training and not r.passed]
+        if not stuck or attempt == restarts:
+            return net, results
+        print(f"seed {seed + attempt}: task {stuck[0].task.index + 1} ended above its threshold "
+              f"(total error {stuck[0].error:.4g}); restarting from seed {seed + attempt + 1} "
+              f"({restarts - attempt} restart{'s' if restarts - attempt != 1 else ''} left)")
+    raise AssertionError("unreachable")
+
+
+def _check_count(value: int, option: str) -> None:
+    if value < 0:
+        raise InputError(f"must be 0 or more, got {value}", file="command line", path=option)
+
+
 def cmd_train(args: argparse.Namespace) -> int:
+    _check_count(args.seed, "--seed")
+    _check_count(args.restarts, "--restarts")
+    if args.output is not None:
+        atomic.check_target(args.output, "-o")
     if args.net:
         net = serialize.load(args.net)
         case = load_case(args.case, script=net.spec)
+        out = Path(args.output) if args.output else Path("networks") / f"{case.name}.net.yml"
+        atomic.check_target(out, "-o")
+        results = _run(net, case, testing_only=False, quiet=args.quiet)
     else:
         case = load_case(args.case)
-        net = generate(case.script, seed=args.seed)
-    out = Path(args.output) if args.output else Path("networks") / f"{case.name}.net.yml"
-    results = _run(net, case, testing_only=False, quiet=args.quiet)
+        out = Path(args.output) if args.output else Path("networks") / f"{case.name}.net.yml"
+        atomic.check_target(out, "-o")
+        net, results = _train_with_restarts(case, args.seed, args.restarts, args.quiet)
     epochs = sum(r.epochs for r in results) + int(net.meta.get("trained_epochs", 0))
     serialize.save(net, out, meta={"case": str(args.case), "script": case.script_name,
                                    "seed": net.seed if not args.net else net.meta.get("seed", 0),
@@ -120,14 +153,18 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 
 def cmd_show(args: argparse.Namespace) -> int:
+    if args.png is not None:
+        atomic.check_target(args.png, "--png", suffix=".png")
     net = serialize.load(args.net)
-    print(f"{args.net}: {_shape(net)}")
-    print(weights_text(net))
+    x = None
     if args.input is not None:
         x, _ = parse_row(Source(file="--input", data=None), "", args.input)
         if len(x) != net.input.size:
             raise InputError(f"input has {len(x)} values, the network takes {net.input.size}",
-                                file="--input")
+                             file="--input")
+    print(f"{args.net}: {_shape(net)}")
+    print(weights_text(net))
+    if x is not None:
         net.run(x)
     print(f"\nactivations{' for input ' + args.input if args.input else ' (all zero input)'}:")
     if args.input is None:
@@ -148,6 +185,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("case")
     t.add_argument("-o", "--output", help="network file to write (default networks/<case>.net.yml)")
     t.add_argument("--seed", type=int, default=0, help="seed for the initial weights (default 0)")
+    t.add_argument("--restarts", type=int, default=DEFAULT_RESTARTS,
+                   help="when a training task ends above its threshold, start again from the next "
+                        f"seed, at most this many times (default {DEFAULT_RESTARTS}; 0: never)")
     t.add_argument("--net", help="start from this saved network instead of a fresh one")
     t.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     t.set_defaults(func=cmd_train)

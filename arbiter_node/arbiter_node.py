@@ -9,10 +9,10 @@ from geometry_msgs.msg import Twist, TwistStamped
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from epuck_common import qos, suggestion, topics
+from epuck_common import epuck, qos, suggestion, topics
 from epuck_common.conversions import stamp, stamp_ns
 from epuck_common.node_main import run_node
-from epuck_common.params import declare
+from epuck_common.params import Params
 
 from .arbiter import Arbiter, ArbiterConfig
 from .fusion import Fusion
@@ -24,22 +24,29 @@ class ArbiterNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("arbiter_node", **kwargs)
         f = DEFAULTS.fusion
+        p = Params(self)
         fusion = Fusion(
-            seek_weight=declare(self, "seek_weight", f.seek_weight, "weight of the seek layer (the report's 0.1)"),
-            bias=declare(self, "bias", f.bias, "added to both wheels: drive straight when both layers are quiet"),
-            max_wheel_speed=declare(self, "max_wheel_speed", f.max_wheel_speed,
-                                    "rad/s of the faster wheel (the e-puck's 6.28)"),
-            quiet=declare(self, "quiet", f.quiet, "network outputs smaller than this count as 0 "
-                                                  "(a quiet layer); 0: the report's rule to the letter"))
+            seek_weight=p.declare("seek_weight", f.seek_weight, "weight of the seek layer (the report's 0.1)",
+                                  low=0.0, high=10.0),
+            bias=p.declare("bias", f.bias, "added to both wheels: drive straight when both layers are quiet",
+                           low=-1.0, high=1.0),
+            max_wheel_speed=p.declare("max_wheel_speed", f.max_wheel_speed,
+                                      "rad/s of the faster wheel (the e-puck's 6.28, its limit)",
+                                      above=0.0, high=epuck.MAX_WHEEL_SPEED),
+            quiet=p.declare("quiet", f.quiet, "network outputs smaller than this count as 0 "
+                                              "(a quiet layer); 0: the report's rule to the letter", low=0.0, high=1.0))
         config = ArbiterConfig(
             fusion=fusion,
-            avoid_timeout=declare(self, "avoid_timeout", DEFAULTS.avoid_timeout,
-                                  "sim s without an avoidance suggestion before the robot is stopped"),
-            seek_timeout=declare(self, "seek_timeout", DEFAULTS.seek_timeout,
-                                 "sim s without a seek suggestion before driving on avoidance alone"))
-        watchdog = declare(self, "watchdog_period", 0.05, "sim s between watchdog checks")
-        self.stamped = declare(self, "cmd_vel_stamped", False,
-                               "publish geometry_msgs/TwistStamped (the Webots e-puck driver on Jazzy)")
+            avoid_timeout=p.declare("avoid_timeout", DEFAULTS.avoid_timeout,
+                                    "sim s without an avoidance suggestion before the robot is stopped",
+                                    above=0.0, high=60.0),
+            seek_timeout=p.declare("seek_timeout", DEFAULTS.seek_timeout,
+                                   "sim s without a seek suggestion before driving on avoidance alone",
+                                   above=0.0, high=60.0))
+        watchdog = p.declare("watchdog_period", 0.05, "sim s between watchdog checks", above=0.0, high=10.0)
+        self.stamped = p.declare("cmd_vel_stamped", False,
+                                 "publish geometry_msgs/TwistStamped (the Webots e-puck driver on Jazzy)")
+        p.done()
         self.arbiter = Arbiter(config, log=self._log)
         self.pub = self.create_publisher(TwistStamped if self.stamped else Twist, topics.CMD_VEL, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())

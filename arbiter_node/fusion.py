@@ -29,6 +29,9 @@ from dataclasses import dataclass
 from epuck_common import epuck
 
 
+MAX_SUGGESTION = 1e6
+
+
 @dataclass(frozen=True)
 class Fusion:
     seek_weight: float = 0.1
@@ -37,7 +40,9 @@ class Fusion:
     quiet: float = 0.05
 
     def _q(self, x: float) -> float:
-        return 0.0 if abs(x) < self.quiet else x
+        # Suggestions are about -1..1; clipping far outside that keeps the sum finite
+        # whatever a layer sends, so the command is always finite and within the limits.
+        return 0.0 if abs(x) < self.quiet else min(max(x, -MAX_SUGGESTION), MAX_SUGGESTION)
 
     def unit_wheels(self, avoid: tuple[float, float], seek: tuple[float, float]) -> tuple[float, float]:
         """(left, right) scaled so that the larger magnitude is 1 (0, 0 if both are 0)."""

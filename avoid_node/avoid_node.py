@@ -15,7 +15,7 @@ from epuck_common import qos, suggestion, topics
 from epuck_common.conversions import stamp_ns
 from epuck_common.networks import packaged
 from epuck_common.node_main import run_node
-from epuck_common.params import declare
+from epuck_common.params import Params
 from epuck_common.stamp_join import StampJoin
 
 from .layer import INPUTS, AvoidanceLayer
@@ -25,10 +25,12 @@ from .preprocess import DEFAULT_THRESHOLD
 class AvoidNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("avoid_node", **kwargs)
-        path = declare(self, "network", packaged("avoidance"),
-                       "trained avoidance network (6 inputs, 2 outputs); default: the shipped one")
-        threshold = declare(self, "threshold", DEFAULT_THRESHOLD,
-                            "raw IR value above which a sensor counts as 1 (the report's 100, about 0.061 m)")
+        params = Params(self)
+        path = params.declare("network", packaged("avoidance"),
+                              "trained avoidance network (6 inputs, 2 outputs); default: the shipped one")
+        threshold = params.declare("threshold", DEFAULT_THRESHOLD, "raw IR value above which a sensor counts "
+                                   "as 1 (the report's 100, about 0.061 m)", above=0.0, high=4095.0)
+        params.done()
         self.layer = AvoidanceLayer.from_file(path, threshold)
         self.join = StampJoin(parts=len(INPUTS))
         self.pub = self.create_publisher(JointState, topics.AVOID_SUGGESTION, qos.RELIABLE,
@@ -47,7 +49,11 @@ class AvoidNode(Node):
         if not self.join.complete(self.join.add(t, index, msg.range)):
             return
         frame = self.join.take(t)
-        left, right = self.layer.suggest(np.array([frame[i] for i in range(len(INPUTS))]))
+        try:
+            left, right = self.layer.suggest(np.array([frame[i] for i in range(len(INPUTS))]))
+        except ValueError as err:
+            self.get_logger().warn(f"no suggestion for this frame: {err}", throttle_duration_sec=2.0)
+            return
         self.pub.publish(suggestion.make(msg.header.stamp, left, right))
 
 

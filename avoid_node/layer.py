@@ -9,7 +9,7 @@ import numpy as np
 
 from ann_core.network import Ann
 from epuck_common import epuck
-from epuck_common.networks import load_layer_network, packaged
+from epuck_common.networks import load_layer_network, packaged, suggestion_of
 
 from .preprocess import DEFAULT_THRESHOLD, binary_inputs
 
@@ -30,8 +30,7 @@ class AvoidanceLayer:
 
     def suggest(self, ranges: np.ndarray) -> tuple[float, float]:
         """(6,) ranges in m, in INPUTS order -> (left, right), the network's outputs."""
-        left, right = self.net.run(binary_inputs(ranges, self.threshold))
-        return float(left), float(right)
+        return suggestion_of(self.net.run(binary_inputs(ranges, self.threshold)))
 
     def suggest_all(self, ranges8: np.ndarray) -> tuple[float, float]:
         """The same from all eight ranges in ps0..ps7 order."""

@@ -12,7 +12,9 @@ from __future__ import annotations
 import argparse
 import ctypes
 import json
+import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -21,14 +23,15 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from epuck_common.node_main import EXECUTOR_ENV, EXECUTORS
-from epuck_common.ros_env import keep_dds_local
+from epuck_common.node_main import EXECUTOR_ENV, EXECUTORS, executor_kind
+from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
 from safeio import atomic
 
 from .system import SYSTEM, RunOptions, ros_args
 
-DEFAULT_DOMAIN = "42"
-RESPAWN_DELAY = 0.5          # wall s before a dead node is started again
+RESPAWN_DELAY = 0.5          # wall s before a dead node is started again, doubled at each restart
+MAX_RESPAWNS = 5             # restarts of one node before the launcher gives up
+BAD_INPUT = 2                # a node's exit code for bad input: restarting it cannot help
 STOP_GRACE = 5.0             # wall s a child gets to exit after SIGINT
 _print_lock = threading.RLock()
 
@@ -51,6 +54,8 @@ class Child:
     name: str
     argv: list[str]
     proc: subprocess.Popen | None = None
+    restarts: int = 0
+    last_error: str | None = None       # the last "error: ..." line the node printed
     died_at: float | None = None
     _reader: threading.Thread | None = field(default=None, repr=False)
 
@@ -65,7 +70,10 @@ class Child:
 
     def _pump(self, proc: subprocess.Popen) -> None:
         for line in proc.stdout:
-            say(self.name, line.rstrip("\n"))
+            line = line.rstrip("\n")
+            if line.startswith("error: "):
+                self.last_error = line
+            say(self.name, line)
 
     def alive(self) -> bool:
         return self.proc is not None and self.proc.poll() is None
@@ -216,44 +224,97 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+NAMESPACE = re.compile(r"(/[A-Za-z_][A-Za-z0-9_]*)*/?")
+MAX_SEED = 2**63 - 1
+
+
 def check_args(args: argparse.Namespace) -> str | None:
-    """The first problem with the arguments, as one line, or None."""
-    if args.world and not Path(args.world).is_file():
-        return f"{args.world}: no such file"
+    """The first problem with the arguments, as one line, or None: all checked before
+    anything starts."""
+    if not (math.isfinite(args.rtf) and 0 <= args.rtf <= 1000):
+        return f"--rtf: must be a number in 0..1000 (0: as fast as possible), got {args.rtf}"
+    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
+        return f"--duration: must be a positive number of sim seconds, got {args.duration}"
+    if not 0 <= args.seed <= MAX_SEED:
+        return f"--seed: must be in 0..{MAX_SEED}, got {args.seed}"
+    if args.namespace and not NAMESPACE.fullmatch(args.namespace if args.namespace.startswith("/")
+                                                  else "/" + args.namespace):
+        return (f"--namespace: '{args.namespace}' is not a ROS namespace (names of letters, digits "
+                f"and _, not starting with a digit, separated by /)")
+    if args.report:
+        report = Path(args.report)
+        if report.exists() and not report.is_dir():
+            return f"--report: {args.report} is a file; give a folder"
+        folder = report
+        while not folder.exists():
+            folder = folder.parent
+        if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
+            return f"--report: cannot write in {folder}"
+    try:
+        executor_kind()
+    except ValueError as err:
+        return str(err)
     if args.world:
+        if not Path(args.world).is_file():
+            return f"{args.world}: no such file"
+        from epuck_sim_node.world import World
         from epuck_sim_node.world_config import load_world
         from safeio.errors import InputError
         try:
-            load_world(args.world)
+            World(load_world(args.world), seed=args.seed)       # as the simulator will build it
         except InputError as err:
             return str(err)
     return None
 
 
-def supervise(children: list[Child], monitor, starter: Starter, executor, args, stop: threading.Event) -> None:
-    """Spin the monitor and keep the children running until the run is over."""
+def supervise(children: list[Child], monitor, starter: Starter, executor, args, stop: threading.Event) -> int:
+    """Spin the monitor and keep the children running until the run is over; returns 0, or
+    the exit code when a node cannot be kept running (2: it stopped on bad input)."""
     while not stop.is_set():
         executor.spin_once(timeout_sec=0.05)
         starter.poll(children[0])
         o = monitor.outcome
         if args.until_target and o.reached_target:
             say("launch", f"target reached at t = {o.time_to_target_s:.2f} s")
-            return
+            return 0
         if args.duration is not None and monitor.sim_time >= args.duration:
             say("launch", f"{args.duration:g} s of sim time done")
-            return
+            return 0
         for child in children:
             if child.alive():
                 continue
             now = time.monotonic()
             if child.died_at is None:
                 child.died_at = now
-                what = "was not restarted (--no-respawn)" if not args.respawn else "restarting it"
-                say("launch", f"{child.name} exited with code {child.proc.returncode}; {what}")
-            if args.respawn and now - child.died_at >= RESPAWN_DELAY:
+                verdict, delay = after_exit(child.proc.returncode, child.restarts, args.respawn)
+                code = child.proc.returncode
+                if verdict == "bad input":
+                    say("launch", f"{child.name} stopped on bad input: {child.last_error or 'exit code 2'}")
+                    return BAD_INPUT
+                if verdict == "give up":
+                    say("launch", f"{child.name} exited with code {code} after {child.restarts} restarts: giving up")
+                    return 1
+                what = "was not restarted (--no-respawn)" if verdict == "leave" else f"restarting it in {delay:g} s"
+                say("launch", f"{child.name} exited with code {code}; {what}")
+            verdict, delay = after_exit(child.proc.returncode, child.restarts, args.respawn)
+            if verdict == "restart" and now - child.died_at >= delay:
+                child.restarts += 1
                 child.start()
                 if child is children[0]:
                     starter.reset()          # a new simulator starts paused again
+    return 0
+
+
+def after_exit(code: int, restarts: int, respawn: bool) -> tuple[str, float]:
+    """What to do about a node that exited: ("bad input" | "give up" | "leave" | "restart",
+    wall s to wait before the restart).  Bad input is not retried; restarts back off."""
+    if code == BAD_INPUT:
+        return "bad input", 0.0
+    if not respawn:
+        return "leave", 0.0
+    if restarts >= MAX_RESPAWNS:
+        return "give up", 0.0
+    return "restart", RESPAWN_DELAY * 2 ** restarts
 
 
 def stop_children(children: list[Child]) -> None:
@@ -266,6 +327,8 @@ def stop_children(children: list[Child]) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.executor:
+        os.environ[EXECUTOR_ENV] = args.executor      # the children inherit it
     problem = check_args(args)
     if problem:
         print(f"error: {problem}", file=sys.stderr)
@@ -273,8 +336,6 @@ def main(argv: list[str] | None = None) -> int:
     if args.namespace and not args.namespace.startswith("/"):
         args.namespace = "/" + args.namespace
     keep_dds_local(DEFAULT_DOMAIN)
-    if args.executor:
-        os.environ[EXECUTOR_ENV] = args.executor      # the children inherit it
     say("launch", f"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']}, "
                   f"ROS_AUTOMATIC_DISCOVERY_RANGE={os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']}")
 
@@ -301,10 +362,11 @@ def main(argv: list[str] | None = None) -> int:
     monitor = RunMonitor(args.world or "default", args.seed, namespace=args.namespace or None)
     executor = make_executor()
     executor.add_node(monitor)
+    failed = 0
     try:
         for child in children:
             child.start()
-        supervise(children, monitor, Starter(monitor), executor, args, stop)
+        failed = supervise(children, monitor, Starter(monitor), executor, args, stop)
     finally:
         if received:
             say("launch", f"{signal.Signals(received[0]).name}: stopping every node")
@@ -315,7 +377,13 @@ def main(argv: list[str] | None = None) -> int:
         executor.shutdown()
         monitor.destroy_node()
         rclpy.try_shutdown()
+    if failed == BAD_INPUT:
+        print(next((c.last_error for c in children if c.last_error), "error: a node stopped on bad input"),
+              file=sys.stderr)
+        return BAD_INPUT
     say("launch", summary_line(outcome))
+    if failed:
+        return failed
     if args.report:
         metrics, picture = write_report(Path(args.report), outcome, args.world, args.seed)
         say("launch", f"wrote {metrics}, {Path(args.report) / 'trajectory.json'} and the picture {picture}")

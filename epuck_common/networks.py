@@ -1,6 +1,7 @@
 """Loading a controller layer's trained network, with the shape the layer needs."""
 from __future__ import annotations
 
+import math
 from importlib import resources
 from pathlib import Path
 
@@ -22,3 +23,12 @@ def load_layer_network(path: str, inputs: int, outputs: int, what: str) -> Ann:
         raise read_yaml(path).error(field, f"the network is {net.input.size}-in {net.output.size}-out, "
                                            f"the {what} layer needs {inputs} inputs and {outputs} outputs")
     return net
+
+
+def suggestion_of(outputs) -> tuple[float, float]:
+    """A layer network's two outputs as its (left, right) suggestion; ValueError when they
+    are not finite (a layer never suggests NaN or infinity)."""
+    left, right = float(outputs[0]), float(outputs[1])
+    if not (math.isfinite(left) and math.isfinite(right)):
+        raise ValueError(f"the network gave a non-finite output ({left}, {right})")
+    return left, right

@@ -8,12 +8,13 @@ import sys
 import threading
 from typing import Callable
 
-from .ros_env import keep_dds_local
+from .ros_env import DEFAULT_DOMAIN, keep_dds_local
 
 # rclpy's EventsExecutor (C++) hands a message to its callback in a fraction of the time
 # the Python SingleThreadedExecutor takes.  EPUCK_EXECUTOR=single switches back.
 EXECUTOR_ENV = "EPUCK_EXECUTOR"
 EXECUTORS = ("events", "single")
+STOP_GRACE = 3.0             # wall s a node gets to stop after Ctrl-C or SIGTERM
 
 
 def executor_kind() -> str:
@@ -54,7 +55,7 @@ def run_node(make_node: Callable[[], object], args=None) -> int:
     message's deserialisation that surfaces as a RuntimeError from pybind11 and a
     traceback; a node stopped by its launcher at full speed hits that race often.
     """
-    keep_dds_local()
+    keep_dds_local(DEFAULT_DOMAIN)
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.signals import SignalHandlerOptions
@@ -67,9 +68,19 @@ def run_node(make_node: Callable[[], object], args=None) -> int:
         print(f"error: {err}", file=sys.stderr)
         return 2
     stopping = threading.Event()
+    stopped = threading.Event()
 
     def on_signal(signum, frame) -> None:
-        stopping.set()
+        if not stopping.is_set():
+            stopping.set()
+            threading.Thread(target=force_exit, daemon=True).start()
+
+    def force_exit() -> None:
+        # A callback that never returns (a bug, a huge input) must not keep the node alive.
+        if not stopped.wait(STOP_GRACE):
+            print(f"error: still busy in a callback {STOP_GRACE:g} s after the signal: exiting", file=sys.stderr,
+                  flush=True)
+            os._exit(1)
 
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     signal.signal(signal.SIGINT, on_signal)
@@ -91,4 +102,5 @@ def run_node(make_node: Callable[[], object], args=None) -> int:
         executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
+        stopped.set()
     return 0

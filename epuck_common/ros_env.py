@@ -7,6 +7,11 @@ from __future__ import annotations
 import os
 
 
+# The project's ROS_DOMAIN_ID when none is set: the launcher, every node started by hand and
+# the README's inspection commands all meet there.
+DEFAULT_DOMAIN = "42"
+
+
 def private_domain() -> str:
     """A ROS_DOMAIN_ID of this process's own (100..199; Fast DDS takes 0..232)."""
     return str(100 + os.getpid() % 100)

@@ -12,7 +12,6 @@ import time
 
 from geometry_msgs.msg import Twist, TwistStamped
 from nav_msgs.msg import Odometry
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
@@ -23,7 +22,7 @@ from std_srvs.srv import SetBool, Trigger
 from epuck_common import epuck, frames, qos, topics
 from epuck_common.conversions import stamp, stamp_ns, yaw_quaternion
 from epuck_common.node_main import run_node
-from epuck_common.params import declare
+from epuck_common.params import Params
 
 from . import topdown
 from .simulation import Simulation
@@ -34,6 +33,7 @@ from .world_config import load_world
 
 # Lockstep: wall seconds before an unanswered frame is sent again.
 LOCKSTEP_RESEND = 0.2
+MAX_SEED = 2**63 - 1
 # Free-running at real_time_factor 0: wall seconds between steps (at most 64x real time).
 FREE_RUN_PERIOD = 0.001
 
@@ -41,38 +41,39 @@ FREE_RUN_PERIOD = 0.001
 class EpuckSimNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("epuck_sim", **kwargs)
-        self.world_file = declare(self, "world", "", "world file (YAML); empty: the packaged default world")
-        self.seed = declare(self, "seed", 0, "seed of all randomness (sensor noise, generated worlds); "
-                                            "a new value takes effect at the next sim/reset")
-        self.control_period = declare(self, "control_period", epuck.CONTROL_PERIOD,
-                                     "sim time per step and sensor frame, s")
-        self.rtf = declare(self, "real_time_factor", 1.0, "sim time per wall time; 0: as fast as possible")
-        noise = declare(self, "sensor_noise", True, "IR (and camera, if the world sets it) noise on/off")
-        lockstep = declare(self, "lockstep", False,
-                           "advance only after the command answering the last sensor frame arrived "
-                           "(always on at real_time_factor 0 unless free_run)")
-        free_run = declare(self, "free_run", False,
-                           "at real_time_factor 0: step without waiting for commands, at most one step "
-                           "per millisecond of wall time (controllers may fall behind)")
+        p = Params(self)
+        self.world_file = p.declare("world", "", "world file (YAML); empty: the packaged default world")
+        self.seed = p.declare("seed", 0, "seed of all randomness (sensor noise, generated worlds); "
+                              "a new value takes effect at the next sim/reset", low=0, high=MAX_SEED,
+                              live=self._set_seed)
+        self.control_period = p.declare("control_period", epuck.CONTROL_PERIOD,
+                                        "sim time per step and sensor frame, s", above=0.0, high=1.0)
+        self.rtf = p.declare("real_time_factor", 1.0, "sim time per wall time; 0: as fast as possible",
+                             low=0.0, high=1000.0)
+        noise = p.declare("sensor_noise", True, "IR (and camera, if the world sets it) noise on/off")
+        lockstep = p.declare("lockstep", False, "advance only after the command answering the last sensor "
+                             "frame arrived (always on at real_time_factor 0 unless free_run)")
+        free_run = p.declare("free_run", False, "at real_time_factor 0: step without waiting for commands, "
+                             "at most one step per millisecond of wall time (controllers may fall behind)")
         # As fast as possible means as fast as the slowest node answers: lockstep.
         self.lockstep = lockstep or (self.rtf == 0 and not free_run)
-        self.lockstep_timeout = declare(self, "lockstep_timeout", 1.0,
-                                       "lockstep: wall seconds to wait for that command before stepping anyway")
-        stamped = declare(self, "cmd_vel_stamped", False,
-                         "take geometry_msgs/TwistStamped on cmd_vel (the Webots e-puck driver on Jazzy)")
-        self.cmd_timeout = declare(self, "cmd_timeout", epuck.COMMAND_TIMEOUT,
-                                  "sim seconds without a command before the wheels stop")
-        self.topdown_period = declare(self, "topdown_period", 1.0,
-                                     "sim seconds between top-down images on sim/topdown; 0: never")
-        start_paused = declare(self, "start_paused", False,
-                               "wait at t = 0 until sim/pause is called with false (lets a launcher "
-                               "start the run once every node is up)")
+        self.lockstep_timeout = p.declare("lockstep_timeout", 1.0, "lockstep: wall seconds to wait for that "
+                                          "command before stepping anyway", above=0.0, high=3600.0)
+        stamped = p.declare("cmd_vel_stamped", False,
+                            "take geometry_msgs/TwistStamped on cmd_vel (the Webots e-puck driver on Jazzy)")
+        self.cmd_timeout = p.declare("cmd_timeout", epuck.COMMAND_TIMEOUT,
+                                     "sim seconds without a command before the wheels stop", above=0.0, high=3600.0)
+        self.topdown_period = p.declare("topdown_period", 1.0,
+                                        "sim seconds between top-down images on sim/topdown; 0: never",
+                                        low=0.0, high=3600.0)
+        start_paused = p.declare("start_paused", False, "wait at t = 0 until sim/pause is called with false "
+                                 "(lets a launcher start the run once every node is up)")
+        p.done()
         self.settings = SimSettings(control_period=self.control_period, ir_noise=noise, camera_noise=noise)
         self.config = load_world(self.world_file or None)
         self.sim = Simulation(self.config, self.seed, self.settings, StepperConfig(
             lockstep=self.lockstep, lockstep_timeout=self.lockstep_timeout, resend_period=LOCKSTEP_RESEND,
             cmd_timeout=self.cmd_timeout))
-        self.add_on_set_parameters_callback(self._on_parameters)
         self._make_endpoints(stamped)
         self._info = self._camera_info()
         self._last_frame = self._frame_messages()     # (publisher, message), rewritten every frame
@@ -121,13 +122,8 @@ class EpuckSimNode(Node):
         self.timer = self.create_timer(period, self.tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     # ---- state -----------------------------------------------------------------------
-    def _on_parameters(self, params) -> SetParametersResult:
-        for p in params:
-            if p.name == "seed":
-                if not isinstance(p.value, int):
-                    return SetParametersResult(successful=False, reason="seed must be an integer")
-                self.seed = p.value
-        return SetParametersResult(successful=True)
+    def _set_seed(self, seed: int) -> None:
+        self.seed = seed
 
     # ---- inputs ----------------------------------------------------------------------
     def _on_cmd(self, msg) -> None:

@@ -32,3 +32,27 @@ def write_bytes(path: str | Path, data: bytes) -> Path:
 
 def write_text(path: str | Path, text: str) -> Path:
     return write_bytes(path, text.encode("utf-8"))
+
+
+def check_target(path: str | Path, what: str, suffix: str | None = None) -> Path:
+    """Check, before any work, that `path` can be written as an output file: a file name
+    (not empty, not a folder), with `suffix` if given, in a folder that exists or can be
+    made and is writable.  Raises InputError naming the option `what`."""
+    from .errors import InputError
+
+    text = str(path)
+    if not text.strip():
+        raise InputError("an empty file name", file=what)
+    path = Path(text)
+    if path.is_dir() or text.endswith(("/", os.sep)):
+        raise InputError("is a folder; give a file name", file=what, path=text)
+    if suffix is not None and path.suffix.lower() != suffix:
+        raise InputError(f"must end in {suffix}", file=what, path=text)
+    folder = path.parent
+    while not folder.exists():
+        folder = folder.parent
+    if not folder.is_dir():
+        raise InputError(f"'{folder}' is a file, not a folder", file=what, path=text)
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise InputError(f"cannot write in '{folder}'", file=what, path=text)
+    return path

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ann_core.network import Ann
-from epuck_common.networks import load_layer_network, packaged
+from epuck_common.networks import load_layer_network, packaged, suggestion_of
 
 from .preprocess import DEFAULT_THRESHOLD, SECTORS, binary_inputs, color_weights, parse_color
 
@@ -28,5 +28,4 @@ class SeekLayer:
 
     def suggest(self, rgb: np.ndarray) -> tuple[float, float]:
         """(H, W, 3) uint8 RGB -> (left, right), the network's outputs."""
-        left, right = self.net.run(binary_inputs(rgb, self.weights, self.threshold))
-        return float(left), float(right)
+        return suggestion_of(self.net.run(binary_inputs(rgb, self.weights, self.threshold)))

@@ -61,10 +61,11 @@ def to_rgb(data: bytes, width: int, height: int, step: int, encoding: str) -> np
 
 
 def sector_values(rgb: np.ndarray, weights: np.ndarray, sectors: int = SECTORS) -> np.ndarray:
-    """(sectors,) max V over each run of consecutive columns, left to right."""
+    """(sectors,) max V over each run of consecutive columns, left to right.  An image
+    narrower than `sectors` columns leaves some runs empty: they see nothing (-inf)."""
     V = rgb.astype(float) @ weights                         # (H, W)
     columns = V.max(axis=0)                                 # (W,)
-    return np.array([part.max() for part in np.array_split(columns, sectors)])
+    return np.array([part.max() if part.size else -np.inf for part in np.array_split(columns, sectors)])
 
 
 def binary_inputs(rgb: np.ndarray, weights: np.ndarray, threshold: float = DEFAULT_THRESHOLD) -> np.ndarray:

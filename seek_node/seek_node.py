@@ -10,26 +10,32 @@ from sensor_msgs.msg import Image, JointState
 from epuck_common import qos, suggestion, topics
 from epuck_common.networks import packaged
 from epuck_common.node_main import run_node
-from epuck_common.params import declare
-from safeio.errors import InputError
+from epuck_common.params import Params
 
 from .layer import SeekLayer
-from .preprocess import DEFAULT_THRESHOLD, ImageError, to_rgb
+from .preprocess import DEFAULT_THRESHOLD, ImageError, color_weights, parse_color, to_rgb
+
+
+def _color_problem(text: str) -> str | None:
+    try:
+        color_weights(parse_color(text))
+    except ValueError as err:
+        return str(err)
+    return None
 
 
 class SeekNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("seek_node", **kwargs)
-        path = declare(self, "network", packaged("seek"),
-                       "trained seek network (5 inputs, 2 outputs); default: the shipped one")
-        color = declare(self, "target_color", "green", "colour to drive to: a name (green, red, blue, "
-                                                       "yellow, cyan, magenta) or 'r,g,b' in 0..1")
-        threshold = declare(self, "threshold", DEFAULT_THRESHOLD,
-                            "relative colour value V (0..255) above which an image sector counts as 1")
-        try:
-            self.layer = SeekLayer.from_file(path, color, threshold)
-        except ValueError as err:
-            raise InputError(str(err), file="parameters", path="target_color") from None
+        params = Params(self)
+        path = params.declare("network", packaged("seek"),
+                              "trained seek network (5 inputs, 2 outputs); default: the shipped one")
+        color = params.declare("target_color", "green", "colour to drive to: a name (green, red, blue, "
+                               "yellow, cyan, magenta) or 'r,g,b' in 0..1", check=_color_problem)
+        threshold = params.declare("threshold", DEFAULT_THRESHOLD, "relative colour value V (0..255) above "
+                                   "which an image sector counts as 1", low=0.0, high=255.0)
+        params.done()
+        self.layer = SeekLayer.from_file(path, color, threshold)
         self.pub = self.create_publisher(JointState, topics.SEEK_SUGGESTION, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
         self.create_subscription(Image, topics.CAMERA_IMAGE, self._on_image, qos.SENSOR_SUBSCRIBE,
@@ -43,7 +49,11 @@ class SeekNode(Node):
         except ImageError as err:
             self.get_logger().warn(f"ignoring an image on {topics.CAMERA_IMAGE}: {err}", throttle_duration_sec=2.0)
             return
-        left, right = self.layer.suggest(rgb)
+        try:
+            left, right = self.layer.suggest(rgb)
+        except ValueError as err:
+            self.get_logger().warn(f"no suggestion for this image: {err}", throttle_duration_sec=2.0)
+            return
         self.pub.publish(suggestion.make(msg.header.stamp, left, right))
 
 

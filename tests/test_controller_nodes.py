@@ -302,4 +302,4 @@ def test_bad_network_file_stops_the_node_with_one_line(tmp_path, module, network
 def test_bad_target_colour_stops_seek_node(tmp_path):
     r = subprocess.run([sys.executable, "-m", "seek_node", "--ros-args", "-p", "target_color:=white"],
                        capture_output=True, text=True, timeout=60)
-    assert r.returncode == 2 and r.stderr.strip().startswith("error: parameters: target_color: ")
+    assert r.returncode == 2 and r.stderr.strip().startswith("error: seek_node parameters: target_color: ")

@@ -13,6 +13,7 @@ import math
 from typing import Any, Callable
 
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
 from safeio.errors import InputError
 
@@ -36,7 +37,12 @@ class Params:
         `live(value)` applies a change made at run time (without it, changes are refused)."""
         kind = _kind(default)
         descriptor = ParameterDescriptor(description=description, dynamic_typing=kind is float)
-        value = self.node.declare_parameter(name, default, descriptor).value
+        try:
+            value = self.node.declare_parameter(name, default, descriptor).value
+        except (InvalidParameterTypeException, InvalidParameterValueException) as err:
+            given = getattr(err, "parameter", None)
+            raise InputError(f"expected {kind.__name__}" + (f", got {given.value!r}" if given is not None else ""),
+                             file=f"{self.node.get_name()} parameters", path=name) from None
 
         def validate(v: Any) -> tuple[Any, str | None]:
             if kind is float and isinstance(v, int) and not isinstance(v, bool):

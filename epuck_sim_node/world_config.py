@@ -115,11 +115,12 @@ MAX_WALLS = 500
 MAX_OBJECT_HEIGHT = 10.0       # m, blocks and walls
 MAX_MASS = 1000.0              # kg
 MAX_CAMERA_NOISE = 255.0
+MAX_WORLD_VALUES = 50_000      # YAML values in one world file (500 blocks and 500 walls need ~16 000)
 
 
 def load_world(path: str | Path | None = None) -> WorldConfig:
     """Read a world file (the packaged default world when path is None or '')."""
-    return parse_world(read_yaml(path or default_world_path()))
+    return parse_world(read_yaml(path or default_world_path(), max_nodes=MAX_WORLD_VALUES))
 
 
 def _positive(src: Source, path: str, value: Any, most: float | None = None) -> float:

@@ -48,11 +48,10 @@ def check_target(path: str | Path, what: str, suffix: str | None = None) -> Path
         raise InputError("is a folder; give a file name", file=what, path=text)
     if suffix is not None and path.suffix.lower() != suffix:
         raise InputError(f"must end in {suffix}", file=what, path=text)
-    folder = path.parent
-    while not folder.exists():
-        folder = folder.parent
-    if not folder.is_dir():
-        raise InputError(f"'{folder}' is a file, not a folder", file=what, path=text)
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise InputError(f"cannot write in '{folder}'", file=what, path=text)
+    try:                          # make the folder now and prove it takes a file
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path.parent):
+            pass
+    except OSError as err:
+        raise InputError(f"cannot write there: {err.strerror or err}", file=what, path=text) from None
     return path

@@ -1,12 +1,12 @@
 """Safe YAML reading that remembers where each field stands, with bounded cost.
 
-The document is composed once with PyYAML's SafeLoader (which builds a node tree and
-executes nothing: no Python object is ever constructed from a tag), checked, then
-constructed into plain data from that same tree.  While composing, the loader counts
-aliases and nesting depth; before anything walks the tree, its size *with aliases
-expanded* is counted against a budget, so an alias bomb ("billion laughs"), a deeply
-nested or a self-referring document is refused with one line instead of eating memory
-or the stack.  The line of every mapping key and sequence item is recorded under its
+First one pass over the parser's events counts nesting depth, aliases and values and
+refuses the document early; then it is composed with PyYAML's safe loader (libyaml's when
+available: a node tree, nothing executed, no Python object ever constructed from a tag),
+its size *with aliases expanded* is counted against a budget, and it is constructed into
+plain data from that tree.  So an alias bomb ("billion laughs"), a deeply nested, a
+self-referring or a merely enormous document is refused with one line instead of eating
+memory, time or the stack.  The line of every mapping key and sequence item is recorded under its
 dotted path (`links.input_hidden.pre`, `tasks.0.input.3`).
 
 Limits (each refused with an InputError naming the file and, where known, the line):
@@ -51,28 +51,38 @@ class Source:
         return InputError(message, file=self.file, path=path, line=self.line(path))
 
 
-class _BoundedLoader(yaml.SafeLoader):
-    """SafeLoader that refuses too many aliases and too deep a nesting while composing."""
+# libyaml's parser and composer when PyYAML has them (the safe ones; far faster), else PyYAML's.
+_Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_OPEN = (yaml.MappingStartEvent, yaml.SequenceStartEvent)
+_CLOSE = (yaml.MappingEndEvent, yaml.SequenceEndEvent)
 
-    def __init__(self, stream) -> None:
-        super().__init__(stream)
-        self._depth = 0
-        self._aliases = 0
 
-    def compose_node(self, parent, index):
-        if self.check_event(yaml.AliasEvent):
-            self._aliases += 1
-            if self._aliases > MAX_ALIASES:
-                mark = self.peek_event().start_mark
-                raise _Refused(f"more than {MAX_ALIASES} aliases", mark.line + 1)
-        self._depth += 1
-        if self._depth > MAX_DEPTH:
-            mark = self.peek_event().start_mark
-            raise _Refused(f"nested more than {MAX_DEPTH} levels deep", mark.line + 1)
-        try:
-            return super().compose_node(parent, index)
-        finally:
-            self._depth -= 1
+def _scan(text: str, max_nodes: int) -> None:
+    """One pass over the parser's events, before anything is built: nesting depth, alias
+    count, aliases into their own anchor, and the number of values, each refused early."""
+    depth = aliases = nodes = 0
+    open_anchors: list[str | None] = []
+    for ev in yaml.parse(text, Loader=_Loader):
+        if isinstance(ev, _OPEN):
+            depth += 1
+            nodes += 1
+            open_anchors.append(ev.anchor)
+            if depth > MAX_DEPTH:
+                raise _Refused(f"nested more than {MAX_DEPTH} levels deep", ev.start_mark.line + 1)
+        elif isinstance(ev, _CLOSE):
+            depth -= 1
+            open_anchors.pop()
+        elif isinstance(ev, yaml.ScalarEvent):
+            nodes += 1
+        elif isinstance(ev, yaml.AliasEvent):
+            aliases += 1
+            nodes += 1
+            if ev.anchor in open_anchors:
+                raise _Refused("an alias refers to a node that contains it", ev.start_mark.line + 1)
+            if aliases > MAX_ALIASES:
+                raise _Refused(f"more than {MAX_ALIASES} aliases", ev.start_mark.line + 1)
+        if nodes > max_nodes:
+            raise _Refused(f"more than {max_nodes:,} values", ev.start_mark.line + 1)
 
 
 class _Refused(Exception):
@@ -126,12 +136,15 @@ def _index(node: yaml.Node, prefix: str, lines: dict[str, int], seen: set[int]) 
             _index(item, path, lines, seen)
 
 
-def parse_yaml(text: str, file: str) -> Source:
-    """Parse YAML text once; a syntax error or a refused document is an InputError."""
+def parse_yaml(text: str, file: str, max_nodes: int = MAX_NODES) -> Source:
+    """Parse YAML text; a syntax error or a refused document is an InputError.  `max_nodes`
+    bounds the values a kind of file may hold (and, aliases expanded, MAX_NODES)."""
     if len(text) > MAX_FILE_BYTES:
         raise InputError(f"larger than {MAX_FILE_BYTES // (1024 * 1024)} MiB", file=file)
-    loader = _BoundedLoader(text)
+    loader = None
     try:
+        _scan(text, max_nodes)
+        loader = _Loader(text)
         root = loader.get_single_node()
         if root is not None:
             _check_size(root)
@@ -148,14 +161,15 @@ def parse_yaml(text: str, file: str) -> Source:
     except RecursionError:
         raise InputError("nested too deeply", file=file) from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
     lines: dict[str, int] = {}
     if root is not None:
         _index(root, "", lines, set())
     return Source(file=file, data=data, lines=lines)
 
 
-def read_yaml(path: str | Path) -> Source:
+def read_yaml(path: str | Path, max_nodes: int = MAX_NODES) -> Source:
     """Read and parse a YAML file; a missing, unreadable or oversized file is an InputError."""
     path = Path(path)
     try:
@@ -170,4 +184,4 @@ def read_yaml(path: str | Path) -> Source:
         raise InputError("no such file", file=str(path)) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"cannot read: {exc}", file=str(path)) from None
-    return parse_yaml(text, str(path))
+    return parse_yaml(text, str(path), max_nodes)

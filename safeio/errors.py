@@ -26,7 +26,12 @@ class InputError(Exception):
         if self.line is not None:
             where += f":{self.line}"
         field = f" {self.path}:" if self.path else ""
-        return f"{where}:{field} {self.message}"
+        return one_line(f"{where}:{field} {self.message}")
+
+
+def one_line(text: str) -> str:
+    """The text on one line: control characters (a newline in a key, say) written as escapes."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 def did_you_mean(word: str, choices: Iterable[str]) -> str:

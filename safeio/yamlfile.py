@@ -157,7 +157,7 @@ def parse_yaml(text: str, file: str, max_nodes: int = MAX_NODES) -> Source:
         problem = exc.problem or exc.context or "invalid YAML"
         raise InputError(f"invalid YAML: {problem}", file=file, line=line) from None
     except yaml.YAMLError as exc:
-        raise InputError(f"invalid YAML: {exc}", file=file) from None
+        raise InputError(f"invalid YAML: {' '.join(str(exc).split())}", file=file) from None
     except RecursionError:
         raise InputError("nested too deeply", file=file) from None
     finally:

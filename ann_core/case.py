@@ -26,7 +26,7 @@ import numpy as np
 from safeio import fields as F
 from .defaults import defaults
 from safeio.errors import InputError
-from .script import ScriptSpec, parse_script, with_input_size
+from .script import ScriptSpec, parse_script, run_cost, with_input_size
 from safeio.yamlfile import Source, read_yaml
 
 MODES = ("training-backpropagation", "training-hebbian", "testing")
@@ -63,6 +63,7 @@ class Case:
 # Bounds: one task's training may not run past epochs x rows; inputs and targets are kept
 # within a range the networks can represent.
 MAX_EPOCH_ROWS = 10_000_000
+MAX_TRAINING_COST = 20_000_000_000     # multiply-adds of one task: epochs x rows x the run's cost
 MAX_ROWS = 100_000
 MAX_VALUE = 1e6
 # A script reference is a file name, never a path (it resolves only to the documented places).
@@ -193,6 +194,10 @@ def parse_case(src: Source, script: ScriptSpec | None = None) -> Case:
         if mode != "testing" and epochs * len(inputs) > MAX_EPOCH_ROWS:
             raise src.error(f"{path}.epochs", f"{epochs:,} epochs x {len(inputs)} rows is more than "
                                               f"{MAX_EPOCH_ROWS:,} training steps")
+        cost = (epochs if mode != "testing" else 1) * len(inputs) * (run_cost(script) or 0)
+        if cost > MAX_TRAINING_COST:
+            raise src.error(f"{path}.epochs", f"the task would take {cost:,} multiply-adds "
+                                              f"(epochs x rows x the network's cost), more than {MAX_TRAINING_COST:,}")
         script = with_input_size(script, src, inputs.shape[1], f"{path}.input.0")
         outputs = None
         if body.get("output") is not None:

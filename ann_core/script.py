@@ -52,6 +52,7 @@ MAX_LINK_WEIGHTS = 1_000_000       # arcs of one link (post x pre, bias included
 MAX_SETTLING_ROUNDS = 10_000
 MAX_WEIGHT = 1e6                   # |weight|, initial or trained
 MAX_PARAMETER = 1e6                # |gain|, |threshold|, learning_rate, quiescence_threshold
+MAX_RUN_COST = 100_000_000         # multiply-adds to run one input, settling rounds included
 LEARNING_RULES = ("backprop", "hebbian", "oja", "none")
 
 
@@ -167,7 +168,33 @@ def parse_script(src: Source, *, network_file: bool = False) -> ScriptSpec:
                       lines=src.lines)
     for name, link in links.items():
         _check_shapes(src, f"links.{name}", link, spec)
+    check_run_cost(src, spec)
     return spec
+
+
+def run_cost(spec: ScriptSpec) -> int | None:
+    """Multiply-adds to run one input (None while the input size is unknown): every
+    incoming arc of a layer, times its max settling rounds when it settles."""
+    position = {name: i for i, name in enumerate(spec.order)}
+    total = 0
+    for name in spec.order[1:]:
+        incoming = [k for k in spec.links.values() if k.post == name]
+        arcs = 0
+        for k in incoming:
+            pre = spec.layers[k.pre]
+            if pre.size is None:
+                return None
+            arcs += spec.layers[name].size * (pre.size + int(pre.bias_node))
+        settles = any(position[k.pre] >= position[name] for k in incoming)
+        total += arcs * (spec.layers[name].max_settling_rounds if settles else 1)
+    return total
+
+
+def check_run_cost(src: Source, spec: ScriptSpec) -> None:
+    cost = run_cost(spec)
+    if cost is not None and cost > MAX_RUN_COST:
+        raise src.error("layers", f"running one input would take {cost:,} multiply-adds (arcs x settling "
+                                  f"rounds), more than {MAX_RUN_COST:,}")
 
 
 def _layer(src: Source, path: str, name: str, body: Any) -> LayerSpec:
@@ -346,4 +373,5 @@ def with_input_size(spec: ScriptSpec, src: Source, width: int, path: str) -> Scr
     script_src = Source(file=spec.file, data=None, lines=spec.lines)
     for link_name, link in fixed.links.items():
         _check_shapes(script_src, f"links.{link_name}", link, fixed)
+    check_run_cost(script_src, fixed)
     return fixed

@@ -161,6 +161,25 @@ def test_a_link_with_too_many_arcs(tmp_path):
     refused(run("-m", "ann_core", "check", f), "links.ab", "arcs")
 
 
+def test_a_network_that_would_settle_for_ever_is_refused(tmp_path):
+    f = tmp_path / "s.yml"
+    f.write_text("layers:\n  input: {size: 6}\n  hidden: {size: 1000, max_settling_rounds: 10000, "
+                 "quiescence_threshold: 0.0}\n  output: {size: 2}\nlinks:\n  ih: {pre: input, post: hidden}\n"
+                 "  hh: {pre: hidden, post: hidden}\n  ho: {pre: hidden, post: output}\norder: [input, hidden, output]\n")
+    refused(run("-m", "ann_core", "check", f), "s.yml", "multiply-adds")
+
+
+def test_a_training_task_that_would_run_for_hours_is_refused(tmp_path):
+    (tmp_path / "big.yml").write_text("layers:\n  input: {size: 2}\n  hidden: {size: 1000}\n  output: {size: 1000}\n"
+                                      "links:\n  a: {pre: input, post: hidden}\n  b: {pre: hidden, post: output}\n"
+                                      "order: [input, hidden, output]\n")
+    row = " ".join(["0"] * 1000)
+    (tmp_path / "c.yml").write_text(f"script: big\ntasks:\n  - mode: training-backpropagation\n    epochs: 100000\n"
+                                    f"    input: ['0 0', '1 1']\n    output: ['{row}', '{row}']\n")
+    refused(run("-m", "ann_core", "train", tmp_path / "c.yml", "-o", tmp_path / "o.net.yml"), "tasks.0.epochs",
+            "multiply-adds")
+
+
 def test_custom_arcs_outside_the_layers(tmp_path):
     text = SCRIPT.replace("    connection_type: full\n    display: true\n    weights:\n      - 0.3\n      - 0.7\n  hidden_output",
                           "    connection_type: custom\n    arcs: [[0, 0, 1.0], [9, 0, 1.0]]\n  hidden_output", 1)

@@ -107,6 +107,15 @@ class Ann:
             len(layer.incoming) == 1 for layer in self._run_order)
         self._plan = [(layer.incoming[0].W, layer.incoming[0].pre.out, layer)
                       for layer in self._run_order] if feedforward else None
+        # Backprop on a plain chain (each layer fed by the one before it, every arc there,
+        # every link trained by backprop, every layer active) needs no bookkeeping either:
+        # (link, pre layer, pre is the input) from the output back.
+        chain = feedforward and all(
+            layer.incoming[0].pre is prev and layer.incoming[0].mask is None
+            and layer.incoming[0].trains_by_backprop and layer.spec.active_during_training
+            for prev, layer in zip([self.input] + self._run_order, self._run_order))
+        self._chain = [(layer.incoming[0], layer.incoming[0].pre, layer.incoming[0].pre is self.input)
+                       for layer in reversed(self._run_order)] if chain else None
         self.reset()
 
     # ---- running -------------------------------------------------------------------
@@ -197,7 +206,27 @@ class Ann:
     def backprop_step(self, x: np.ndarray, target: np.ndarray) -> float:
         """One per-sample gradient step on every plastic backprop link; returns that
         sample's squared error sum_k (t_k - y_k)^2, measured before the step."""
+        if self._chain is not None:
+            return self._chain_step(x, target)
         e = self._backpropagate(x, target, self._descend)
+        return float(e @ e)
+
+    def _chain_step(self, x: np.ndarray, target: np.ndarray) -> float:
+        """backprop_step on a plain chain: the same arithmetic in the same order as
+        _backpropagate + _descend (so the same weights to the bit), without its lookups."""
+        e = self.run(x) - target                               # (n_out,); every layer active
+        out = self.output
+        d = out._df(out.u, out.y)
+        delta = e if d is None else e * d
+        for link, pre, is_input in self._chain:
+            if not is_input:
+                back = link.W[:, : pre.size].T @ delta         # through the old weights
+                dp = pre._df(pre.u, pre.y)
+                if dp is not None:
+                    back *= dp
+            link.W -= (link.spec.learning_rate * delta)[:, None] * pre.out
+            if not is_input:
+                delta = back
         return float(e @ e)
 
     @staticmethod

@@ -85,3 +85,19 @@ def test_backprop_step_descends_and_respects_rates_and_plasticity():
     assert np.array_equal(net.links["ho"].W, before["ho"])      # not plastic
     err_before = np.sum((t - Ann(spec, seed=3).run(x)) ** 2)
     assert np.sum((t - net.run(x)) ** 2) < err_before
+
+
+@pytest.mark.parametrize("name", ["learn_xor", "avoidance", "seek"])
+def test_the_chain_fast_path_trains_to_the_same_weights_as_the_general_one(name):
+    from ann_core.case import load_case
+    from ann_core.network import generate
+    from pathlib import Path
+    case = load_case(Path(__file__).resolve().parents[1] / "ann_core" / "cases" / f"{name}.yml")
+    fast, general = generate(case.script, seed=3), generate(case.script, seed=3)
+    assert fast._chain is not None
+    general._chain = None                     # the bookkeeping path, as for any other topology
+    task = case.tasks[0]
+    for _ in range(20):
+        assert fast.train_epoch(task.inputs, task.outputs) == general.train_epoch(task.inputs, task.outputs)
+    for k in fast.links:
+        assert np.array_equal(fast.links[k].W, general.links[k].W)

@@ -132,6 +132,12 @@ def describe(path: str) -> str:
         case = load_case(path)
         modes = ", ".join(t.mode for t in case.tasks)
         return f"case: script {case.script_name}, {len(case.tasks)} tasks ({modes})"
+    if isinstance(data, dict) and not ({"layers", "links", "order"} & set(data)):
+        found = ", ".join(map(str, list(data)[:6])) or "nothing"
+        world = " (it looks like a world file: check it with `python -m epuck_sim_node.check FILE`)" \
+            if {"arena", "blocks", "robot"} & set(data) else ""
+        raise src.error("", f"not a script, case or network file: a script has layers, links and order, "
+                            f"a case script and tasks, a network format: {serialize.FORMAT}; found {found}{world}")
     spec = parse_script(src)
     sizes = "-".join(str(spec.layers[n].size or "?") for n in spec.order)
     return f"script: {sizes} ({len(spec.links)} links)"

@@ -172,7 +172,10 @@ class EpuckSimNode(Node):
             self.get_logger().warn(f"lockstep: no command for the frame at t = {self.world.time:.3f} s "
                                    f"within {self.lockstep_timeout} s; stepping anyway",
                                    throttle_duration_sec=5.0)
-        self.sim.step()
+        if self.sim.step():
+            hint = "; at real_time_factor 0 leave free_run off to wait for them" if self.rtf == 0 else ""
+            self.get_logger().warn(f"no command for {self.cmd_timeout:g} s of sim time: wheels stopped (the "
+                                   f"controllers are falling behind, or gone){hint}", throttle_duration_sec=5.0)
         self._publish_frame()
 
     def _resend(self) -> None:

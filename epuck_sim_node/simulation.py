@@ -58,7 +58,12 @@ class Simulation:
         self.world.set_wheel_speeds(*epuck.wheels_from_twist(v, omega))
         return self.stepper.command(self.world.time_ns, stamp_ns)
 
-    def step(self) -> None:
+    def step(self) -> bool:
+        """The command watchdog, then one control period.  True when the watchdog stopped
+        wheels that a command had set going (the controllers fell behind, or are gone)."""
+        stalled = False
         if self.stepper.wheels_stop(self.world.time_ns):
+            stalled = self.stepper.commanded and bool(np.any(self.world.wheels != 0.0))
             self.world.set_wheel_speeds(0.0, 0.0)
         self.world.step()
+        return stalled

@@ -42,6 +42,11 @@ class Stepper:
         self._last_sent = 0.0                      # wall time the frame was last sent
 
     @property
+    def commanded(self) -> bool:
+        """A command has arrived since the start (or the last restart)."""
+        return self._last_cmd_ns is not None
+
+    @property
     def awaiting(self) -> bool:
         return self._awaiting_since is not None
 

@@ -49,10 +49,12 @@ def as_sent(rows):
     return [(t, x, y, quaternion_yaw(yaw_quaternion(yaw))) for t, x, y, yaw in rows]
 
 
-def test_one_process_and_four_processes_give_the_same_trajectory(ros_context, executor, tmp_path):
+@pytest.mark.parametrize("lockstep", [["--lockstep"], []], ids=["--lockstep", "full speed alone"])
+def test_one_process_and_four_processes_give_the_same_trajectory(ros_context, executor, tmp_path, lockstep):
+    """Full speed means lockstep, asked for or not: a run over four processes is the run of one."""
     duration = 20.0
     one = run_ros(None, seed=5, budget_s=duration, until_target=False, context=ros_context, executor=executor)
-    run = Launched("--lockstep", "--rtf", "0", "--seed", "5", "--duration", str(duration), "--report", str(tmp_path))
+    run = Launched(*lockstep, "--rtf", "0", "--seed", "5", "--duration", str(duration), "--report", str(tmp_path))
     try:
         run.wait_for(r"wrote .*metrics.json", timeout=120)
         assert run.wait_exit() == 0

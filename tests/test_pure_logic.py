@@ -165,3 +165,11 @@ def test_seek_layer_sees_its_colour_in_the_right_sector():
     assert layer.suggest(img) == pytest.approx(tuple(net.run(np.array([0, 0, 0, 0, 1.0]))))
     with pytest.raises(ValueError):
         SeekLayer.from_file(target_color="white")
+
+
+def test_the_watchdog_says_when_it_stopped_wheels_that_a_command_set_going():
+    sim = Simulation(load_world(None), seed=0)
+    assert not any(sim.step() for _ in range(10))            # never commanded: nothing to report
+    sim.command(0.1, 0.0)
+    reports = [sim.step() for _ in range(10)]
+    assert reports == [False] * 8 + [True, False]            # once, when the wheels are stopped

@@ -68,7 +68,7 @@ def table(summary: dict) -> str:
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m epuck_bringup.evaluate", description=__doc__.splitlines()[0])
     p.add_argument("--episodes", type=int, default=20)
     p.add_argument("--seed", type=int, default=0)
@@ -76,7 +76,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--budget", type=float, default=DEFAULT_BUDGET, help="sim seconds per episode (default 120)")
     p.add_argument("--json", help="write the results to this file")
     p.add_argument("--ros", action="store_true", help="run each episode through the real nodes in-process")
-    args = p.parse_args(argv)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
     if args.episodes < 1 or args.budget <= 0:
         print("error: --episodes must be at least 1 and --budget positive", file=sys.stderr)
         return 2

@@ -235,3 +235,29 @@ def test_the_simulator_topic_table_names_the_types_it_publishes(running_system):
             name = topic if topic.startswith("/") else "/" + topic
             endpoints = probe.get_publishers_info_by_topic(name) + probe.get_subscriptions_info_by_topic(name)
             assert any(e.node_name == "epuck_sim" and e.topic_type == msg_type for e in endpoints), (name, msg_type)
+
+
+def documented_options(command: str) -> set[str]:
+    """Every --option on the README's lines that run `command`."""
+    lines = [line.split("#", 1)[0] for line in README.splitlines() if f"-m {command} " in line]
+    assert lines, command
+    return set(re.findall(r"(?<![\w-])(--?[a-z][\w-]*)", " ".join(lines))) - {"-m"}
+
+
+def test_the_command_lines_the_readme_shows_are_the_parsers():
+    from ann_core.cli import build_parser as ann_parser
+    from epuck_bringup.evaluate import build_parser as evaluate_parser
+
+    def options(parser) -> set[str]:
+        found = set()
+        for action in parser._actions:
+            found |= set(action.option_strings)
+            if isinstance(getattr(action, "choices", None), dict):        # subcommands
+                for sub in action.choices.values():
+                    found |= options(sub)
+        return found
+    assert documented_options("ann_core") <= options(ann_parser())
+    assert documented_options("epuck_bringup.evaluate") <= options(evaluate_parser())
+    ann_lines = [line for line in README.splitlines() if line.startswith(".venv/bin/python -m ann_core ")]
+    commands = {line.split()[3] for line in ann_lines}
+    assert commands == {"train", "test", "check", "show"}

@@ -7,7 +7,16 @@ PY     := $(VENV)/bin/python
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_DOMAIN_ID ?= 42
 
-.PHONY: demo networks evaluate test bench clean
+.PHONY: help demo networks evaluate test bench docs clean
+
+help:
+	@echo "make demo      run the robot in the default world until it reaches the green block (out/demo/)"
+	@echo "make test      run the whole test suite"
+	@echo "make networks  train and test the shipped networks from the report's cases (out/networks/)"
+	@echo "make evaluate  the networks and the Braitenberg baseline on 20 generated worlds (out/evaluate/)"
+	@echo "make bench     the benchmarks (out/bench/*.json)"
+	@echo "make docs      redraw the README's pictures from the current code (docs/*.png)"
+	@echo "make clean     remove .venv and out/"
 
 $(VENV)/.installed: pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -37,6 +46,9 @@ bench: $(VENV)/.installed
 	MPLBACKEND=Agg $(PY) bench/bench_sim.py
 	$(PY) bench/bench_controllers.py
 	MPLBACKEND=Agg $(PY) bench/bench_system.py
+
+docs: demo
+	MPLBACKEND=Agg $(PY) docs/pictures.py
 
 clean:
 	rm -rf $(VENV) out build *.egg-info

@@ -17,6 +17,7 @@ from .cli import main as cli_main
 from .draw import draw
 
 CASES = ("learn_xor", "avoidance", "seek")
+SAME_WITHIN = 1e-9           # weights this close to the shipped ones count as the same network
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -33,9 +34,10 @@ def main(argv: list[str] | None = None) -> int:
               f"-o {net_file} --seed {seed}")
         code = max(code, cli_main(["train", str(case), "-o", str(net_file), "--seed", str(seed)]))
         trained = serialize.load(net_file)
-        same = all(np.array_equal(trained.links[k].W, shipped.links[k].W) for k in shipped.links)
-        print(f"   {'identical to' if same else 'differs from'} the shipped network "
-              f"ann_core/networks/{name}.net.yml")
+        # Float noise between numpy builds moves the last bits; anything larger is a change.
+        diff = max(float(np.abs(trained.links[k].W - shipped.links[k].W).max()) for k in shipped.links)
+        print(f"   {'the same as' if diff <= SAME_WITHIN else 'differs from'} the shipped network "
+              f"ann_core/networks/{name}.net.yml (largest weight difference {diff:.1g})")
         print(f"   picture: {draw(trained, out / f'{name}.png', title=f'{name} (trained)')}\n")
     print("all testing tasks passed" if code == 0 else "a testing task failed")
     return code

@@ -225,16 +225,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 NAMESPACE = re.compile(r"(/[A-Za-z_][A-Za-z0-9_]*)*/?")
-MAX_SEED = 2**63 - 1
+MIN_RTF, MAX_RTF = 0.01, 1000.0
 
 
 def check_args(args: argparse.Namespace) -> str | None:
     """The first problem with the arguments, as one line, or None: all checked before
     anything starts."""
-    if not (math.isfinite(args.rtf) and 0 <= args.rtf <= 1000):
-        return f"--rtf: must be a number in 0..1000 (0: as fast as possible), got {args.rtf}"
+    if not (math.isfinite(args.rtf) and (args.rtf == 0 or MIN_RTF <= args.rtf <= MAX_RTF)):
+        return f"--rtf: must be 0 (as fast as possible) or in {MIN_RTF:g}..{MAX_RTF:g}, got {args.rtf}"
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         return f"--duration: must be a positive number of sim seconds, got {args.duration}"
+    from epuck_sim_node.world import MAX_SEED
     if not 0 <= args.seed <= MAX_SEED:
         return f"--seed: must be in 0..{MAX_SEED}, got {args.seed}"
     if args.namespace and not NAMESPACE.fullmatch(args.namespace if args.namespace.startswith("/")

@@ -27,13 +27,12 @@ from epuck_common.params import Params
 from . import topdown
 from .simulation import Simulation
 from .stepper import Action, StepperConfig
-from .world import SimSettings
+from .world import MAX_SEED, SimSettings
 from .world_config import load_world
 
 
 # Lockstep: wall seconds before an unanswered frame is sent again.
 LOCKSTEP_RESEND = 0.2
-MAX_SEED = 2**63 - 1
 # Free-running at real_time_factor 0: wall seconds between steps (at most 64x real time).
 FREE_RUN_PERIOD = 0.001
 
@@ -48,8 +47,9 @@ class EpuckSimNode(Node):
                               live=self._set_seed)
         self.control_period = p.declare("control_period", epuck.CONTROL_PERIOD,
                                         "sim time per step and sensor frame, s", above=0.0, high=1.0)
-        self.rtf = p.declare("real_time_factor", 1.0, "sim time per wall time; 0: as fast as possible",
-                             low=0.0, high=1000.0)
+        self.rtf = p.declare("real_time_factor", 1.0, "sim time per wall time, 0.01..1000; 0: as fast as "
+                             "possible", low=0.0, high=1000.0,
+                             check=lambda x: None if x == 0 or x >= 0.01 else "must be 0 or at least 0.01")
         noise = p.declare("sensor_noise", True, "IR (and camera, if the world sets it) noise on/off")
         lockstep = p.declare("lockstep", False, "advance only after the command answering the last sensor "
                              "frame arrived (always on at real_time_factor 0 unless free_run)")

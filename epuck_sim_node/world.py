@@ -32,6 +32,10 @@ ROBOT_CATEGORY = 0b1
 RAY_FILTER = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ ROBOT_CATEGORY)
 
 
+# Seeds are ROS integer parameters: int64.
+MAX_SEED = 2**63 - 1
+
+
 @dataclass(frozen=True)
 class SimSettings:
     control_period: float = epuck.CONTROL_PERIOD      # s per step()

@@ -251,7 +251,7 @@ def test_the_top_down_picture_is_bounded_whatever_the_arena():
 
 # ---- 6. launcher arguments ----------------------------------------------------------------
 LAUNCHER = [
-    (["--rtf", "-1"], "--rtf"), (["--rtf", "nan"], "--rtf"), (["--rtf", "inf"], "--rtf"),
+    (["--rtf", "-1"], "--rtf"), (["--rtf", "nan"], "--rtf"), (["--rtf", "inf"], "--rtf"), (["--rtf", "1e-9"], "--rtf"),
     (["--duration", "nan"], "--duration"), (["--duration", "0"], "--duration"),
     (["--seed", "-1"], "--seed"), (["--namespace", "bad name!"], "--namespace"),
     (["--namespace", "/9lives"], "--namespace"), (["--world", "no/such/file.yml"], "no such file"),
@@ -297,6 +297,7 @@ def test_a_node_stopping_on_bad_input_stops_the_launcher_with_its_line():
 BAD_PARAMS = [
     ("epuck_sim_node", "seed:=-1", "seed"), ("epuck_sim_node", "control_period:=-0.1", "control_period"),
     ("epuck_sim_node", "real_time_factor:=.nan", "real_time_factor"), ("epuck_sim_node", "seed:=abc", "seed"),
+    ("epuck_sim_node", "real_time_factor:=0.000001", "real_time_factor"),
     ("avoid_node", "threshold:=.nan", "threshold"), ("avoid_node", "threshold:=-5", "threshold"),
     ("arbiter_node", "max_wheel_speed:=.nan", "max_wheel_speed"),
     ("arbiter_node", "max_wheel_speed:=100", "max_wheel_speed"), ("arbiter_node", "avoid_timeout:=0", "avoid_timeout"),

@@ -19,8 +19,14 @@ def stamp_ns(t: Time) -> int:
 
 def yaw_quaternion(yaw: float) -> Quaternion:
     q = Quaternion()
-    q.z, q.w = math.sin(yaw / 2), math.cos(yaw / 2)
+    set_yaw(q, yaw)
     return q
+
+
+def set_yaw(q: Quaternion, yaw: float) -> None:
+    """Write a rotation about z into an existing quaternion (no new message object)."""
+    q.x = q.y = 0.0
+    q.z, q.w = math.sin(yaw / 2), math.cos(yaw / 2)
 
 
 def quaternion_yaw(q: Quaternion) -> float:

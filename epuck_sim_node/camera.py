@@ -20,6 +20,11 @@ import numpy as np
 from epuck_common import epuck
 
 
+def to_uint8(rgb: np.ndarray) -> np.ndarray:
+    """0..1 floats -> 0..255 uint8, rounded to the nearest."""
+    return np.clip(np.rint(rgb * 255.0), 0, 255).astype(np.uint8)
+
+
 @dataclass(frozen=True)
 class CameraModel:
     width: int = epuck.CAMERA_WIDTH
@@ -43,8 +48,9 @@ class CameraModel:
         return np.arctan(offsets / self.focal_px)
 
     def render(self, depth: np.ndarray, top: np.ndarray, color: np.ndarray,
-               floor: np.ndarray, background: np.ndarray) -> np.ndarray:
-        """The image (height, width, 3) in 0..1 floats.
+               floor: np.ndarray, background: np.ndarray, as_float: bool = True) -> np.ndarray:
+        """The image (height, width, 3) in 0..1 floats, or (`as_float` false) as uint8
+        0..255, converted once per palette entry instead of once per pixel.
 
         depth (width,): depth of the hit along the optical axis, inf where nothing was hit;
         top (width,): height of the object hit (m); color (width, 3): its colour.
@@ -60,4 +66,4 @@ class CameraModel:
         index = np.where((rows >= row_top) & (rows < row_bottom), self._object_index,
                          (rows >= row_bottom).view(np.int8))
         palette = np.concatenate([background[None, :], floor[None, :], color])
-        return palette.take(index, axis=0)
+        return palette.take(index, axis=0) if as_float else to_uint8(palette).take(index, axis=0)

@@ -20,7 +20,7 @@ from std_msgs.msg import Bool, Float64, UInt32
 from std_srvs.srv import SetBool, Trigger
 
 from epuck_common import epuck, frames, qos, topics
-from epuck_common.conversions import stamp, stamp_ns, yaw_quaternion
+from epuck_common.conversions import set_yaw, stamp, stamp_ns
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
 
@@ -250,7 +250,7 @@ class EpuckSimNode(Node):
         msg.header.stamp = now
         msg.pose.pose.position.x = c * (x - x0) - s * (y - y0)
         msg.pose.pose.position.y = s * (x - x0) + c * (y - y0)
-        msg.pose.pose.orientation = yaw_quaternion(th - th0)
+        set_yaw(msg.pose.pose.orientation, th - th0)
         msg.twist.twist.linear.x, msg.twist.twist.angular.z = self.world.odom_twist
 
     def _ground_truth(self, msg: Odometry, now) -> None:
@@ -258,7 +258,7 @@ class EpuckSimNode(Node):
         vx, vy, wz = self.world.velocity
         msg.header.stamp = now
         msg.pose.pose.position.x, msg.pose.pose.position.y = x, y
-        msg.pose.pose.orientation = yaw_quaternion(th)
+        set_yaw(msg.pose.pose.orientation, th)
         # twist in the child frame (body axes), as nav_msgs/Odometry specifies
         msg.twist.twist.linear.x = math.cos(th) * vx + math.sin(th) * vy
         msg.twist.twist.linear.y = -math.sin(th) * vx + math.cos(th) * vy

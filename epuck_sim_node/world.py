@@ -300,8 +300,9 @@ class World:
         depth = np.maximum(dist * self._cos_angles, epuck.CAMERA_NEAR)
         # A little distance shading so that faces read as solid objects.
         color *= (1.0 - 0.3 * np.minimum(np.where(hit, dist, 0.0) / 1.5, 1.0))[:, None]
+        if not (self.settings.camera_noise and self.config.camera_noise > 0):
+            return self.camera.render(depth, top, color, self._floor, self._background, as_float=False)
         img = self.camera.render(depth, top, color, self._floor, self._background)
         img *= 255.0
-        if self.settings.camera_noise and self.config.camera_noise > 0:
-            img += self.rng.normal(0.0, self.config.camera_noise, img.shape)
+        img += self.rng.normal(0.0, self.config.camera_noise, img.shape)
         return np.clip(np.rint(img), 0, 255).astype(np.uint8)

@@ -173,3 +173,24 @@ def test_the_watchdog_says_when_it_stopped_wheels_that_a_command_set_going():
     sim.command(0.1, 0.0)
     reports = [sim.step() for _ in range(10)]
     assert reports == [False] * 8 + [True, False]            # once, when the wheels are stopped
+
+
+def test_the_camera_converts_its_palette_exactly_as_it_would_convert_every_pixel():
+    import math
+
+    from epuck_sim_node.camera import to_uint8
+    from epuck_sim_node.world import World
+    w = World(load_world(None), seed=0)
+    w.set_wheel_speeds(5.0, 3.0)
+    for _ in range(60):
+        fast = w.camera_image()
+        bx, by, th = w.pose
+        dist, owner = w._caster.cast((bx + w.camera.x * math.cos(th), by + w.camera.x * math.sin(th)),
+                                     th + w._angles, w._camera_reach)
+        hit = owner >= 0
+        color = np.where(hit[:, None], w._colors[owner], 0.0)
+        color *= (1.0 - 0.3 * np.minimum(np.where(hit, dist, 0.0) / 1.5, 1.0))[:, None]
+        per_pixel = to_uint8(w.camera.render(np.maximum(dist * w._cos_angles, 0.0055),
+                                             np.where(hit, w._heights[owner], 0.0), color, w._floor, w._background))
+        assert np.array_equal(fast, per_pixel)
+        w.step()

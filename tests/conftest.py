@@ -84,3 +84,25 @@ def spin_until(executor):
         assert future.done(), f"no result within {timeout} s"
         return future.result()
     return spin
+
+
+@pytest.fixture
+def wait_until(executor):
+    """wait_until(condition, timeout=5.0, action=None): spin the executor until condition()
+    is true (calling action() before each spin, e.g. to publish); returns condition()'s
+    value, fails the test on timeout."""
+    def wait(condition: Callable[[], object], timeout: float = 5.0, action: Callable[[], None] | None = None):
+        import time
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            value = condition()
+            if value:
+                return value
+            if action is not None:
+                action()
+            executor.spin_once(timeout_sec=0.05)
+        value = condition()
+        assert value, f"not within {timeout} s"
+        return value
+    return wait
+

@@ -1,6 +1,8 @@
 """avoid_node, seek_node and arbiter_node in-process on the harness's executor."""
+import itertools
 import subprocess
 import sys
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -54,12 +56,11 @@ def repeat_until(fut, action, every: int = 4):
     """on_tick for spin_until: act again every few ticks until the future is done (discovery
     takes a moment).  Spinning several times per action lets the executor take every message
     of a burst before the next, so that keep-last queues never drop one kind of message."""
-    ticks = [0]
+    ticks = itertools.count()
 
     def tick():
-        if not fut.done() and ticks[0] % every == 0:
+        if next(ticks) % every == 0 and not fut.done():
             action()
-        ticks[0] += 1
     return tick
 
 
@@ -77,21 +78,18 @@ def test_avoid_node_answers_a_complete_frame_with_its_stamp(add_node, spin_until
     assert msg.velocity[0] > msg.velocity[1]                 # turn right, away from the wall
 
 
-def test_avoid_node_waits_for_all_six_readings(add_node, spin_until, executor):
+def test_avoid_node_waits_for_all_six_readings(add_node, wait_until, executor):
     add_node(AvoidNode)
     probe = add_node("probe")
     pubs = ranges(probe)
     got = []
     probe.create_subscription(JointState, "avoid/wheels", got.append, qos.RELIABLE)
     # wait until all six subscriptions are matched
-    ready = Future()
-    spin_until(ready, timeout=10.0, on_tick=lambda: all(p.get_subscription_count() for n, p in pubs.items()
-                                                         if n in epuck.FRONT_SIX) and not ready.done() and ready.set_result(1))
+    wait_until(lambda: all(pubs[n].get_subscription_count() for n in epuck.FRONT_SIX), timeout=10.0)
     t1, t2 = Time(sec=1), Time(sec=2)
     send_frame(pubs, t1, [0, 0, 1, 1, 0, 0], skip=("ps2",))   # incomplete
     send_frame(pubs, t2, [0, 0, 1, 1, 0, 0])
-    done = Future()
-    spin_until(done, timeout=10.0, on_tick=lambda: got and not done.done() and done.set_result(1))
+    wait_until(lambda: got, timeout=10.0)
     for _ in range(20):
         executor.spin_once(timeout_sec=0.01)
     assert [m.header.stamp.sec for m in got] == [2]
@@ -174,16 +172,14 @@ def test_arbiter_fuses_the_pair_of_one_frame(add_node, spin_until):
     assert omega < 0                                       # toward the block on the right
 
 
-def test_arbiter_waits_for_the_seek_answer_of_the_same_frame(add_node, spin_until, executor):
+def test_arbiter_waits_for_the_seek_answer_of_the_same_frame(add_node, wait_until, executor):
     arbiter(add_node, cmd_vel_stamped=True)
     probe = add_node("probe")
     avoid = probe.create_publisher(JointState, "avoid/wheels", qos.RELIABLE)
     seek = probe.create_publisher(JointState, "seek/wheels", qos.RELIABLE)
     got = []
     probe.create_subscription(TwistStamped, "cmd_vel", got.append, qos.RELIABLE)
-    ready = Future()
-    spin_until(ready, timeout=10.0, on_tick=lambda: avoid.get_subscription_count() and seek.get_subscription_count()
-               and not ready.done() and ready.set_result(1))
+    wait_until(lambda: avoid.get_subscription_count() and seek.get_subscription_count(), timeout=10.0)
     seek.publish(suggestion.make(Time(sec=1), 0.0, 0.0))       # the seek layer is alive
     for _ in range(10):
         executor.spin_once(timeout_sec=0.01)
@@ -192,65 +188,60 @@ def test_arbiter_waits_for_the_seek_answer_of_the_same_frame(add_node, spin_unti
         executor.spin_once(timeout_sec=0.01)
     assert got == []                                       # seek's answer for this frame is still due
     seek.publish(suggestion.make(Time(sec=1, nanosec=64_000_000), 1.0, 1.0))
-    done = Future()
-    spin_until(done, timeout=5.0, on_tick=lambda: got and not done.done() and done.set_result(1))
+    wait_until(lambda: got)
     assert len(got) == 1 and got[0].header.stamp.nanosec == 64_000_000
     assert got[0].twist.angular.z == pytest.approx(0.0) and got[0].twist.linear.x == pytest.approx(0.1256)
 
 
-def test_arbiter_drives_on_avoidance_alone_when_seek_is_stale(add_node, spin_until):
+def test_arbiter_drives_on_avoidance_alone_when_seek_is_stale(add_node, wait_until):
     arbiter(add_node, cmd_vel_stamped=True)
     probe = add_node("probe")
     avoid = probe.create_publisher(JointState, "avoid/wheels", qos.RELIABLE)
     got = []
     probe.create_subscription(TwistStamped, "cmd_vel", got.append, qos.RELIABLE)
-    frame = [0]
+    frames = itertools.count(1)
 
     def send():
-        frame[0] += 1
-        avoid.publish(suggestion.make(Time(sec=4, nanosec=frame[0] * 64_000_000), 1.0, 0.7))
+        avoid.publish(suggestion.make(Time(sec=4, nanosec=next(frames) * 64_000_000), 1.0, 0.7))
     # no seek suggestion at all: the first frames wait for one, then (after 0.5 s of frames)
     # the arbiter drives on avoidance alone
-    done = Future()
-    tick = repeat_until(done, send)
-    spin_until(done, timeout=10.0, on_tick=lambda: (tick(), got and not done.done() and done.set_result(1)))
+    wait_until(lambda: got, timeout=10.0, action=send)
     first_sent = 4 * 10**9 + 64_000_000
     assert got[0].header.stamp.sec * 10**9 + got[0].header.stamp.nanosec - first_sent > 0.5e9
     assert (got[0].twist.linear.x, got[0].twist.angular.z) == pytest.approx(Fusion().twist((1.0, 0.7), (0.0, 0.0)))
 
 
-def test_watchdog_stops_the_robot_and_resumes(add_node, spin_until, executor, capfd):
+def test_watchdog_stops_the_robot_and_resumes(add_node, wait_until, capfd):
     arbiter(add_node)
     probe = add_node("probe")
     clock = probe.create_publisher(Clock, "/clock", qos.CLOCK)
     avoid = probe.create_publisher(JointState, "avoid/wheels", qos.RELIABLE)
     cmds = []
     probe.create_subscription(Twist, "cmd_vel", cmds.append, qos.RELIABLE)
-    now, last_avoid = [0], [0]
+    sim = SimpleNamespace(now=0, last_avoid=0)              # ns: the clock, the last suggestion
 
-    def tick(avoid_alive: bool):
-        now[0] += 64_000_000
-        t = Time(sec=now[0] // 10**9, nanosec=now[0] % 10**9)
+    def frame(avoid_alive: bool) -> None:
+        sim.now += 64_000_000
+        t = Time(sec=sim.now // 10**9, nanosec=sim.now % 10**9)
         clock.publish(Clock(clock=t))
         if avoid_alive:
             avoid.publish(suggestion.make(t, 0.0, 0.0))
-            last_avoid[0] = now[0]
+            sim.last_avoid = sim.now
 
-    def phase(avoid_alive: bool, done):
-        """Advance sim time one frame every few spins (so that nothing queues up), until done()."""
-        fut, spins = Future(), [0]
+    def phase(avoid_alive: bool, done) -> int:
+        """Advance sim time one frame every few spins (so that nothing queues up) until
+        done(); returns the sim time then."""
+        spins = itertools.count()
 
-        def on_tick():
-            if spins[0] % 4 == 0:
-                tick(avoid_alive)
-            spins[0] += 1
-            if not fut.done() and done():
-                fut.set_result(now[0])
-        return spin_until(fut, timeout=10.0, on_tick=on_tick)
+        def step():
+            if next(spins) % 4 == 0:
+                frame(avoid_alive)
+        wait_until(done, timeout=10.0, action=step)
+        return sim.now
 
     phase(True, lambda: cmds and cmds[-1].linear.x > 0.1)
     stopped_at = phase(False, lambda: cmds[-1].linear.x == 0.0)
-    assert stopped_at - last_avoid[0] > 0.5e9               # only after the timeout
+    assert stopped_at - sim.last_avoid > 0.5e9              # only after the timeout
     assert cmds[-1].angular.z == 0.0
     phase(True, lambda: cmds[-1].linear.x > 0.1)
     n = len(cmds)
@@ -266,7 +257,7 @@ def test_arbiter_ignores_malformed_suggestions(add_node, spin_until):
     avoid = probe.create_publisher(JointState, "avoid/wheels", qos.RELIABLE)
     out = first(probe, Twist, "cmd_vel")
 
-    frame = [0]
+    frames = itertools.count(1)
 
     def send():
         bad = JointState()
@@ -275,8 +266,8 @@ def test_arbiter_ignores_malformed_suggestions(add_node, spin_until):
         bad.velocity = [1.0, 2.0]
         avoid.publish(bad)
         avoid.publish(suggestion.make(Time(sec=2), float("nan"), 0.0))
-        frame[0] += 1                       # good ones, frame after frame (no seek layer here)
-        avoid.publish(suggestion.make(Time(sec=3, nanosec=frame[0] * 64_000_000), -0.3, 1.0))
+        # good ones, frame after frame (no seek layer here)
+        avoid.publish(suggestion.make(Time(sec=3, nanosec=next(frames) * 64_000_000), -0.3, 1.0))
     [cmd] = spin_until(out, timeout=10.0, on_tick=repeat_until(out, send))
     assert cmd.angular.z > 0                                # the good one: turn left
 

@@ -72,15 +72,13 @@ def test_one_process_and_four_processes_give_the_same_trajectory(ros_context, ex
     assert not any("Traceback" in line for line in run.lines)      # every node stopped cleanly
 
 
-def test_the_graph_shows_the_documented_nodes_topics_and_rates(add_node, spin_until):
+def test_the_graph_shows_the_documented_nodes_topics_and_rates(add_node, spin_until, wait_until):
     run = Launched("--rtf", "1.0")
     try:
         run.wait_for("every node is up", timeout=60)
         probe = add_node("graph_probe")
         expected_nodes = {"epuck_sim", "avoid_node", "seek_node", "arbiter_node"}
-        found = Future()
-        spin_until(found, timeout=30.0, on_tick=lambda: expected_nodes <= set(probe.get_node_names())
-                   and not found.done() and found.set_result(1))
+        wait_until(lambda: expected_nodes <= set(probe.get_node_names()), timeout=30.0)
         types = dict(probe.get_topic_names_and_types())
         documented = {"/ps0": "sensor_msgs/msg/Range", "/ps5": "sensor_msgs/msg/Range",
                       "/camera/image_raw": "sensor_msgs/msg/Image", "/camera/camera_info": "sensor_msgs/msg/CameraInfo",
@@ -111,7 +109,7 @@ def test_the_graph_shows_the_documented_nodes_topics_and_rates(add_node, spin_un
         run.kill()
 
 
-def test_killing_avoid_node_stops_the_robot_then_it_is_restarted_and_drives_on(add_node, spin_until, tmp_path):
+def test_killing_avoid_node_stops_the_robot_then_it_is_restarted_and_drives_on(add_node, spin_until, wait_until, tmp_path):
     run = Launched("--rtf", "2.0", "--until-target", "--duration", "200", "--report", str(tmp_path))
     try:
         run.wait_for("every node is up", timeout=60)
@@ -119,9 +117,8 @@ def test_killing_avoid_node_stops_the_robot_then_it_is_restarted_and_drives_on(a
         truth, suggestions = [], []
         probe.create_subscription(Odometry, "/sim/ground_truth", truth.append, QoSProfile(depth=100))
         probe.create_subscription(JointState, "/avoid/wheels", suggestions.append, QoSProfile(depth=100))
-        moving = Future()
-        spin_until(moving, timeout=30.0, on_tick=lambda: len(truth) > 20 and len(suggestions) > 20
-                   and truth[-1].twist.twist.linear.x > 0.05 and not moving.done() and moving.set_result(1))
+        wait_until(lambda: len(truth) > 20 and len(suggestions) > 20 and truth[-1].twist.twist.linear.x > 0.05,
+                   timeout=30.0)
         [pid] = run.pids("avoid_node")
         import os
         os.kill(pid, signal.SIGKILL)
@@ -172,17 +169,15 @@ def test_killing_the_simulator_leaves_the_others_waiting_and_sigterm_leaves_noth
         run.kill()
 
 
-def test_a_namespace_moves_every_topic_but_the_clock(add_node, spin_until):
+def test_a_namespace_moves_every_topic_but_the_clock(add_node, wait_until):
     run = Launched("--rtf", "1.0", "--namespace", "robot1")
     try:
         run.wait_for("every node is up", timeout=60)
         probe = add_node("ns_probe")
         wanted = {"/robot1/ps0", "/robot1/camera/image_raw", "/robot1/cmd_vel", "/robot1/avoid/wheels",
                   "/robot1/seek/wheels", "/robot1/sim/ground_truth", "/clock"}
-        found = Future()
-        spin_until(found, timeout=30.0, on_tick=lambda: wanted <= {n for n, _ in probe.get_topic_names_and_types()}
-                   and ("avoid_node", "/robot1") in probe.get_node_names_and_namespaces()
-                   and not found.done() and found.set_result(1))
+        wait_until(lambda: wanted <= {n for n, _ in probe.get_topic_names_and_types()}
+                   and ("avoid_node", "/robot1") in probe.get_node_names_and_namespaces(), timeout=30.0)
         names = {n for n, _ in probe.get_topic_names_and_types()}
         assert "/ps0" not in names and "/cmd_vel" not in names
         assert ("avoid_node", "/robot1") in probe.get_node_names_and_namespaces()

@@ -11,7 +11,6 @@ from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Twist
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 
 from arbiter_node.arbiter_node import ArbiterNode
@@ -39,18 +38,17 @@ def test_sim_time_timers_follow_the_published_clock(ros_context, kind):
         clock = probe.create_publisher(Clock, "/clock", qos.CLOCK)
         stops = []
         probe.create_subscription(Twist, "cmd_vel", stops.append, qos.RELIABLE)
-        now = [0]
-        done = Future()
+        now, fired_at = 0, None
         deadline = time.monotonic() + 15.0
-        while not done.done() and time.monotonic() < deadline:
-            now[0] += 64_000_000
-            clock.publish(Clock(clock=Time(sec=now[0] // 10**9, nanosec=now[0] % 10**9)))
+        while fired_at is None and time.monotonic() < deadline:
+            now += 64_000_000
+            clock.publish(Clock(clock=Time(sec=now // 10**9, nanosec=now % 10**9)))
             for _ in range(3):
                 ex.spin_once(timeout_sec=0.01)
-            if stops and not done.done():
-                done.set_result(now[0])
-        assert done.done(), "the sim-time watchdog never fired"
-        assert done.result() > 0.5e9                      # not before 0.5 s of sim time
+            if stops:
+                fired_at = now
+        assert fired_at is not None, "the sim-time watchdog never fired"
+        assert fired_at > 0.5e9                           # not before 0.5 s of sim time
         assert stops[-1].linear.x == 0.0 and stops[-1].angular.z == 0.0
     finally:
         for n in (probe, node):

@@ -117,7 +117,7 @@ def test_a_node_stuck_in_a_callback_still_stops_on_a_signal():
         assert err.strip().splitlines() == ["error: still busy in a callback 3 s after the signal: exiting"]
 
 
-def test_the_arbiter_resynchronises_with_a_log_line(add_node, spin_until, capfd):
+def test_the_arbiter_resynchronises_with_a_log_line(add_node, wait_until, capfd):
     add_node(ArbiterNode)
     probe = add_node("probe")
     avoid = probe.create_publisher(JointState, topics.AVOID_SUGGESTION, qos.RELIABLE)
@@ -129,8 +129,6 @@ def test_the_arbiter_resynchronises_with_a_log_line(add_node, spin_until, capfd)
         for pub in (seek, avoid):
             pub.publish(suggestion.make(Time(sec=sec), 0.0, 0.0))
     for sec in (100, 0):                           # a frame far on, then time back at 0
-        done = Future()
         n = len(cmds)
-        spin_until(done, timeout=10.0, on_tick=lambda: (pair(sec), len(cmds) > n and not done.done()
-                                                         and done.set_result(1)))
+        wait_until(lambda: len(cmds) > n, timeout=10.0, action=lambda: pair(sec))
     assert "stamps went back" in capfd.readouterr().err

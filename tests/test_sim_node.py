@@ -4,6 +4,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import pytest
@@ -128,16 +129,14 @@ def test_ground_truth_and_odometry_follow_the_robot(add_node, spin_until):
     assert g.header.frame_id == "world"
 
 
-def test_reset_returns_to_the_start_with_a_new_seed(add_node, spin_until, executor):
+def test_reset_returns_to_the_start_with_a_new_seed(add_node, spin_until, wait_until, executor):
     s = sim(add_node)
     probe = add_node("probe")
     cmd = probe.create_publisher(Twist, "cmd_vel", qos.RELIABLE)
     go = Twist()
     go.linear.x = 0.1
     start = tuple(map(float, s.config.robot_pose))
-    moved = Future()
-    spin_until(moved, timeout=10.0, on_tick=lambda: (cmd.publish(go), s.world.pose[:2] != start[:2]
-                                                       and not moved.done() and moved.set_result(1)))
+    wait_until(lambda: s.world.pose[:2] != start[:2], timeout=10.0, action=lambda: cmd.publish(go))
     s.set_parameters([Parameter("seed", value=9)])
     client = probe.create_client(Trigger, "sim/reset")
     assert client.wait_for_service(timeout_sec=5.0)
@@ -146,20 +145,18 @@ def test_reset_returns_to_the_start_with_a_new_seed(add_node, spin_until, execut
     assert s.world.seed == 9 and s.world.pose == start
 
 
-def test_pause_stops_time(add_node, spin_until):
+def test_pause_stops_time(add_node, spin_until, wait_until):
     s = sim(add_node)
     probe = add_node("probe")
     client = probe.create_client(SetBool, "sim/pause")
     assert client.wait_for_service(timeout_sec=5.0)
     assert spin_until(client.call_async(SetBool.Request(data=True))).message == "paused"
     t = s.world.time
-    done = Future()
     deadline = time.monotonic() + 0.3
-    spin_until(done, timeout=1.0, on_tick=lambda: time.monotonic() > deadline and done.set_result(True))
+    wait_until(lambda: time.monotonic() > deadline, timeout=1.0)          # 0.3 s of wall time, spinning
     assert s.world.time == t
     spin_until(client.call_async(SetBool.Request(data=False)))
-    later = Future()
-    spin_until(later, timeout=5.0, on_tick=lambda: s.world.time > t and not later.done() and later.set_result(1))
+    wait_until(lambda: s.world.time > t)
 
 
 def test_malformed_commands_are_ignored_and_the_node_runs_on(add_node, spin_until):
@@ -178,7 +175,7 @@ def test_malformed_commands_are_ignored_and_the_node_runs_on(add_node, spin_unti
     assert last.twist.twist.linear.x == pytest.approx(0.0, abs=1e-9)
 
 
-def test_wheels_stop_when_commands_stop(add_node, spin_until):
+def test_wheels_stop_when_commands_stop(add_node, wait_until):
     sim(add_node, real_time_factor=4.0)
     probe = add_node("probe")
     cmd = probe.create_publisher(Twist, "cmd_vel", qos.RELIABLE)
@@ -189,42 +186,35 @@ def test_wheels_stop_when_commands_stop(add_node, spin_until):
     probe.create_subscription(Odometry, "sim/ground_truth", on_truth, QoSProfile(depth=100))
     go = Twist()
     go.linear.x = 0.1
-    moving = Future()
-    spin_until(moving, timeout=10.0, on_tick=lambda: (cmd.publish(go), speeds and speeds[-1][1] > 0.09
-                                                        and not moving.done() and moving.set_result(1)))
+    wait_until(lambda: speeds and speeds[-1][1] > 0.09, timeout=10.0, action=lambda: cmd.publish(go))
     last_cmd = speeds[-1][0]
-    stopped = Future()
-    spin_until(stopped, timeout=10.0, on_tick=lambda: speeds[-1][1] < 1e-3 and not stopped.done()
-               and stopped.set_result(speeds[-1][0]))
+    stopped_at = wait_until(lambda: speeds[-1][1] < 1e-3 and speeds[-1][0], timeout=10.0)
     # the watchdog stops the wheels 0.5 s of sim time after the last command, not before
-    assert 0.5e9 <= stopped.result() - last_cmd <= 0.5e9 + 8 * 64_000_000
+    assert 0.5e9 <= stopped_at - last_cmd <= 0.5e9 + 8 * 64_000_000
 
 
-def test_lockstep_waits_for_the_answer_to_each_frame(add_node, spin_until):
+def test_lockstep_waits_for_the_answer_to_each_frame(add_node, wait_until):
     s = sim(add_node, lockstep=True, lockstep_timeout=30.0)
     probe = add_node("probe")
     cmd = probe.create_publisher(Twist, "cmd_vel", qos.RELIABLE)
     frames = []
-    answered = Future()
-    answering = [True]
+    answering = threading.Event()
+    answering.set()
 
     def on_range(msg):
         frames.append(msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec)
-        if answering[0]:
+        if answering.is_set():
             cmd.publish(Twist())            # answer every frame
-        if len(set(frames)) >= 6 and not answered.done():
-            answered.set_result(True)
     probe.create_subscription(Range, "ps0", on_range, qos.SENSOR_SUBSCRIBE)
-    spin_until(answered, timeout=20.0)
+    wait_until(lambda: len(set(frames)) >= 6, timeout=20.0)
     # every frame from t = 0 on, one control period apart (the first may come twice: it is
     # sent again until someone answers it)
     assert sorted(set(frames))[:6] == [k * 64_000_000 for k in range(6)]
     # with nobody answering, time stands still
-    answering[0] = False
+    answering.clear()
     t = s.world.time_ns
-    wait = Future()
     deadline = time.monotonic() + 0.5
-    spin_until(wait, timeout=2.0, on_tick=lambda: time.monotonic() > deadline and not wait.done() and wait.set_result(1))
+    wait_until(lambda: time.monotonic() > deadline, timeout=2.0)          # 0.5 s of wall time, spinning
     assert s.world.time_ns - t <= 64_000_000
 
 

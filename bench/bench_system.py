@@ -4,17 +4,18 @@
             the wall time at which each frame's first message (its /clock tick or its ps5
             reading, whichever comes first) and the TwistStamped carrying the same stamp
             arrive (p50, p99); also with one core kept busy by a background load
-  lockstep  sim time per wall time of a lockstep run at full speed, four processes, and the
-            same run with all four nodes in one process
+  lockstep  sim time per wall time of a lockstep run at full speed, four processes (read off
+            /clock by a probe), and the same run with all four nodes in one process
   evaluate  episodes per second of the evaluation's fast path, next to its --ros path
 The peer, measured in the same run the same way: `minimal_chain.py`, four processes shaped
-like the project's frame with no computation.  Prints ratios; writes out/bench/system.json.
+like the project's frame with no computation.  The project's four nodes are started as the
+launcher starts them, without the launcher's own process, so both are four processes and
+a probe.  Prints ratios; writes out/bench/system.json.
 Run with `make bench`.
 """
 from __future__ import annotations
 
 import multiprocessing
-import re
 import subprocess
 import sys
 import time
@@ -67,7 +68,7 @@ def latency(commands: list[list[str]], seconds: float = 30.0, busy: bool = False
                              QoSProfile(depth=50))
     t0 = time.monotonic()
     try:
-        while time.monotonic() - t0 < seconds + 8 and procs[-1].poll() is None:
+        while time.monotonic() - t0 < seconds + 8 and all(p.poll() is None for p in procs):
             ex.spin_once(timeout_sec=0.05)
     finally:
         for p in procs:
@@ -83,33 +84,70 @@ def latency(commands: list[list[str]], seconds: float = 30.0, busy: bool = False
     return np.array([answered[s] - seen[s] for s in both]) * 1e3
 
 
+def project_nodes(run) -> list[list[str]]:
+    """The four nodes of the system table as four processes, as the launcher starts them
+    (without the launcher's own monitor process: the same four processes as the chain)."""
+    from epuck_bringup.system import SYSTEM, ros_args
+    return [[sys.executable, "-m", spec.package] + ros_args(spec, run) for spec in SYSTEM]
+
+
 def project_latency(seconds: float, busy: bool) -> np.ndarray:
-    return latency([[sys.executable, "-m", "epuck_bringup", "--rtf", "1.0", "--cmd-vel-stamped",
-                     "--duration", str(seconds + 5)]], seconds, busy)
+    from epuck_bringup.system import RunOptions
+    return latency(project_nodes(RunOptions(rtf=1.0, cmd_vel_stamped=True)), seconds, busy)
 
 
 def chain_latency(seconds: float, busy: bool) -> np.ndarray:
     return latency([c + ["--seconds", str(seconds + 3)] for c in CHAIN], seconds, busy)
 
 
+def clock_rate(commands: list[list[str]], seconds: float = 20.0, warmup: float = 3.0) -> float:
+    """Sim time per wall time of a run, read off /clock by a probe process over `seconds`
+    of wall time once `warmup` seconds have passed since the first tick."""
+    import rclpy
+    from rclpy.qos import QoSProfile
+    from rosgraph_msgs.msg import Clock
+
+    from epuck_common.conversions import stamp_ns
+    from epuck_common.node_main import make_executor
+
+    procs = [subprocess.Popen(c, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for c in commands]
+    rclpy.init()
+    node = rclpy.create_node("rate_probe")
+    ex = make_executor()
+    ex.add_node(node)
+    ticks: list[tuple[float, int]] = []
+    node.create_subscription(Clock, "/clock", lambda m: ticks.append((time.perf_counter(), stamp_ns(m.clock))),
+                             QoSProfile(depth=100))
+    try:
+        deadline = time.monotonic() + 60
+        while not ticks and time.monotonic() < deadline:
+            ex.spin_once(timeout_sec=0.05)
+        start = time.perf_counter()
+        while time.perf_counter() - start < warmup + seconds:
+            ex.spin_once(timeout_sec=0.05)
+    finally:
+        for p in procs:
+            p.terminate()
+        for p in procs:
+            p.wait(timeout=30)
+        ex.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    window = [(w, t) for w, t in ticks if w >= start + warmup]
+    (w0, t0), (w1, t1) = window[0], window[-1]
+    return (t1 - t0) * 1e-9 / (w1 - w0)
+
+
 def project_lockstep(duration: float = 60.0) -> tuple[float, float]:
-    out = subprocess.run([sys.executable, "-m", "epuck_bringup", "--lockstep", "--rtf", "0", "--duration",
-                          str(duration)], capture_output=True, text=True, timeout=900).stdout
-    four = float(re.search(r"\(([\d.]+) s wall, ([\d.]+)x real time\)", out).group(2))
     from epuck_bringup.inprocess import run_ros
+    from epuck_bringup.system import RunOptions
+    four = clock_rate(project_nodes(RunOptions(rtf=0.0, lockstep=True)))
     one = run_ros(None, 0, budget_s=duration, until_target=False)
     return four, one.sim_time_s / one.wall_time_s
 
 
 def chain_lockstep(seconds: float = 20.0) -> float:
-    procs = [subprocess.Popen(c + ["--lockstep", "--seconds", str(seconds)], stdout=subprocess.PIPE,
-                              stderr=subprocess.DEVNULL, text=True) for c in CHAIN]
-    out = procs[-1].communicate(timeout=seconds + 60)[0]
-    for p in procs[:-1]:
-        p.terminate()
-        p.wait(timeout=30)
-    frames, wall = re.search(r"frames (\d+) wall ([\d.]+)", out).groups()
-    return int(frames) * 0.064 / float(wall)
+    return clock_rate([c + ["--lockstep", "--seconds", str(seconds + 30)] for c in CHAIN], seconds)
 
 
 def evaluation_speed(episodes: int = 6) -> tuple[float, float]:

@@ -15,6 +15,7 @@ Run with `make bench`.
 """
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import subprocess
 import sys
@@ -38,38 +39,19 @@ def _busy(stop_at: float) -> None:
         pass
 
 
-def latency(commands: list[list[str]], seconds: float = 30.0, busy: bool = False) -> np.ndarray:
-    """ms from each frame's first message to its cmd_vel, as seen by a probe process."""
+@contextlib.contextmanager
+def probe_among(commands: list[list[str]], name: str):
+    """Start the processes, and a probe node on its own executor here; stop them all after."""
     import rclpy
-    from geometry_msgs.msg import TwistStamped
-    from rclpy.qos import QoSProfile
-    from rosgraph_msgs.msg import Clock
-    from sensor_msgs.msg import Range
 
-    from epuck_common.conversions import stamp_ns
     from epuck_common.node_main import make_executor
-
-    load = None
-    if busy:
-        load = multiprocessing.Process(target=_busy, args=(time.monotonic() + seconds + 30,), daemon=True)
-        load.start()
     procs = [subprocess.Popen(c, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for c in commands]
     rclpy.init()
-    node = rclpy.create_node("latency_probe")
+    node = rclpy.create_node(name)
     ex = make_executor()
     ex.add_node(node)
-    seen, answered = {}, {}
-    node.create_subscription(Clock, "/clock", lambda m: seen.setdefault(stamp_ns(m.clock), time.perf_counter()),
-                             QoSProfile(depth=50))
-    node.create_subscription(Range, "/ps5", lambda m: seen.setdefault(stamp_ns(m.header.stamp), time.perf_counter()),
-                             QoSProfile(depth=50))
-    node.create_subscription(TwistStamped, "/cmd_vel",
-                             lambda m: answered.setdefault(stamp_ns(m.header.stamp), time.perf_counter()),
-                             QoSProfile(depth=50))
-    t0 = time.monotonic()
     try:
-        while time.monotonic() - t0 < seconds + 8 and all(p.poll() is None for p in procs):
-            ex.spin_once(timeout_sec=0.05)
+        yield node, ex, procs
     finally:
         for p in procs:
             p.terminate()
@@ -78,6 +60,35 @@ def latency(commands: list[list[str]], seconds: float = 30.0, busy: bool = False
         ex.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
+
+
+def latency(commands: list[list[str]], seconds: float = 30.0, busy: bool = False) -> np.ndarray:
+    """ms from each frame's first message to its cmd_vel, as seen by a probe process."""
+    from geometry_msgs.msg import TwistStamped
+    from rclpy.qos import QoSProfile
+    from rosgraph_msgs.msg import Clock
+    from sensor_msgs.msg import Range
+
+    from epuck_common.conversions import stamp_ns
+
+    load = None
+    if busy:
+        load = multiprocessing.Process(target=_busy, args=(time.monotonic() + seconds + 30,), daemon=True)
+        load.start()
+    seen, answered = {}, {}
+    try:
+        with probe_among(commands, "latency_probe") as (node, ex, procs):
+            node.create_subscription(Clock, "/clock", lambda m: seen.setdefault(stamp_ns(m.clock), time.perf_counter()),
+                                     QoSProfile(depth=50))
+            node.create_subscription(Range, "/ps5", lambda m: seen.setdefault(stamp_ns(m.header.stamp),
+                                                                            time.perf_counter()), QoSProfile(depth=50))
+            node.create_subscription(TwistStamped, "/cmd_vel",
+                                     lambda m: answered.setdefault(stamp_ns(m.header.stamp), time.perf_counter()),
+                                     QoSProfile(depth=50))
+            t0 = time.monotonic()
+            while time.monotonic() - t0 < seconds + 8 and all(p.poll() is None for p in procs):
+                ex.spin_once(timeout_sec=0.05)
+    finally:
         if load is not None:
             load.terminate()
     both = sorted(set(seen) & set(answered))[20:]            # skip the start-up
@@ -103,36 +114,21 @@ def chain_latency(seconds: float, busy: bool) -> np.ndarray:
 def clock_rate(commands: list[list[str]], seconds: float = 20.0, warmup: float = 3.0) -> float:
     """Sim time per wall time of a run, read off /clock by a probe process over `seconds`
     of wall time once `warmup` seconds have passed since the first tick."""
-    import rclpy
     from rclpy.qos import QoSProfile
     from rosgraph_msgs.msg import Clock
 
     from epuck_common.conversions import stamp_ns
-    from epuck_common.node_main import make_executor
 
-    procs = [subprocess.Popen(c, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for c in commands]
-    rclpy.init()
-    node = rclpy.create_node("rate_probe")
-    ex = make_executor()
-    ex.add_node(node)
     ticks: list[tuple[float, int]] = []
-    node.create_subscription(Clock, "/clock", lambda m: ticks.append((time.perf_counter(), stamp_ns(m.clock))),
-                             QoSProfile(depth=100))
-    try:
+    with probe_among(commands, "rate_probe") as (node, ex, _):
+        node.create_subscription(Clock, "/clock", lambda m: ticks.append((time.perf_counter(), stamp_ns(m.clock))),
+                                 QoSProfile(depth=100))
         deadline = time.monotonic() + 60
         while not ticks and time.monotonic() < deadline:
             ex.spin_once(timeout_sec=0.05)
         start = time.perf_counter()
         while time.perf_counter() - start < warmup + seconds:
             ex.spin_once(timeout_sec=0.05)
-    finally:
-        for p in procs:
-            p.terminate()
-        for p in procs:
-            p.wait(timeout=30)
-        ex.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown()
     window = [(w, t) for w, t in ticks if w >= start + warmup]
     (w0, t0), (w1, t1) = window[0], window[-1]
     return (t1 - t0) * 1e-9 / (w1 - w0)

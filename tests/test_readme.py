@@ -261,3 +261,37 @@ def test_the_command_lines_the_readme_shows_are_the_parsers():
     ann_lines = [line for line in README.splitlines() if line.startswith(".venv/bin/python -m ann_core ")]
     commands = {line.split()[3] for line in ann_lines}
     assert commands == {"train", "test", "check", "show"}
+
+
+def test_the_message_facts_in_the_simulator_table_are_the_messages(running_system, wait_until):
+    """Frame ids, radiation type, field of view, ranges, encoding, size, focal length: as
+    the notes column of the simulator's topic table says, in the messages it publishes."""
+    from sensor_msgs.msg import CameraInfo, Image, Range
+
+    from epuck_common import qos
+    probe = running_system
+    notes = {ticks(r[0])[0]: r[2] for r in table("| topic | type | notes |")}
+    got: dict[str, object] = {}
+    for topic, msg_type in (("ps3", Range), ("camera/image_raw", Image), ("camera/camera_info", CameraInfo)):
+        probe.create_subscription(msg_type, "/" + topic, lambda m, t=topic: got.setdefault(t, m), qos.SENSOR_SUBSCRIBE)
+    wait_until(lambda: len(got) == 3, timeout=10.0)
+
+    ps = notes["ps0"]
+    fov = float(re.search(r"field of view ([\d.]+) rad", ps).group(1))
+    low = float(re.search(r"min ([\d.]+)", ps).group(1))
+    high = float(re.search(r"max ([\d.]+) m", ps).group(1))
+    r = got["ps3"]
+    assert "INFRARED" in ps and r.radiation_type == Range.INFRARED and r.header.frame_id == "ps3"
+    assert (r.field_of_view, r.min_range, r.max_range) == pytest.approx((fov, low, high))
+    img = got["camera/image_raw"]
+    encoding, w, h = re.search(r"(\w+), (\d+) x (\d+), frame `(\w+)`", notes["camera/image_raw"]).groups()[:3]
+    frame = ticks(notes["camera/image_raw"])[0]
+    assert (img.encoding, img.width, img.height, img.header.frame_id) == (encoding, int(w), int(h), frame)
+    focal = float(re.search(r"focal length ([\d.]+) px", notes["camera/camera_info"]).group(1))
+    assert round(got["camera/camera_info"].k[0], 1) == focal
+
+
+def test_the_frame_rate_the_readme_gives_is_the_control_period():
+    from epuck_common import epuck
+    hz = float(re.search(r"ros2 topic hz /camera/image_raw\s+# ([\d.]+) Hz", README).group(1))
+    assert hz == round(1 / epuck.CONTROL_PERIOD, 1)

@@ -1,0 +1,90 @@
+"""`python -m epuck_bringup.inspect` against a running system: the ros2 commands' answers."""
+from __future__ import annotations
+
+import math
+import re
+import subprocess
+import sys
+
+import pytest
+import yaml
+from sensor_msgs.msg import Range
+
+from epuck_bringup.inspect import hz_line, message_class, to_yaml
+from launch_helpers import Launched
+
+
+def inspect(*args: str, timeout: float = 60.0) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "epuck_bringup.inspect", *args], capture_output=True,
+                          text=True, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def running():
+    run = Launched("--rtf", "1.0", "--duration", "120")
+    try:
+        run.wait_for("every node is up", timeout=60)
+        yield run
+    finally:
+        run.stop()
+        run.kill()
+
+
+SYSTEM_NODES = ["/arbiter_node", "/avoid_node", "/epuck_run_monitor", "/epuck_sim", "/seek_node"]
+
+
+def test_nodes_topics_info_echo_and_hz(running):
+    # Without a daemon a listing is as complete as discovery got within its wait (as with
+    # `ros2 node list --no-daemon`): on a loaded machine one more try may be needed.
+    for _ in range(3):
+        nodes = inspect("nodes")
+        assert nodes.returncode == 0
+        if nodes.stdout.split() == SYSTEM_NODES:
+            break
+    assert nodes.stdout.split() == SYSTEM_NODES
+
+    topics = inspect("topics", "-t").stdout.splitlines()
+    assert "/ps0 [sensor_msgs/msg/Range]" in topics and "/cmd_vel [geometry_msgs/msg/Twist]" in topics
+    assert topics == sorted(topics)
+
+    info = inspect("info", "/arbiter_node").stdout
+    subs, pubs = info.split("  Publishers:")
+    assert "/avoid/wheels: sensor_msgs/msg/JointState" in subs and "/seek/wheels: sensor_msgs/msg/JointState" in subs
+    assert "/cmd_vel: geometry_msgs/msg/Twist" in pubs.split("  Service Servers:")[0]
+
+    echo = inspect("echo", "/avoid/wheels", "--once")
+    assert echo.returncode == 0 and echo.stdout.rstrip().endswith("---")
+    msg = yaml.safe_load(echo.stdout.rstrip()[:-3])
+    assert msg["name"] == ["left_wheel_joint", "right_wheel_joint"] and len(msg["velocity"]) == 2
+    assert set(msg["header"]["stamp"]) == {"sec", "nanosec"}
+
+    hz = inspect("hz", "/clock", "--duration", "3")
+    rates = [float(x) for x in re.findall(r"average rate: ([\d.]+)", hz.stdout)]
+    assert rates and 12.0 < rates[-1] < 19.0                # 15.6 Hz at real time
+    assert re.search(r"\tmin: [\d.]+s max: [\d.]+s std dev: [\d.]+s window: \d+", hz.stdout)
+
+
+def test_an_unknown_topic_or_node_is_one_line_and_exit_2(running):
+    for args, words in ((("echo", "/no/such/topic", "--once"), "not being published"),
+                        (("info", "/no_such_node"), "not in the graph")):
+        r = inspect("--wait", "2", *args)
+        assert r.returncode == 2 and r.stderr.strip().splitlines() == [r.stderr.strip()]
+        assert words in r.stderr and "Traceback" not in r.stderr
+
+
+def test_messages_print_as_ros2_topic_echo_prints_them():
+    m = Range(radiation_type=Range.INFRARED, field_of_view=0.1, min_range=0.0, max_range=0.07)
+    m.header.frame_id = "ps0"
+    m.range = math.inf
+    doc = yaml.safe_load(to_yaml(m))
+    assert doc["header"] == {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": "ps0"}
+    assert doc["range"] == math.inf and doc["radiation_type"] == 1
+    assert doc["field_of_view"] == pytest.approx(0.1)
+    assert message_class("sensor_msgs/msg/Range") is Range
+    with pytest.raises(ValueError):
+        message_class("std_srvs/srv/Trigger")
+
+
+def test_the_rate_line_is_ros2s():
+    line = hz_line([0.0, 0.064, 0.128, 0.192])
+    assert line == "average rate: 15.625\n\tmin: 0.064s max: 0.064s std dev: 0.00000s window: 4"

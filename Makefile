@@ -19,10 +19,12 @@ help:
 	@echo "make clean     remove .venv and out/"
 
 $(VENV)/.installed: pyproject.toml
-	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test]'
-	touch $@
+	@echo "setting up $(VENV): Python packages from PyPI (the first time takes a minute or two)"
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	@$(PY) -m pip install --quiet --upgrade pip
+	@$(PY) -m pip install --quiet -e '.[test]'
+	@touch $@
+	@echo "$(VENV) is ready"
 
 # The robot: simulator and controller as four processes, headless, until the e-puck reaches
 # the green block; metrics and a picture of the run in out/demo/.

@@ -99,7 +99,8 @@ def node_commands(args: argparse.Namespace) -> list[Child]:
     """One child per row of the system table, with this run's parameters."""
     run = RunOptions(world=args.world, seed=args.seed, rtf=args.rtf, lockstep=args.lockstep,
                      free_run=args.free_run, cmd_vel_stamped=args.cmd_vel_stamped, start_paused=True)
-    return [Child(spec.package, [sys.executable, "-m", spec.package] + ros_args(spec, run, args.namespace))
+    params = str(Path(args.params_file).resolve()) if args.params_file else None
+    return [Child(spec.package, [sys.executable, "-m", spec.package] + ros_args(spec, run, args.namespace, params))
             for spec in SYSTEM]
 
 
@@ -219,6 +220,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--report", help="write metrics.json, trajectory.json and trajectory.png to this folder")
     p.add_argument("--namespace", default="", help="run every node in this namespace, e.g. /robot1")
     p.add_argument("--no-respawn", dest="respawn", action="store_false", help="do not restart nodes that die")
+    p.add_argument("--params-file", help="ROS 2 parameter file (YAML keyed by node name, each with "
+                                         "ros__parameters) passed to every node; the launcher's own options win")
     p.add_argument("--cmd-vel-stamped", action="store_true",
                    help="geometry_msgs/TwistStamped on cmd_vel (as the Webots e-puck driver on Jazzy)")
     return p
@@ -255,6 +258,10 @@ def check_args(args: argparse.Namespace) -> str | None:
         executor_kind()
     except ValueError as err:
         return str(err)
+    if args.params_file:
+        problem = check_params_file(args.params_file)
+        if problem:
+            return problem
     if args.world:
         if not Path(args.world).is_file():
             return f"{args.world}: no such file"
@@ -265,6 +272,26 @@ def check_args(args: argparse.Namespace) -> str | None:
             World(load_world(args.world), seed=args.seed)       # as the simulator will build it
         except InputError as err:
             return str(err)
+    return None
+
+
+def check_params_file(path: str) -> str | None:
+    """A ROS 2 parameter file: {node or /namespace/node or /**: {ros__parameters: {...}}}."""
+    from safeio.errors import InputError
+    from safeio.yamlfile import read_yaml
+    try:
+        src = read_yaml(path)
+        if not isinstance(src.data, dict) or not src.data:
+            raise src.error("", "expected a mapping of node names to {ros__parameters: ...}")
+        for node, body in src.data.items():
+            if not isinstance(body, dict) or set(body) != {"ros__parameters"} or \
+                    not isinstance(body["ros__parameters"], dict):
+                raise src.error(str(node), "expected ros__parameters: a mapping of parameter names to values")
+            for name, value in body["ros__parameters"].items():
+                if isinstance(value, dict):
+                    raise src.error(f"{node}.ros__parameters.{name}", "nested parameters are not used by these nodes")
+    except InputError as err:
+        return str(err)
     return None
 
 

@@ -71,9 +71,10 @@ def yaml_value(value: Any) -> str:
     return "'" + str(value).replace("'", "''") + "'"
 
 
-def ros_args(spec: NodeSpec, run: RunOptions, namespace: str = "") -> list[str]:
-    """`--ros-args -p k:=v ... [-r __ns:=NS]` for one node of a run."""
-    args = ["--ros-args"]
+def ros_args(spec: NodeSpec, run: RunOptions, namespace: str = "", params_file: str | None = None) -> list[str]:
+    """`--ros-args [--params-file F] -p k:=v ... [-r __ns:=NS]` for one node of a run (a
+    `-p` wins over the file, as in ROS 2)."""
+    args = ["--ros-args"] + (["--params-file", params_file] if params_file else [])
     for name, value in spec.parameters(run).items():
         args += ["-p", f"{name}:={yaml_value(value)}"]
     if namespace:

@@ -390,3 +390,28 @@ def test_yaml_limits_are_stated():
     from safeio import yamlfile
     assert math.isfinite(yamlfile.MAX_NODES) and "aliases" in yamlfile.__doc__
     yaml.safe_load(WORLD)                     # the shipped files are well within every limit
+
+
+def test_a_params_file_reaches_every_node(tmp_path):
+    f = tmp_path / "params.yml"
+    f.write_text("seek_node:\n  ros__parameters:\n    target_color: red\n"
+                 "avoid_node:\n  ros__parameters:\n    threshold: 300\n")
+    r = run("-m", "epuck_bringup", "--rtf", "0", "--duration", "1", "--params-file", f, timeout=60)
+    assert r.code == 0, r.out[-2000:]
+    assert "seeking red" in r.out and "raw IR > 300 is 1" in r.out
+
+
+def test_a_bad_params_file_is_one_line_before_anything_starts(tmp_path):
+    f = tmp_path / "params.yml"
+    f.write_text("seek_node:\n  target_color: red\n")
+    r = run("-m", "epuck_bringup", "--params-file", f)
+    refused(r, "params.yml:1", "ros__parameters")
+    assert "started" not in r.out
+
+
+def test_a_node_stopping_on_bad_input_stops_the_run_with_its_line_and_exit_2(tmp_path):
+    f = tmp_path / "params.yml"
+    f.write_text("avoid_node:\n  ros__parameters:\n    threshold: abc\n")
+    r = run("-m", "epuck_bringup", "--params-file", f, "--duration", "5", timeout=60)
+    assert r.code == 2 and r.lines == ["error: avoid_node parameters: threshold: expected float, got str 'abc'"]
+    assert "stopped on bad input" in r.out and "restarting" not in r.out

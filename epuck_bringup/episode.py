@@ -28,8 +28,14 @@ class Outcome:
     trajectory: list[tuple[float, float, float, float]] = field(default_factory=list, repr=False)
 
     def metrics(self) -> dict:
+        """The documented metrics.json keys, rounded to what they can tell: times to the
+        millisecond, the path to a tenth of a millimetre."""
         d = asdict(self)
         d.pop("trajectory")
+        digits = {"time_to_target_s": 3, "sim_time_s": 3, "wall_time_s": 3, "path_length_m": 4}
+        for key, n in digits.items():
+            if d[key] is not None:
+                d[key] = round(d[key], n)
         return {k: d[k] for k in ("reached_target", "time_to_target_s", "collisions", "sim_time_s",
                                   "wall_time_s", "path_length_m", "seed", "world")}
 

@@ -194,3 +194,12 @@ def test_the_camera_converts_its_palette_exactly_as_it_would_convert_every_pixel
                                              np.where(hit, w._heights[owner], 0.0), color, w._floor, w._background))
         assert np.array_equal(fast, per_pixel)
         w.step()
+
+
+def test_metrics_are_rounded_to_what_they_can_tell():
+    from epuck_bringup.episode import Outcome
+    o = Outcome(world="w", seed=1, reached_target=True, time_to_target_s=12.345678, sim_time_s=12.3456789,
+                wall_time_s=0.123456, path_length_m=1.23456789)
+    m = o.metrics()
+    assert (m["time_to_target_s"], m["sim_time_s"], m["wall_time_s"], m["path_length_m"]) == (12.346, 12.346, 0.123, 1.2346)
+    assert Outcome(world="w", seed=1).metrics()["time_to_target_s"] is None

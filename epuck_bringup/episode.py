@@ -26,12 +26,15 @@ class Outcome:
     path_length_m: float = 0.0
     # (t s, x, y, yaw) per frame, ground truth
     trajectory: list[tuple[float, float, float, float]] = field(default_factory=list, repr=False)
+    # (t s, x, y) of the robot in the frame each collision was counted
+    collision_points: list[tuple[float, float, float]] = field(default_factory=list, repr=False)
 
     def metrics(self) -> dict:
         """The documented metrics.json keys, rounded to what they can tell: times to the
         millisecond, the path to a tenth of a millimetre."""
         d = asdict(self)
         d.pop("trajectory")
+        d.pop("collision_points")
         digits = {"time_to_target_s": 3, "sim_time_s": 3, "wall_time_s": 3, "path_length_m": 4}
         for key, n in digits.items():
             if d[key] is not None:
@@ -45,9 +48,17 @@ class Outcome:
             self.path_length_m += math.hypot(x - px, y - py)
         self.trajectory.append((t, x, y, yaw))
 
+    def count_collisions(self, total: int) -> None:
+        """The collision count so far; each new one is placed where the robot is now."""
+        if total > self.collisions and self.trajectory:
+            t, x, y, _ = self.trajectory[-1]
+            self.collision_points += [(t, x, y)] * (total - self.collisions)
+        self.collisions = max(self.collisions, total)
+
     def observe(self, world: World, steps: int, until_target: bool) -> bool:
         """Record the frame the world has just sent out; True when the run is over."""
         self.record(world.time, *world.pose)
+        self.count_collisions(world.collisions)
         if world.target_reached() and self.time_to_target_s is None:
             self.reached_target, self.time_to_target_s = True, world.time
             if until_target:

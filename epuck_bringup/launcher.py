@@ -151,48 +151,18 @@ class Starter:
 
 
 def write_report(folder: Path, outcome, world: str | None, seed: int) -> tuple[Path, Path]:
-    from epuck_sim_node import topdown
     from epuck_sim_node.world import World
     from epuck_sim_node.world_config import load_world
+
+    from .trajectory_figure import draw
 
     metrics = outcome.metrics()
     metrics_file = atomic.write_text(folder / "metrics.json", json.dumps(metrics, indent=2) + "\n")
     atomic.write_text(folder / "trajectory.json", json.dumps(
-        {"columns": ["t_s", "x_m", "y_m", "yaw_rad"], "rows": outcome.trajectory}) + "\n")
+        {"columns": ["t_s", "x_m", "y_m", "yaw_rad"], "rows": outcome.trajectory,
+         "collisions": outcome.collision_points}) + "\n")
     world_obj = World(load_world(world), seed=seed)       # the same layout the simulator built
-    path = [(x, y) for _, x, y, _ in outcome.trajectory]
-    pose = outcome.trajectory[-1][1:] if outcome.trajectory else None
-    image = topdown.render(world_obj, 400, path=path or None, pose=pose)
-    return metrics_file, _trajectory_figure(image, outcome, folder / "trajectory.png")
-
-
-def _trajectory_figure(image, outcome, file: Path) -> Path:
-    import io
-
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.lines import Line2D
-
-    from epuck_sim_node import topdown
-
-    fig, ax = plt.subplots(figsize=(6, 6.4))
-    ax.imshow(image)
-    ax.axis("off")
-    target = (f"target reached at {outcome.time_to_target_s:.2f} s" if outcome.reached_target
-              else "target not reached")
-    ax.set_title(f"{target}, {outcome.collisions} collisions, {outcome.path_length_m:.2f} m "
-                 f"in {outcome.sim_time_s:.1f} s", fontsize=10)
-    handles = [Line2D([], [], color=topdown.TRAIL_COLOR, lw=2, label="trail"),
-               Line2D([], [], color=topdown.START_COLOR, marker="o", ls="", mfc="none", label="start"),
-               Line2D([], [], color=topdown.ROBOT_COLOR, marker="o", ls="", ms=10, label="end"),
-               Line2D([], [], color=topdown.TARGET_RING, marker="o", ls="", ms=12, mfc="none",
-                      label="target (reach distance)")]
-    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.01), ncol=4, fontsize=8, frameon=False)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100, bbox_inches="tight")
-    plt.close(fig)
-    return atomic.write_bytes(file, buf.getvalue())
+    return metrics_file, draw(world_obj, outcome, folder / "trajectory.png")
 
 
 def summary_line(o) -> str:

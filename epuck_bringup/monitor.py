@@ -52,7 +52,7 @@ class RunMonitor(Node):
         self.outcome.sim_time_s = t * 1e-9
 
     def _on_collisions(self, msg: UInt32) -> None:
-        self.outcome.collisions = int(msg.data)
+        self.outcome.count_collisions(int(msg.data))
 
     def _on_reached(self, msg: Bool) -> None:
         if msg.data and not self.outcome.reached_target:

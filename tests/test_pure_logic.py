@@ -203,3 +203,31 @@ def test_metrics_are_rounded_to_what_they_can_tell():
     m = o.metrics()
     assert (m["time_to_target_s"], m["sim_time_s"], m["wall_time_s"], m["path_length_m"]) == (12.346, 12.346, 0.123, 1.2346)
     assert Outcome(world="w", seed=1).metrics()["time_to_target_s"] is None
+
+
+def test_the_reach_outline_is_the_block_grown_by_the_radius():
+    from epuck_bringup.trajectory_figure import grown
+    side, r = 0.08, 0.067
+    square = np.array([[0, 0], [side, 0], [side, side], [0, side]], dtype=float)
+    def area(outline):                                                          # shoelace
+        x, y = outline[:, 0], outline[:, 1]
+        return 0.5 * abs(np.dot(x, np.roll(y, 1)) - np.dot(y, np.roll(x, 1)))
+    expected = side**2 + 4 * side * r + np.pi * r**2
+    assert area(grown(square, r, per_corner=200)) == pytest.approx(expected, rel=1e-3)
+    assert area(grown(square[::-1], r, per_corner=200)) == pytest.approx(expected, rel=1e-3)   # either winding
+
+
+def test_a_report_places_each_collision_and_draws_the_run(tmp_path):
+    from epuck_bringup.controllers import BraitenbergController
+    from epuck_bringup.episode import run_fast
+    from epuck_bringup.evaluate import episode_seed, write_worlds
+    from epuck_bringup.launcher import write_report
+    import json
+    world = write_worlds(tmp_path, 0, 4)[3]
+    out = run_fast(world, episode_seed(0, 3), BraitenbergController())
+    assert out.collisions > 0                               # this layout has some
+    metrics, picture = write_report(tmp_path / "r", out, str(world), episode_seed(0, 3))
+    doc = json.loads((tmp_path / "r" / "trajectory.json").read_text())
+    assert len(doc["collisions"]) == json.loads(metrics.read_text())["collisions"] == out.collisions
+    assert all(any(abs(t - row[0]) < 1e-9 for row in doc["rows"]) for t, _, _ in doc["collisions"])
+    assert picture.read_bytes()[:4] == b"\x89PNG"

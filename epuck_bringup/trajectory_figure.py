@@ -1,0 +1,126 @@
+"""The picture of a run, in the world's own coordinates: metres on both axes.
+
+Walls and blocks in their colours, the trail with a mark every 10 s of sim time, the start
+(a hollow ring) and the end (the robot's body at its true size, with its heading), every
+collision where it happened, and the region where the target counts as reached (the target
+block grown by the robot's radius and the reach distance: where the robot's centre must
+be) drawn at its true size.
+"""
+from __future__ import annotations
+
+import io
+import math
+from pathlib import Path
+
+import numpy as np
+
+from epuck_common import epuck
+from epuck_sim_node.world import BLOCK, TARGET, WALL, World
+from safeio import atomic
+
+TRAIL = (0.85, 0.2, 0.6)
+START = (0.1, 0.5, 0.1)
+ROBOT = (0.25, 0.25, 0.3)
+COLLISION = (0.85, 0.1, 0.1)
+REACH = (0.0, 0.55, 0.0)
+TIME_MARK_S = 10.0
+
+
+def _polygon(shape) -> np.ndarray:
+    """(n, 2) world corners of a pymunk polygon."""
+    return np.array([tuple(shape.body.local_to_world(v)) for v in shape.get_vertices()])
+
+
+def grown(corners: np.ndarray, r: float, per_corner: int = 12) -> np.ndarray:
+    """The outline of a convex polygon (counter-clockwise corners) grown by r: each edge
+    pushed out by r, corners rounded with arcs of radius r."""
+    n = len(corners)
+    (ax, ay), (bx, by) = corners[1] - corners[0], corners[2] - corners[1]
+    if ax * by - ay * bx < 0:                                  # clockwise: turn it round
+        corners = corners[::-1]
+    out = []
+    for i in range(n):
+        prev, here, nxt = corners[i - 1], corners[i], corners[(i + 1) % n]
+        a0 = math.atan2(*(here - prev)[::-1]) - math.pi / 2          # outward normal of the edge before
+        a1 = math.atan2(*(nxt - here)[::-1]) - math.pi / 2           # ... and after
+        if a1 < a0:
+            a1 += 2 * math.pi
+        for a in np.linspace(a0, a1, per_corner):
+            out.append(here + r * np.array([math.cos(a), math.sin(a)]))
+    return np.array(out)
+
+
+def _groups(rows: np.ndarray, marks: list[int], near: float = 0.05) -> list[tuple[int, int]]:
+    """Time marks as (first, last) runs: a robot that stands still for a while gets one
+    label "30-110 s" instead of a pile of them."""
+    groups: list[tuple[int, int]] = []
+    for i in marks:
+        if groups and math.hypot(*(rows[i, 1:3] - rows[groups[-1][0], 1:3])) < near:
+            groups[-1] = (groups[-1][0], i)
+        else:
+            groups.append((i, i))
+    return groups
+
+
+def draw(world: World, outcome, file: Path) -> Path:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle, Polygon, Rectangle
+
+    c = world.config
+    hw, hh = c.arena_width / 2, c.arena_height / 2
+    fig, ax = plt.subplots(figsize=(6.6, 7.2))
+    ax.add_patch(Rectangle((-hw, -hh), c.arena_width, c.arena_height, fc=c.floor_color, ec="none", zorder=0))
+    target = None
+    for shape, surface in world.surfaces.items():
+        if surface.kind not in (WALL, BLOCK, TARGET):
+            continue
+        corners = _polygon(shape)
+        ax.add_patch(Polygon(corners, fc=surface.color, ec="black" if surface.kind == TARGET else "none",
+                             lw=1.0, zorder=2))
+        if surface.kind == TARGET:
+            target = corners
+    if target is not None:
+        ax.add_patch(Polygon(grown(target, epuck.BODY_RADIUS + c.reach_distance), fill=False, ec=REACH,
+                             ls="--", lw=1.2, zorder=3))
+    rows = np.array(outcome.trajectory) if outcome.trajectory else np.zeros((0, 4))
+    if len(rows):
+        ax.plot(rows[:, 1], rows[:, 2], color=TRAIL, lw=1.6, zorder=4)
+        marks = [i for i in range(1, len(rows)) if rows[i, 0] // TIME_MARK_S > rows[i - 1, 0] // TIME_MARK_S]
+        for first, last in _groups(rows, marks):
+            ax.plot(rows[first, 1], rows[first, 2], "o", color=TRAIL, ms=4, zorder=5)
+            label = f"{rows[first, 0]:.0f} s" if first == last else f"{rows[first, 0]:.0f}-{rows[last, 0]:.0f} s"
+            ax.annotate(label, (rows[first, 1], rows[first, 2]), textcoords="offset points",
+                        xytext=(4, 4), fontsize=7, color=TRAIL, zorder=6)
+        x0, y0 = rows[0, 1], rows[0, 2]
+        ax.add_patch(Circle((x0, y0), epuck.BODY_RADIUS, fill=False, ec=START, lw=1.5, zorder=5))
+        x, y, yaw = rows[-1, 1:]
+        ax.add_patch(Circle((x, y), epuck.BODY_RADIUS, fc=ROBOT, ec="white", lw=0.8, zorder=7))
+        ax.plot([x, x + epuck.BODY_RADIUS * math.cos(yaw)], [y, y + epuck.BODY_RADIUS * math.sin(yaw)],
+                color="white", lw=1.5, zorder=8)
+    for _, cx, cy in outcome.collision_points:
+        ax.plot(cx, cy, "x", color=COLLISION, ms=9, mew=2.2, zorder=9)
+    margin = c.wall_thickness + 0.02
+    ax.set_xlim(-hw - margin, hw + margin)
+    ax.set_ylim(-hh - margin, hh + margin)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.grid(True, color="white", lw=0.6, alpha=0.7, zorder=1)
+    ax.set_axisbelow(True)
+    what = (f"target reached at {outcome.time_to_target_s:.2f} s" if outcome.reached_target
+            else "target not reached")
+    ax.set_title(f"{what}; {outcome.collisions} collision{'s' if outcome.collisions != 1 else ''}; "
+                 f"{outcome.path_length_m:.2f} m in {outcome.sim_time_s:.1f} s", fontsize=10)
+    handles = [Line2D([], [], color=TRAIL, lw=2, marker="o", ms=4, label=f"trail, a dot every {TIME_MARK_S:.0f} s"),
+               Line2D([], [], color=START, marker="o", ls="", mfc="none", ms=9, label="start"),
+               Line2D([], [], color=ROBOT, marker="o", ls="", ms=9, label="end (robot, heading)"),
+               Line2D([], [], color=COLLISION, marker="x", ls="", ms=8, mew=2, label="collision"),
+               Line2D([], [], color=REACH, ls="--", label=f"reached inside (reach {c.reach_distance * 100:.0f} cm)")]
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=3, fontsize=8, frameon=False)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100, bbox_inches="tight")
+    plt.close(fig)
+    return atomic.write_bytes(file, buf.getvalue())

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -54,6 +54,7 @@ class Case:
     script_name: str
     script: ScriptSpec
     tasks: tuple[Task, ...]
+    names: dict[str, tuple[str, ...]] = field(default_factory=dict)   # "input"/"output" -> node names
 
     @property
     def name(self) -> str:
@@ -146,7 +147,7 @@ def parse_case(src: Source, script: ScriptSpec | None = None) -> Case:
     if src.data is None:
         raise src.error("", "the file is empty")
     top = F.mapping(src, "", src.data)
-    F.check_keys(src, "", top, ["class", "script", "tasks"])
+    F.check_keys(src, "", top, ["class", "script", "tasks", "names"])
     cls = str(top.get("class", "text"))
     if "script" not in top:
         raise src.error("script", "missing 'script' (the name of the script file to use)")
@@ -210,7 +211,26 @@ def parse_case(src: Source, script: ScriptSpec | None = None) -> Case:
         tasks.append(Task(index=i, mode=mode, epochs=epochs, error_threshold=threshold,
                           inputs=inputs, outputs=outputs, labels=labels))
     return Case(file=src.file, cls=cls, script_name=script_name, script=script,
-                tasks=tuple(tasks))
+                tasks=tuple(tasks), names=_names(src, top.get("names"), script))
+
+
+def _names(src: Source, raw: Any, script: ScriptSpec) -> dict[str, tuple[str, ...]]:
+    """`names: {input: [ps5, ...], output: [left wheel, right wheel]}`: what the input and
+    output nodes stand for (used in pictures and printouts), one name per node."""
+    if raw is None:
+        return {}
+    body = F.mapping(src, "names", raw)
+    F.check_keys(src, "names", body, ["input", "output"])
+    out = {}
+    for end, layer in (("input", script.input_layer), ("output", script.output_layer)):
+        if end in body:
+            names = body[end]
+            size = script.layers[layer].size
+            if not isinstance(names, list) or len(names) != size:
+                raise src.error(f"names.{end}", f"expected a list of {size} names, one per '{layer}' node")
+            out[end] = tuple(F.text(src, f"names.{end}.{i}", str(n) if isinstance(n, (int, float)) else n)
+                             for i, n in enumerate(names))
+    return out
 
 
 __all__ = ["Case", "Task", "MODES", "load_case", "parse_case",

@@ -105,9 +105,10 @@ def cmd_train(args: argparse.Namespace) -> int:
         atomic.check_target(out, "-o")
         net, results = _train_with_restarts(case, args.seed, args.restarts, args.quiet)
     epochs = sum(r.epochs for r in results) + int(net.meta.get("trained_epochs", 0))
-    serialize.save(net, out, meta={"case": str(args.case), "script": case.script_name,
-                                   "seed": net.seed if not args.net else net.meta.get("seed", 0),
-                                   "trained_epochs": epochs})
+    meta = {"case": str(args.case), "script": case.script_name,
+            "seed": net.seed if not args.net else net.meta.get("seed", 0), "trained_epochs": epochs}
+    meta.update({f"{end}_names": list(names) for end, names in case.names.items()})
+    serialize.save(net, out, meta=meta)
     code = _report(results)
     print(f"saved {out}")
     return code
@@ -178,7 +179,7 @@ def cmd_show(args: argparse.Namespace) -> int:
     print(activations_text(net))
     if args.png:
         from .draw import draw
-        print(f"picture: {draw(net, args.png, title=Path(args.net).name)}")
+        print(f"picture: {draw(net, args.png, title=Path(args.net).name, activations=args.input is not None)}")
     return 0
 
 

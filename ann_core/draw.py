@@ -2,11 +2,15 @@
 
 Layers stand in columns in execution order, left to right; nodes are circles, bias nodes
 squares at the top of their layer.  Arcs are lines, blue for positive and red for negative
-weights, their width growing with |w|; feed-forward arcs are labelled with their weight
-when the network is small.  Recurrent arcs are drawn as dashed curves.
+weights, their width growing with |w| (a legend says how); in a small network each
+feed-forward arc's weight is written along its own line, near the next layer, just off it.
+Recurrent arcs are dashed curves.  Input and output nodes carry the names the case gave
+them (the network file's meta `input_names`, `output_names`), and with `activations` the
+nodes are filled by their current activation.
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import matplotlib
@@ -33,9 +37,20 @@ def _positions(net: Ann) -> dict[tuple[str, int], tuple[float, float]]:
     return pos
 
 
-def draw(net: Ann, path: str | Path, title: str | None = None) -> Path:
+def _names(net: Ann, key: str, size: int) -> list[str] | None:
+    names = net.meta.get(key)
+    if isinstance(names, list) and len(names) == size and all(isinstance(n, str) for n in names):
+        return names
+    return None
+
+
+def draw(net: Ann, path: str | Path, title: str | None = None, activations: bool = False) -> Path:
+    from matplotlib.lines import Line2D
+
     path = Path(path)
     pos = _positions(net)
+    names = {net.spec.input_layer: _names(net, "input_names", net.input.size),
+             net.spec.output_layer: _names(net, "output_names", net.output.size)}
     n_arcs = sum(int(link.arcs.sum()) for link in net.links.values())
     label = n_arcs <= 40
     wmax = max((abs(link.W).max() for link in net.links.values() if link.W.size), default=1.0) or 1.0
@@ -59,17 +74,29 @@ def draw(net: Ann, path: str | Path, title: str | None = None) -> Path:
                     continue
                 ax.plot([x0, x1], [y0, y1], color=color, lw=lw, alpha=0.75, zorder=1)
                 if label:
-                    # spread labels along the arc by pre index so crossing arcs don't collide
-                    t = 0.22 + 0.56 * i / max(1, arcs.shape[1] - 1)
-                    ax.text(x0 + t * (x1 - x0), y0 + t * (y1 - y0), f"{w:.2f}", fontsize=7,
-                            ha="center", va="center", zorder=3,
-                            bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.85))
+                    # along its own arc, near the post node, just above the line (not on it)
+                    dx, dy = x1 - x0, y1 - y0
+                    length = math.hypot(dx, dy)
+                    t = 0.72 - 0.12 * (i % 2)             # staggered: arcs meeting at one node
+                    ax.text(x0 + t * dx - 0.13 * dy / length, y0 + t * dy + 0.13 * dx / length, f"{w:+.2f}",
+                            fontsize=6.5, color=color, ha="center", va="center", zorder=3,
+                            rotation=math.degrees(math.atan2(dy, dx)), rotation_mode="anchor")
+    amax = max((float(abs(layer.y).max()) for layer in net.layers.values() if layer.size), default=1.0) or 1.0
+    cmap = plt.get_cmap("PuOr_r")
     for col, name in enumerate(net.spec.order):
         layer = net.layers[name]
         for i in range(layer.size):
             x, y = pos[(name, i)]
-            ax.add_patch(plt.Circle((x, y), 0.28, fc="#f4f4f4", ec="black", zorder=2))
-            ax.text(x, y, str(i), ha="center", va="center", fontsize=8, zorder=4)
+            a = float(layer.y[i])
+            fill = cmap(0.5 + 0.5 * a / amax) if activations else "#f4f4f4"
+            ax.add_patch(plt.Circle((x, y), 0.28, fc=fill, ec="black", zorder=2))
+            ink = "white" if activations and abs(a) / amax > 0.6 else "black"
+            ax.text(x, y, f"{a:.2f}" if activations else str(i), ha="center", va="center", fontsize=7,
+                    color=ink, zorder=4)
+            if names.get(name):
+                side = -1 if name == net.spec.input_layer else 1
+                ax.text(x + side * 0.4, y, names[name][i], ha="right" if side < 0 else "left", va="center",
+                        fontsize=8, zorder=4)
         if layer.spec.bias_node:
             x, y = pos[(name, layer.size)]
             ax.add_patch(plt.Rectangle((x - 0.25, y - 0.25), 0.5, 0.5, fc="#ffe8a8", ec="black", zorder=2))
@@ -81,7 +108,18 @@ def draw(net: Ann, path: str | Path, title: str | None = None) -> Path:
     ax.axis("off")
     ax.autoscale_view()
     ax.margins(0.08)
+    lowest = min(y for _, y in pos.values()) - 1.9          # room for the layer names under the columns
+    ax.set_ylim(bottom=min(ax.get_ylim()[0], lowest))
     ax.set_title(title or "network", fontsize=10)
+    handles = [Line2D([], [], color=POS, lw=0.4 + 3.0, label=f"positive weight, +{wmax:.2f}"),
+               Line2D([], [], color=POS, lw=0.4 + 1.5, label=f"+{wmax / 2:.2f}"),
+               Line2D([], [], color=NEG, lw=0.4 + 3.0, label=f"negative weight, -{wmax:.2f}"),
+               Line2D([], [], color=NEG, lw=0.4 + 1.5, label=f"-{wmax / 2:.2f}"),
+               Line2D([], [], color="black", marker="s", mfc="#ffe8a8", ls="", label="bias node (always 1)")]
+    if activations:
+        handles += [Line2D([], [], color="black", marker="o", ls="", mfc=cmap(1.0), label=f"activation +{amax:.2f}"),
+                    Line2D([], [], color="black", marker="o", ls="", mfc=cmap(0.0), label=f"activation -{amax:.2f}")]
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=3, fontsize=7, frameon=False)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)

@@ -120,3 +120,21 @@ def test_script_resolution_order(tmp_path):
     (cases / "seek.yaml").write_text(bigger.replace("size: 7", "size: 4"))
     assert resolve_script("seek", str(case)) == cases / "seek.yaml"
     assert load_case(case).script.layers["hidden"].size == 4
+
+
+def test_a_cases_names_go_into_the_network_and_its_picture(tmp_path, capsys):
+    out = tmp_path / "avoid.net.yml"
+    assert main(["train", str(PKG / "cases" / "avoidance.yml"), "-o", str(out), "-q"]) in (0, 1)
+    meta = serialize.load(out).meta
+    assert meta["input_names"] == ["ps5", "ps6", "ps7", "ps0", "ps1", "ps2"]
+    assert meta["output_names"] == ["left wheel", "right wheel"]
+    png = tmp_path / "a.png"
+    assert main(["show", str(out), "--input", "1 0 0 0 0 0", "--png", str(png)]) == 0
+    assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_names_of_the_wrong_length_are_one_line(tmp_path, capsys):
+    case = (PKG / "cases" / "avoidance.yml").read_text().replace("ps0, ps1, ps2]", "ps0, ps1]")
+    (tmp_path / "avoidance.yml").write_text(case)
+    assert main(["check", str(tmp_path / "avoidance.yml")]) == 2
+    assert "names.input: expected a list of 6 names" in capsys.readouterr().err

@@ -1,6 +1,7 @@
 # The report's figure 7: learn obstacle avoidance (inputs ps5 ps6 ps7 ps0 ps1 ps2, left to right; outputs: the two wheel suggestions).
 class: webot
 script: avoidance
+names: {input: [ps5, ps6, ps7, ps0, ps1, ps2], output: [left wheel, right wheel]}   # what the nodes stand for
 tasks:
   - mode: training-backpropagation
     epochs: 3000

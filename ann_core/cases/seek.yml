@@ -1,6 +1,7 @@
 # The report's figure 8: learn to turn toward the target colour (inputs: 5 image sectors, left to right).
 class: webot
 script: seek
+names: {input: ['V bin 1 (left)', V bin 2, V bin 3, V bin 4, 'V bin 5 (right)'], output: [left wheel, right wheel]}   # what the nodes stand for
 tasks:
   - mode: training-backpropagation
     epochs: 10000

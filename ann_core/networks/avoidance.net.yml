@@ -1,6 +1,6 @@
 format: ann_core-network
 version: 1
-meta: {case: ann_core/cases/avoidance.yml, script: avoidance, seed: 0, trained_epochs: 911}
+meta: {case: ann_core/cases/avoidance.yml, script: avoidance, seed: 0, trained_epochs: 911, input_names: [ps5, ps6, ps7, ps0, ps1, ps2], output_names: [left wheel, right wheel]}
 order: [input, hidden, output]
 layers:
   input: {size: 6, activation_function: linear, gain: 1.0, threshold: 0.0, bias_node: true, quiescence_threshold: 1.0e-06,

@@ -1,6 +1,6 @@
 format: ann_core-network
 version: 1
-meta: {case: ann_core/cases/seek.yml, script: seek, seed: 0, trained_epochs: 1135}
+meta: {case: ann_core/cases/seek.yml, script: seek, seed: 0, trained_epochs: 1135, input_names: ['V bin 1 (left)', V bin 2, V bin 3, V bin 4, 'V bin 5 (right)'], output_names: [left wheel, right wheel]}
 order: [input, hidden, output]
 layers:
   input: {size: 5, activation_function: linear, gain: 1.0, threshold: 0.0, bias_node: true, quiescence_threshold: 1.0e-06,

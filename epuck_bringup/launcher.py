@@ -107,8 +107,8 @@ def node_commands(args: argparse.Namespace) -> list[Child]:
 class Starter:
     """Lets the simulator run once every node is up.
 
-    The simulator starts paused (`start_paused`); the run begins when the monitor's
-    ground-truth subscription is matched, the controller nodes are in the graph (someone
+    The simulator starts paused (`start_paused`), sending its first frame again every 0.2 s;
+    the run begins when the monitor has received that frame, the controller nodes are in the graph (someone
     reads `ps0` and the camera, someone publishes `cmd_vel`), and `sim/pause` answers.  So
     the recorded trajectory starts at t = 0 and no node misses the first frames.
     """
@@ -129,7 +129,7 @@ class Starter:
     def _ready(self) -> bool:
         m, t = self.monitor, self.topics
         ns = m.get_namespace().rstrip("/")
-        return (m.truth_sub.get_publisher_count() > 0
+        return (m.last_ns is not None                 # the monitor has the first frame (sent while paused)
                 and m.count_subscribers(f"{ns}/{t.IR['ps0']}") > 0
                 and m.count_subscribers(f"{ns}/{t.CAMERA_IMAGE}") > 0
                 and m.count_publishers(f"{ns}/{t.CMD_VEL}") > 0

@@ -161,6 +161,9 @@ class EpuckSimNode(Node):
     # ---- stepping --------------------------------------------------------------------
     def tick(self) -> None:
         if self.paused:
+            # the current frame again now and then, so whoever joins sees where things stand
+            if self.sim.stepper.resend_due(time.monotonic()):
+                self._resend()
             return
         action = self.sim.stepper.next_action(time.monotonic())
         if action is Action.WAIT:

@@ -72,12 +72,16 @@ class Stepper:
             return True
         return False
 
+    def resend_due(self, wall: float) -> bool:
+        """The frame has gone unsent for `resend_period` (used while paused, too)."""
+        return wall - self._last_sent > self.config.resend_period
+
     def next_action(self, wall: float) -> Action:
         if self._awaiting_since is None:
             return Action.STEP
         if wall - self._awaiting_since >= self.config.lockstep_timeout:
             return Action.STEP_LATE
-        if wall - self._last_sent > self.config.resend_period:
+        if self.resend_due(wall):
             return Action.RESEND
         return Action.WAIT
 

@@ -93,6 +93,8 @@ def cmd_train(args: argparse.Namespace) -> int:
     _check_count(args.restarts, "--restarts")
     if args.output is not None:
         atomic.check_target(args.output, "-o")
+    if args.plot is not None:
+        atomic.check_target(args.plot, "--plot", suffix=".png")
     if args.net:
         net = serialize.load(args.net)
         case = load_case(args.case, script=net.spec)
@@ -108,9 +110,16 @@ def cmd_train(args: argparse.Namespace) -> int:
     meta = {"case": str(args.case), "script": case.script_name,
             "seed": net.seed if not args.net else net.meta.get("seed", 0), "trained_epochs": epochs}
     meta.update({f"{end}_names": list(names) for end, names in case.names.items()})
+    curves = {f"task {r.task.index + 1}": [[e, float(f"{err:.6g}")] for e, err in r.history]
+              for r in results if r.history}
+    if curves:
+        meta["error_history"] = curves             # [epoch, total squared error] per training task
     serialize.save(net, out, meta=meta)
     code = _report(results)
     print(f"saved {out}")
+    if args.plot:
+        from .draw import error_curve
+        print(f"error curve: {error_curve(results, case, args.plot)}")
     return code
 
 
@@ -197,6 +206,7 @@ def build_parser() -> argparse.ArgumentParser:
                         f"seed, at most this many times (default {DEFAULT_RESTARTS}; 0: never)")
     t.add_argument("--net", help="start from this saved network instead of a fresh one")
     t.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    t.add_argument("--plot", help="draw the training error curve to this PNG file")
     t.set_defaults(func=cmd_train)
     s = sub.add_parser("test", help="run CASE's testing tasks on a saved network")
     s.add_argument("case")

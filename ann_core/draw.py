@@ -124,3 +124,30 @@ def draw(net: Ann, path: str | Path, title: str | None = None, activations: bool
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     return path
+
+
+def error_curve(results, case, path: str | Path) -> Path:
+    """The total squared error per epoch of each training task, on a log scale, with the
+    task's threshold: the curve `train --plot` draws."""
+    from safeio import atomic
+    import io
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    for r in results:
+        if not r.history:
+            continue
+        epochs, errors = zip(*r.history)
+        line, = ax.plot(epochs, errors, lw=1.5, label=f"task {r.task.index + 1} ({r.task.mode})")
+        ax.axhline(r.task.error_threshold, color=line.get_color(), ls="--", lw=1,
+                   label=f"threshold {r.task.error_threshold:g}")
+        ax.annotate(f"{'reached' if r.passed else 'stopped'} at epoch {r.epochs}", (epochs[-1], errors[-1]),
+                    textcoords="offset points", xytext=(-6, 8), ha="right", fontsize=8)
+    ax.set_yscale("log")
+    ax.set_xlabel("epoch")
+    ax.set_ylabel("total squared error")
+    ax.set_title(f"training {Path(case.file).name} (script {case.script_name})", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return atomic.write_bytes(path, buf.getvalue())

@@ -20,6 +20,8 @@ import numpy as np
 from .case import Case, Task
 from .network import Ann
 
+HISTORY_POINTS = 200         # points kept of a training task's error curve
+
 # progress(task, epoch, error) is called now and then during training.
 Progress = Callable[[Task, int, float], None]
 
@@ -31,6 +33,7 @@ class TaskResult:
     epochs: int                        # epochs run (0 for testing)
     passed: bool                       # error <= threshold
     actual: np.ndarray | None = None   # (rows, outputs): testing only
+    history: tuple[tuple[int, float], ...] = ()   # (epoch, total error seen), backprop training
 
     def advice(self) -> str:
         """What to try when a training task ended above its threshold."""
@@ -44,17 +47,24 @@ class TaskResult:
 def train_backprop(net: Ann, task: Task, progress: Progress | None = None,
                    every: int = 50) -> TaskResult:
     err = float("inf")
+    # The error curve, at most HISTORY_POINTS points: every `stride`-th epoch and the last.
+    stride = max(1, task.epochs // HISTORY_POINTS)
+    history = []
     for epoch in range(1, task.epochs + 1):
         err = net.train_epoch(task.inputs, task.outputs)
         if err < task.error_threshold:
             err = total_error(net, task)[0]
             if err < task.error_threshold:
                 break
+        if epoch % stride == 0 or epoch == 1:
+            history.append((epoch, err))
         if progress is not None and epoch % every == 0:
             progress(task, epoch, err)
     if progress is not None:
         progress(task, epoch, err)
-    return TaskResult(task=task, error=err, epochs=epoch, passed=err < task.error_threshold)
+    if not history or history[-1][0] != epoch:
+        history.append((epoch, err))
+    return TaskResult(task=task, error=err, epochs=epoch, passed=err < task.error_threshold, history=tuple(history))
 
 
 def train_hebbian(net: Ann, task: Task, progress: Progress | None = None) -> TaskResult:

@@ -138,3 +138,14 @@ def test_names_of_the_wrong_length_are_one_line(tmp_path, capsys):
     (tmp_path / "avoidance.yml").write_text(case)
     assert main(["check", str(tmp_path / "avoidance.yml")]) == 2
     assert "names.input: expected a list of 6 names" in capsys.readouterr().err
+
+
+def test_train_plots_the_error_curve_and_keeps_it_in_the_network(tmp_path, capsys):
+    out, png = tmp_path / "xor.net.yml", tmp_path / "curve.png"
+    assert main(["train", str(PKG / "cases" / "learn_xor.yml"), "--seed", "1", "-q", "-o", str(out),
+                 "--plot", str(png)]) == 0
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    curve = serialize.load(out).meta["error_history"]["task 1"]
+    epochs = [e for e, _ in curve]
+    assert epochs[0] == 1 and epochs == sorted(epochs) and len(curve) <= 201
+    assert curve[-1][1] < 0.01 < curve[0][1]              # from above the threshold to below it

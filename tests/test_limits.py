@@ -352,6 +352,7 @@ CLI = [
     (["train", XOR, "-o", ""], "-o", "empty"),
     (["train", XOR, "-o", "{tmp}"], "-o", "folder"),
     (["train", XOR, "-o", "/proc/nope/x.net.yml"], "-o"),
+    (["train", XOR, "--plot", "{tmp}/curve.txt"], "--plot", ".png"),
     (["show", ROOT / "ann_core" / "networks" / "learn_xor.net.yml", "--png", "{tmp}/out.txt"], "--png", ".png"),
     (["show", ROOT / "ann_core" / "networks" / "learn_xor.net.yml", "--png", "{tmp}"], "--png", "folder"),
     (["show", ROOT / "ann_core" / "networks" / "avoidance.net.yml", "--input", "1 0 0"], "--input", "6"),

@@ -21,6 +21,10 @@ class RunOptions:
     free_run: bool = False            # at rtf 0: do not wait for commands
     cmd_vel_stamped: bool = False
     start_paused: bool = False        # the launcher starts the run once every node is up
+    # Lockstep: wall s the simulator waits for a frame's answer.  Longer than the node's own
+    # default (1 s): at start-up, discovery between freshly started processes can take 3 s
+    # on a loaded machine, and a node that dies is restarted by the launcher anyway.
+    lockstep_timeout: float = 10.0
 
 
 @dataclass(frozen=True)
@@ -44,7 +48,7 @@ class NodeSpec:
 
 def _sim(run: RunOptions) -> dict[str, Any]:
     p = {"seed": run.seed, "real_time_factor": float(run.rtf), "lockstep": run.lockstep,
-         "free_run": run.free_run, "start_paused": run.start_paused, "cmd_vel_stamped": run.cmd_vel_stamped}
+         "free_run": run.free_run, "lockstep_timeout": run.lockstep_timeout, "start_paused": run.start_paused, "cmd_vel_stamped": run.cmd_vel_stamped}
     if run.world:
         p["world"] = str(run.world)
     return p

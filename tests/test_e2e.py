@@ -53,13 +53,15 @@ def as_sent(rows):
 def test_one_process_and_four_processes_give_the_same_trajectory(ros_context, executor, tmp_path, lockstep):
     """Full speed means lockstep, asked for or not: a run over four processes is the run of one."""
     duration = 20.0
-    one = run_ros(None, seed=5, budget_s=duration, until_target=False, context=ros_context, executor=executor)
+    # The four processes first, the one process after: neither run's endpoints are in the
+    # domain while the other runs.
     run = Launched(*lockstep, "--rtf", "0", "--seed", "5", "--duration", str(duration), "--report", str(tmp_path))
     try:
         run.wait_for(r"wrote .*metrics.json", timeout=120)
         assert run.wait_exit() == 0
     finally:
         run.kill()
+    one = run_ros(None, seed=5, budget_s=duration, until_target=False, context=ros_context, executor=executor)
     rows = [tuple(r) for r in json.loads((tmp_path / "trajectory.json").read_text())["rows"]]
     four = [r for r in rows if r[0] <= duration + 1e-9]
     assert len(four) == len(one.trajectory) == round(duration / 0.064) + 1

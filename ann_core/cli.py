@@ -15,7 +15,7 @@ from safeio import atomic
 
 from . import serialize
 from .case import Case, load_case, parse_row
-from safeio.errors import InputError
+from safeio.errors import InputError, check_each
 from .network import Ann, generate
 from .report import activations_text, testing_table, training_line, weights_text
 from .script import parse_script
@@ -158,14 +158,7 @@ def _shape(net: Ann) -> str:
 
 
 def cmd_check(args: argparse.Namespace) -> int:
-    code = 0
-    for path in args.files:
-        try:
-            print(f"{path}: ok, {describe(path)}")
-        except InputError as err:
-            print(f"error: {err}", file=sys.stderr)
-            code = 2
-    return code
+    return check_each(args.files, describe)
 
 
 def cmd_show(args: argparse.Namespace) -> int:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import sys
 
-from safeio.errors import InputError
+from safeio.errors import check_each
 
 from .world import World
 from .world_config import load_world
@@ -25,14 +25,7 @@ def main(argv: list[str] | None = None) -> int:
     if not files:
         print("usage: python -m epuck_sim_node.check FILE...", file=sys.stderr)
         return 2
-    code = 0
-    for path in files:
-        try:
-            print(f"{path}: ok, {describe(path)}")
-        except InputError as err:
-            print(f"error: {err}", file=sys.stderr)
-            code = 2
-    return code
+    return check_each(files, describe)
 
 
 if __name__ == "__main__":

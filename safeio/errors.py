@@ -29,6 +29,20 @@ class InputError(Exception):
         return one_line(f"{where}:{field} {self.message}")
 
 
+def check_each(files, describe) -> int:
+    """`check FILE...` for any kind of file: "FILE: ok, <describe(FILE)>" on stdout, or the
+    file's one-line error on stderr; exit code 0, or 2 when any file is bad."""
+    import sys
+    code = 0
+    for path in files:
+        try:
+            print(f"{path}: ok, {describe(path)}")
+        except InputError as err:
+            print(f"error: {err}", file=sys.stderr)
+            code = 2
+    return code
+
+
 def one_line(text: str) -> str:
     """The text on one line: control characters (a newline in a key, say) written as escapes."""
     return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -48,7 +49,7 @@ def paths(data, prefix=()):
             yield from paths(v, prefix + (i,))
 
 
-def mutated(kind: str, data) -> st.SearchStrategy[str]:
+def mutated(kind: str) -> st.SearchStrategy[str]:
     """The kind's good file with one value anywhere replaced by anything."""
     base = yaml.safe_load(FILES[kind])
     spots = [p for p, _ in paths(base) if p]
@@ -85,33 +86,12 @@ def test_any_text_parses_or_is_a_clean_error(text):
         clean(err, "t.yml")
 
 
+@pytest.mark.parametrize("kind", list(FILES))
 @FUZZ
 @given(data=st.data())
-def test_any_value_anywhere_in_a_network_file(tmp_path, data):
-    _check("network", data, tmp_path)
-
-
-@FUZZ
-@given(data=st.data())
-def test_any_value_anywhere_in_a_case_file(tmp_path, data):
-    _check("case", data, tmp_path)
-
-
-@FUZZ
-@given(data=st.data())
-def test_any_value_anywhere_in_a_script_file(tmp_path, data):
-    _check("script", data, tmp_path)
-
-
-@FUZZ
-@given(data=st.data())
-def test_any_value_anywhere_in_a_world_file(tmp_path, data):
-    _check("world", data, tmp_path)
-
-
-def _check(kind: str, data, tmp_path: Path) -> None:
+def test_any_value_anywhere_in_a_file(kind, tmp_path, data):
     f = tmp_path / f"{kind}.yml"
-    f.write_text(data.draw(mutated(kind, None)))
+    f.write_text(data.draw(mutated(kind)))
     try:
         load(kind, f)
     except InputError as err:

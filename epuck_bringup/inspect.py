@@ -15,7 +15,6 @@ inspecting node is hidden (its name starts with `_`), as ros2's own are.
 from __future__ import annotations
 
 import argparse
-import importlib
 import math
 import statistics
 import sys
@@ -23,18 +22,12 @@ import time
 
 from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
 
+from .topic_tap import message_class  # noqa: F401  (the Python class of a type name)
+
 DISCOVERY = 10.0         # wall s at most to let the graph fill in before answering
 STABLE = 3.5             # ... it has, once nothing new has appeared for this long (measured:
                          # the last participant can take 3 s to show up on this machine)
 UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"     # rmw's node name for an endpoint whose node is not known yet
-
-
-def message_class(type_name: str):
-    """'sensor_msgs/msg/Range' -> the Python class (only message packages are imported)."""
-    package, kind, name = type_name.split("/")
-    if kind != "msg" or not package.replace("_", "").isalnum():
-        raise ValueError(f"not a message type: {type_name}")
-    return getattr(importlib.import_module(f"{package}.msg"), name)
 
 
 def to_yaml(msg, indent: str = "") -> str:

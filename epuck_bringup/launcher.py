@@ -114,11 +114,12 @@ class Starter:
     """
     WAIT = 30.0                  # wall s before starting anyway, with a warning
 
-    def __init__(self, monitor) -> None:
+    def __init__(self, monitor, also_ready=()) -> None:
         from std_srvs.srv import SetBool
 
         from epuck_common import topics
         self.monitor, self.topics = monitor, topics
+        self.also_ready = list(also_ready)        # more conditions: the recorder has every topic
         self.client = monitor.create_client(SetBool, topics.SIM_PAUSE)
         self.request = SetBool.Request(data=False)
         self.reset()
@@ -133,7 +134,8 @@ class Starter:
                 and m.count_subscribers(f"{ns}/{t.IR['ps0']}") > 0
                 and m.count_subscribers(f"{ns}/{t.CAMERA_IMAGE}") > 0
                 and m.count_publishers(f"{ns}/{t.CMD_VEL}") > 0
-                and self.client.service_is_ready())
+                and self.client.service_is_ready()
+                and all(ready() for ready in self.also_ready))
 
     def poll(self, sim: "Child") -> None:
         if self.started or not sim.alive():
@@ -192,6 +194,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-respawn", dest="respawn", action="store_false", help="do not restart nodes that die")
     p.add_argument("--params-file", help="ROS 2 parameter file (YAML keyed by node name, each with "
                                          "ros__parameters) passed to every node; the launcher's own options win")
+    p.add_argument("--record", metavar="DIR", help="record every topic, /tf and /tf_static into a new rosbag2 "
+                                                   "folder (MCAP), as ros2 bag record -a -s mcap")
     p.add_argument("--cmd-vel-stamped", action="store_true",
                    help="geometry_msgs/TwistStamped on cmd_vel (as the Webots e-puck driver on Jazzy)")
     return p
@@ -224,6 +228,14 @@ def check_args(args: argparse.Namespace) -> str | None:
             folder = folder.parent
         if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
             return f"--report: cannot write in {folder}"
+    if args.record:
+        from safeio.errors import InputError
+
+        from .bag import check_new_bag
+        try:
+            check_new_bag(args.record, "--record")
+        except InputError as err:
+            return str(err)
     try:
         executor_kind()
     except ValueError as err:
@@ -315,6 +327,14 @@ def after_exit(code: int, restarts: int, respawn: bool) -> tuple[str, float]:
     return "restart", RESPAWN_DELAY * 2 ** restarts
 
 
+def start_recorder(args, executor):
+    """The recorder of `--record`, in the launcher's process, on sim time."""
+    from .recorder import Recorder
+    recorder = Recorder(args.record, namespace=args.namespace or None)
+    executor.add_node(recorder)
+    return recorder
+
+
 def stop_children(children: list[Child]) -> None:
     for child in reversed(children):
         child.stop()
@@ -351,6 +371,7 @@ def main(argv: list[str] | None = None) -> int:
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
+    from epuck_common import topics
     from epuck_common.node_main import make_executor
 
     from .monitor import RunMonitor
@@ -360,11 +381,16 @@ def main(argv: list[str] | None = None) -> int:
     monitor = RunMonitor(args.world or "default", args.seed, namespace=args.namespace or None)
     executor = make_executor()
     executor.add_node(monitor)
+    recorder = None
+    also_ready = []
+    if args.record:
+        recorder = start_recorder(args, executor)
+        also_ready.append(lambda: recorder.ready(topics.PUBLISHED))
     failed = 0
     try:
         for child in children:
             child.start()
-        failed = supervise(children, monitor, Starter(monitor), executor, args, stop)
+        failed = supervise(children, monitor, Starter(monitor, also_ready), executor, args, stop)
     finally:
         if received:
             say("launch", f"{signal.Signals(received[0]).name}: stopping every node")
@@ -372,6 +398,12 @@ def main(argv: list[str] | None = None) -> int:
         for _ in range(5):                   # drain what the simulator sent last
             executor.spin_once(timeout_sec=0.01)
         outcome = monitor.finish()
+        if recorder is not None:
+            executor.remove_node(recorder)
+            bag_path = recorder.close()
+            say("launch", f"recorded {sum(recorder.bag.counts.values())} messages on "
+                          f"{len(recorder.bag.counts)} topics into {bag_path}")
+            recorder.destroy_node()
         executor.shutdown()
         monitor.destroy_node()
         rclpy.try_shutdown()

@@ -40,6 +40,7 @@ IR_NAMES = tuple(s.name for s in IR_SENSORS)
 # The six forward-most sensors, left to right: the avoidance layer's inputs.
 FRONT_SIX = ("ps5", "ps6", "ps7", "ps0", "ps1", "ps2")
 IR_APERTURE = 0.1            # rad, one ray each
+IR_HEIGHT = 0.033            # m above the floor (the Webots e-puck: ps0 at 0.03 -0.01 0.033)
 
 # Webots lookup table: distance (m) -> raw value, Gaussian noise std as a fraction of it.
 IR_TABLE_DISTANCE = np.array([0.000, 0.005, 0.010, 0.015, 0.020, 0.030, 0.040, 0.050, 0.060, 0.070])

@@ -45,7 +45,7 @@ def make_executor(context=None, kind: str | None = None):
 
 
 def run_node(make_node: Callable[[], object], args=None) -> int:
-    """Start a node and spin it until Ctrl-C, SIGTERM or shutdown.
+    """Start a node and spin it until Ctrl-C, SIGTERM, shutdown or its `finished` turns true.
 
     Bad input found at start (a missing or malformed world or network file, an unknown
     executor) is one line on stderr and exit code 2, without a traceback.
@@ -94,7 +94,7 @@ def run_node(make_node: Callable[[], object], args=None) -> int:
     executor = make_executor(kind=kind)
     executor.add_node(node)
     try:
-        while rclpy.ok() and not stopping.is_set():
+        while rclpy.ok() and not stopping.is_set() and not getattr(node, "finished", False):
             executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

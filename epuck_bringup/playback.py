@@ -1,0 +1,140 @@
+"""A recorded run as frames to play again, and the comparison of two command streams.
+
+No ROS import: this reads a bag with rosbags.  A *frame* is everything the simulator sent
+for one sensor time stamp: /clock and the sensor messages (the IR ranges, the camera,
+odometry, ...), as the recorded bytes.  A frame sent twice (a paused or lockstep simulator
+repeats it) is played once.  The recorded *answer* to a frame is the cmd_vel that
+followed it.  TwistStamped carries the frame's stamp: matched exactly.  A plain Twist has
+only the time the recorder received it, the last /clock it had seen; the simulator may send
+the next frame's /clock before the recorder has the command (about one command in thirty
+at full lockstep speed), so a plain Twist stamped t answers the frame at t or the one before.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from epuck_common import topics
+from safeio.errors import InputError
+
+from . import bag
+
+# Topics the controllers publish (compared, never played) and topics that are not sensor data.
+OUTPUTS = (topics.CMD_VEL, topics.AVOID_SUGGESTION, topics.SEEK_SUGGESTION)
+NOT_PLAYED = (bag.TF, bag.TF_STATIC, "/rosout", "/parameter_events")
+TWIST_TYPES = ("geometry_msgs/msg/Twist", "geometry_msgs/msg/TwistStamped")
+
+
+@dataclass
+class Frame:
+    t_ns: int
+    clock: bytes | None = None                              # the /clock message
+    messages: list[tuple[str, str, bytes]] = field(default_factory=list)   # (topic, type, raw)
+
+
+@dataclass
+class Recording:
+    path: Path
+    namespace: str                                          # "" or "/robot1"
+    cmd_vel_type: str
+    frames: list[Frame]
+    commands: list[tuple[int, tuple[float, float]]]         # (stamp or receipt time, recorded (v, w))
+    topic_types: dict[str, str]                             # played topics
+
+
+def load(path: str | Path) -> Recording:
+    """Read a bag into frames and recorded commands (InputError if it has no run in it)."""
+    path = Path(path)
+    reader = bag.open_bag(path)
+    types = {c.topic: c.msgtype for c in reader.connections}
+    reader.close()
+    cmd = [t for t in types if t == "/" + topics.CMD_VEL or t.endswith("/" + topics.CMD_VEL)]
+    if len(cmd) != 1:
+        raise InputError(f"expected one cmd_vel topic, found {len(cmd)} ({', '.join(cmd) or 'none'})",
+                         file=str(path))
+    cmd_topic = cmd[0]
+    if types[cmd_topic] not in TWIST_TYPES:
+        raise InputError(f"{cmd_topic} is {types[cmd_topic]}, not Twist or TwistStamped", file=str(path))
+    ns = cmd_topic[: -len("/" + topics.CMD_VEL)]
+    outputs = {f"{ns}/{t}" for t in OUTPUTS}
+    played = {t: m for t, m in types.items() if t not in outputs and t not in NOT_PLAYED}
+    needed = [f"{ns}/{topics.IR['ps0']}", f"{ns}/{topics.CAMERA_IMAGE}", topics.CLOCK]
+    missing = [t for t in needed if t not in played]
+    if missing:
+        raise InputError(f"no {', '.join(missing)} in the bag: nothing to play into the controllers",
+                         file=str(path))
+
+    store = bag.typestore()
+    frames: dict[int, Frame] = {}
+    seen: set[tuple[str, int]] = set()
+    commands: list[tuple[int, tuple[float, float]]] = []
+    stamped = types[cmd_topic].endswith("TwistStamped")
+    for m in bag.read_bag(path, list(played) + [cmd_topic]):
+        msg = store.deserialize_cdr(m.raw, m.msgtype)
+        if m.topic == cmd_topic:
+            twist = msg.twist if stamped else msg
+            key = _ns(msg.header.stamp) if stamped else m.t_ns
+            commands.append((key, (twist.linear.x, twist.angular.z)))   # answers to a resent frame too
+            continue
+        stamp = msg.clock if m.topic == topics.CLOCK else getattr(getattr(msg, "header", None), "stamp", None)
+        if stamp is None:
+            continue                                        # no time stamp: not frame data
+        t = _ns(stamp)
+        if (m.topic, t) in seen:
+            continue                                        # the same frame sent again
+        seen.add((m.topic, t))
+        frame = frames.setdefault(t, Frame(t))
+        if m.topic == topics.CLOCK:
+            frame.clock = m.raw
+        else:
+            frame.messages.append((m.topic, m.msgtype, m.raw))
+    ordered = [frames[t] for t in sorted(frames) if frames[t].clock is not None and frames[t].messages]
+    if not ordered:
+        raise InputError("no sensor frames with a /clock in the bag", file=str(path))
+    return Recording(path, ns, types[cmd_topic], ordered, commands, played)
+
+
+def _ns(stamp) -> int:
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+
+
+@dataclass(frozen=True)
+class Comparison:
+    frames: int                     # frames played
+    compared: int                   # frames with a recorded and a replayed command
+    agree: int                      # ... equal within the tolerance
+    max_dv: float                   # m/s
+    max_dw: float                   # rad/s
+    missing: int                    # recorded commands whose frame the replay did not answer
+    disagreements: list[tuple[float, tuple[float, float], tuple[float, float]]]   # (t s, recorded, replayed)
+
+    @property
+    def ok(self) -> bool:
+        return self.compared > 0 and self.agree == self.compared and self.missing == 0
+
+
+def compare(recorded: list[tuple[int, tuple[float, float]]], replayed: dict[int, tuple[float, float]],
+            played: list[int], tolerance: float, exact: bool = True) -> Comparison:
+    """Each recorded command against the replayed answer to its frame; `tolerance` in m/s
+    and rad/s.  exact=False (plain Twist, see above): the frame at the command's time or
+    the one before, whichever answer is nearer."""
+    import bisect
+    frames = sorted(played)
+    max_dv = max_dw = 0.0
+    bad, compared, missing = [], 0, 0
+    for t, (v0, w0) in recorded:
+        j = bisect.bisect_right(frames, t) - 1              # the latest frame at or before t
+        if j < 0 or (exact and frames[j] != t):
+            continue                                        # not about a played frame
+        candidates = [frames[j]] + ([] if exact or j == 0 else [frames[j - 1]])
+        answers = [(k, replayed[k]) for k in candidates if k in replayed]
+        if not answers:
+            missing += 1
+            continue
+        k, (v1, w1) = min(answers, key=lambda a: max(abs(a[1][0] - v0), abs(a[1][1] - w0)))
+        dv, dw = abs(v1 - v0), abs(w1 - w0)
+        compared += 1
+        max_dv, max_dw = max(max_dv, dv), max(max_dw, dw)
+        if not (dv <= tolerance and dw <= tolerance):           # NaN never agrees
+            bad.append((k * 1e-9, (v0, w0), (v1, w1)))
+    return Comparison(len(frames), compared, compared - len(bad), max_dv, max_dw, missing, bad)

@@ -1,0 +1,101 @@
+"""The recorder node: every topic into a rosbag2 (MCAP) bag, plus `/tf` and `/tf_static`.
+
+Messages are taken serialized (TopicTap) and written as they came, so the bag holds the
+very bytes the nodes sent.  Each is stamped with the time it arrived (as rosbag2 does): on
+sim time, the last /clock the recorder took from its own /clock subscription, in the same
+queue as every other topic (the node's TimeSource reads /clock with depth 1 and falls
+behind a fast simulator); so a command is stamped with the time of the frame it answered.  The transform tree
+(epuck_common.tf_tree) is computed from `odom` and `sim/ground_truth`: one `/tf` message per
+frame, and `/tf_static` once.  There is no tf2_msgs wheel, so the transforms cannot go out
+over DDS; the bag is where ROS tools find them.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Iterable
+
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
+
+from epuck_common import tf_tree, topics
+from epuck_common.conversions import quaternion_yaw, stamp_ns
+
+from . import bag
+from .topic_tap import TopicTap
+
+
+class Recorder(Node):
+    def __init__(self, path: str | Path, topic_names: Iterable[str] | None = None,
+                 duration: float | None = None, sim_time: bool = True, **kwargs) -> None:
+        super().__init__("epuck_recorder", **kwargs)
+        self.sim_time = sim_time
+        self.clock_ns = 0                        # the last /clock taken (sim time)
+        self.bag = bag.BagWriter(path)           # raises InputError for a bad folder
+        self.duration_ns = None if duration is None else int(duration * 1e9)
+        self.first_ns: int | None = None
+        self.finished = False                   # run_node stops when True (--duration)
+        self.tap = TopicTap(self, self._on_message, self._on_topic, topic_names)
+        self.odom_topic, self.truth_topic = self.tap.resolve(topics.ODOM), self.tap.resolve(topics.SIM_GROUND_TRUTH)
+        self._poses: dict[str, tuple[int, tuple[float, float, float]]] = {}
+        self._last_tf_ns = -1
+        self._closed = False
+        self.get_logger().info(f"recording to {self.bag.path} "
+                               f"({'all topics' if topic_names is None else ', '.join(sorted(self.tap.wanted))})")
+
+    def _on_topic(self, topic: str, type_name: str, publishers: list) -> bool:
+        offered = [bag.qos(p.qos_profile.reliability == ReliabilityPolicy.RELIABLE,
+                           p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL, p.qos_profile.depth or 10)
+                   for p in publishers]
+        if not self.bag.add_topic(topic, type_name, offered):
+            self.get_logger().warn(f"{topic}: no definition of {type_name} to write into the bag; not recorded")
+            return False
+        self.get_logger().info(f"recording {topic} [{type_name}]")
+        return True
+
+    def _on_message(self, topic: str, type_name: str, raw: bytes) -> None:
+        if self._closed:
+            return
+        if topic == topics.CLOCK and self.sim_time:
+            self.clock_ns = stamp_ns(deserialize_message(raw, Clock).clock)
+        now = self.clock_ns if self.sim_time else self.get_clock().now().nanoseconds
+        if self.first_ns is None:
+            self.first_ns = now
+        self.bag.write(topic, now, raw)
+        if topic == self.odom_topic or topic == self.truth_topic:
+            self._pose(topic, raw, now)
+        if self.duration_ns is not None and now - self.first_ns >= self.duration_ns:
+            self.finished = True
+
+    def _pose(self, topic: str, raw: bytes, now: int) -> None:
+        """Pair odometry and ground truth of one frame into that frame's /tf message."""
+        msg = deserialize_message(raw, Odometry)
+        t = stamp_ns(msg.header.stamp)
+        p = msg.pose.pose
+        self._poses[topic] = (t, (p.position.x, p.position.y, quaternion_yaw(p.orientation)))
+        odom, truth = self._poses.get(self.odom_topic), self._poses.get(self.truth_topic)
+        if odom is None or truth is None or odom[0] != truth[0] or t <= self._last_tf_ns:
+            return                               # the other half not there yet, or a frame sent again
+        if self._last_tf_ns < 0:
+            self.bag.write_tf(t, tf_tree.static_transforms(), static=True)
+        self._last_tf_ns = t
+        self.bag.write_tf(t, tf_tree.dynamic_transforms(odom[1], truth[1]))
+
+    def ready(self, topic_names: Iterable[str]) -> bool:
+        return self.tap.ready(topic_names)
+
+    def close(self) -> Path | None:
+        """Finish the bag; returns its folder (None if it was closed before)."""
+        if self._closed:
+            return None
+        self._closed = True
+        counts = self.bag.counts
+        path = self.bag.close()
+        self.get_logger().info(f"wrote {sum(counts.values())} messages on {len(counts)} topics to {path}")
+        return path
+
+    def destroy_node(self):
+        self.close()
+        return super().destroy_node()

@@ -196,6 +196,11 @@ def build_parser() -> argparse.ArgumentParser:
                                          "ros__parameters) passed to every node; the launcher's own options win")
     p.add_argument("--record", metavar="DIR", help="record every topic, /tf and /tf_static into a new rosbag2 "
                                                    "folder (MCAP), as ros2 bag record -a -s mcap")
+    p.add_argument("--foxglove", nargs="?", type=int, const=8765, metavar="PORT",
+                   help="serve a Foxglove live view on ws://127.0.0.1:PORT (default 8765, as foxglove_bridge; "
+                        "0: any free port); open docs/foxglove_layout.json in Foxglove")
+    p.add_argument("--foxglove-host", default="127.0.0.1",
+                   help="address the live view binds (default 127.0.0.1: this machine only)")
     p.add_argument("--cmd-vel-stamped", action="store_true",
                    help="geometry_msgs/TwistStamped on cmd_vel (as the Webots e-puck driver on Jazzy)")
     return p
@@ -228,6 +233,11 @@ def check_args(args: argparse.Namespace) -> str | None:
             folder = folder.parent
         if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
             return f"--report: cannot write in {folder}"
+    if args.foxglove is not None:
+        from .live_view import check_port
+        problem = check_port(args.foxglove)
+        if problem:
+            return problem
     if args.record:
         from safeio.errors import InputError
 
@@ -381,8 +391,22 @@ def main(argv: list[str] | None = None) -> int:
     monitor = RunMonitor(args.world or "default", args.seed, namespace=args.namespace or None)
     executor = make_executor()
     executor.add_node(monitor)
-    recorder = None
+    recorder = view = None
     also_ready = []
+    if args.foxglove is not None:
+        from safeio.errors import InputError
+
+        from .live_view import start
+        try:
+            view = start(args.world, args.seed, args.foxglove, args.foxglove_host, args.namespace)
+        except InputError as err:
+            executor.shutdown()
+            monitor.destroy_node()
+            rclpy.try_shutdown()
+            print(f"error: {err}", file=sys.stderr)
+            return 2
+        executor.add_node(view)
+        say("launch", f"Foxglove live view: ws://{args.foxglove_host}:{view.port}")
     if args.record:
         recorder = start_recorder(args, executor)
         also_ready.append(lambda: recorder.ready(topics.PUBLISHED))
@@ -398,6 +422,9 @@ def main(argv: list[str] | None = None) -> int:
         for _ in range(5):                   # drain what the simulator sent last
             executor.spin_once(timeout_sec=0.01)
         outcome = monitor.finish()
+        if view is not None:
+            executor.remove_node(view)
+            view.destroy_node()
         if recorder is not None:
             executor.remove_node(recorder)
             bag_path = recorder.close()

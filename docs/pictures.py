@@ -3,13 +3,18 @@
   docs/run.png               the trajectory picture of `make demo` (copied from out/demo/)
   docs/avoidance-network.png `python -m ann_core show ... --png`
   docs/simulator.png         the default world from above after a few steps, and the camera image
+  docs/live-view.png         what the Foxglove live view of a run sends, as a client receives it
 """
 from __future__ import annotations
 
 import io
+import math
+import os
+import re
 import shutil
 import subprocess
 import sys
+import threading
 from pathlib import Path
 
 import matplotlib
@@ -45,6 +50,112 @@ def simulator_picture(file: Path) -> Path:
     return atomic.write_bytes(file, buf.getvalue())
 
 
+def _yaw(q) -> float:
+    return 2 * math.atan2(q.z, q.w)
+
+
+def live_view_picture(file: Path) -> Path:
+    """Run the system with --foxglove, watch it with a Foxglove-protocol client for the whole
+    run, and draw what came: the /scene from above (with the robot placed by /tf), the
+    camera image, the IR ranges and the commands over time."""
+    import numpy as np
+    from matplotlib.patches import Circle, Polygon
+
+    from epuck_bringup.bag import typestore
+    from epuck_bringup.foxglove_client import FoxgloveClient
+    from epuck_common import tf_tree
+    from epuck_common.ros_env import private_domain
+
+    env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", ROS_DOMAIN_ID=private_domain())
+    run = subprocess.Popen([sys.executable, "-m", "epuck_bringup", "--rtf", "2", "--duration", "26", "--foxglove", "0"],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    lines: list[str] = []
+    port = None
+    for line in run.stdout:
+        lines.append(line)
+        m = re.search(r"Foxglove live view: ws://127\.0\.0\.1:(\d+)", line)
+        if m:
+            port = int(m.group(1))
+            break
+    if port is None:
+        raise RuntimeError("the launcher did not start the live view:\n" + "".join(lines[-20:]))
+    drain = threading.Thread(target=lambda: [lines.append(x) for x in run.stdout], daemon=True)
+    drain.start()
+    ir = [f"/ps{i}" for i in range(8)]
+    client = FoxgloveClient(f"ws://127.0.0.1:{port}")
+    client.subscribe("/scene", "/tf", "/camera/image_raw", "/cmd_vel", *ir)
+    while run.poll() is None and not client.closed:
+        client.pump(0.2)
+    run.wait()
+    client.close()
+    store = typestore()
+
+    scene = {e.id: e for e in client.decode_protobuf("/scene", client.messages["/scene"][-1]).entities}
+    tf = {(t.parent_frame_id, t.child_frame_id): t for t in client.decode_protobuf("/tf", client.messages["/tf"][-1]).transforms}
+    pose = (0.0, 0.0, 0.0)
+    for link in (("world", "odom"), ("odom", "base_link")):
+        t = tf[link]
+        pose = tf_tree.compose(pose, (t.translation.x, t.translation.y, _yaw(t.rotation)))
+
+    fig = plt.figure(figsize=(12, 6.2))
+    grid = fig.add_gridspec(3, 2, width_ratios=[1.25, 1], hspace=0.55, wspace=0.15)
+    top = fig.add_subplot(grid[:, 0])
+    for cube in scene["arena"].cubes:
+        c, yaw = cube.pose.position, _yaw(cube.pose.orientation)
+        hx, hy = cube.size.x / 2, cube.size.y / 2
+        corners = [(c.x + math.cos(yaw) * dx - math.sin(yaw) * dy, c.y + math.sin(yaw) * dx + math.cos(yaw) * dy)
+                   for dx, dy in ((-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy))]
+        top.add_patch(Polygon(corners, color=(cube.color.r, cube.color.g, cube.color.b), alpha=cube.color.a))
+    for entity, style in (("reach", dict(color="green", lw=1.2)), ("trail", dict(color=(0.85, 0.2, 0.6), lw=1.2))):
+        for line in scene[entity].lines:
+            pts = np.array([(p.x, p.y) for p in line.points])
+            if entity == "reach":
+                pts = np.vstack([pts, pts[:1]])
+            top.plot(pts[:, 0], pts[:, 1], **style, label="reach region" if entity == "reach" else "trail")
+    radius = scene["robot"].cylinders[0].size.x / 2
+    top.add_patch(Circle(pose[:2], radius, color=(0.25, 0.25, 0.3), alpha=0.85, label="robot (base_link from /tf)"))
+    top.arrow(pose[0], pose[1], 1.2 * radius * math.cos(pose[2]), 1.2 * radius * math.sin(pose[2]),
+              width=0.004, color="white", length_includes_head=True)
+    for ray in scene["ir"].lines:
+        ends = [tf_tree.compose(pose, (p.x, p.y, 0.0))[:2] for p in ray.points]
+        top.plot(*zip(*ends), color=(ray.color.r, ray.color.g, ray.color.b), lw=2)
+    top.set_aspect("equal")
+    top.set_xlabel("x (m, world)")
+    top.set_ylabel("y (m, world)")
+    top.set_title("/scene and /tf from above (the 3-D panel's content)", fontsize=10)
+    top.legend(loc="lower left", fontsize=8)
+    top.autoscale_view()
+
+    cam = fig.add_subplot(grid[0, 1])
+    img = store.deserialize_cdr(client.messages["/camera/image_raw"][-1], "sensor_msgs/msg/Image")
+    cam.imshow(np.asarray(img.data, dtype=np.uint8).reshape(img.height, img.width, 3), interpolation="nearest")
+    cam.set_title("/camera/image_raw (cdr, ros2msg schema)", fontsize=10)
+    cam.axis("off")
+    t0 = min(min(v) for v in client.log_times.values())
+    ranges = fig.add_subplot(grid[1, 1])
+    for topic in ir:
+        times = [(t - t0) * 1e-9 for t in client.log_times[topic]]
+        values = [store.deserialize_cdr(raw, "sensor_msgs/msg/Range").range for raw in client.messages[topic]]
+        ranges.plot(times, [v if math.isfinite(v) else np.nan for v in values], lw=1, label=topic[1:])
+    ranges.set_ylabel("range (m)")
+    ranges.set_title("/ps0 .. /ps7 (nothing within 7 cm: no point)", fontsize=10)
+    ranges.legend(ncol=4, fontsize=7, loc="upper right")
+    cmd = fig.add_subplot(grid[2, 1], sharex=ranges)
+    times = [(t - t0) * 1e-9 for t in client.log_times["/cmd_vel"]]
+    twists = [store.deserialize_cdr(raw, "geometry_msgs/msg/Twist") for raw in client.messages["/cmd_vel"]]
+    cmd.plot(times, [t.linear.x * 10 for t in twists], label="v (0.1 m/s)")
+    cmd.plot(times, [t.angular.z for t in twists], label="w (rad/s)")
+    cmd.set_xlabel("receive time (s)")
+    cmd.set_title("/cmd_vel", fontsize=10)
+    cmd.legend(fontsize=7, loc="upper right")
+    fig.suptitle("The Foxglove live view of a run (python -m epuck_bringup --foxglove): its channels as a "
+                 "Foxglove client received them", fontsize=11)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100, bbox_inches="tight")
+    plt.close(fig)
+    return atomic.write_bytes(file, buf.getvalue())
+
+
 def main() -> int:
     demo = ROOT / "out" / "demo" / "trajectory.png"
     if not demo.is_file():
@@ -54,7 +165,8 @@ def main() -> int:
     subprocess.run([sys.executable, "-m", "ann_core", "show", str(ROOT / "ann_core" / "networks" / "avoidance.net.yml"),
                     "--png", str(DOCS / "avoidance-network.png")], check=True, stdout=subprocess.DEVNULL)
     simulator_picture(DOCS / "simulator.png")
-    for name in ("run.png", "avoidance-network.png", "simulator.png"):
+    live_view_picture(DOCS / "live-view.png")
+    for name in ("run.png", "avoidance-network.png", "simulator.png", "live-view.png"):
         print(f"drew docs/{name}")
     return 0
 

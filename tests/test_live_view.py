@@ -1,20 +1,25 @@
 """The Foxglove live view, checked with a client that speaks Foxglove's WebSocket protocol."""
 from __future__ import annotations
 
+import json
 import re
 import socket
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
 from epuck_bringup import bag
+from epuck_bringup.foxglove_layout import layout_json, topics_named
 from epuck_bringup.scene import Scene, ir_color
 from epuck_common import epuck
 from epuck_sim_node.world import TARGET, WALL, World
 from epuck_sim_node.world_config import load_world
-from foxglove_client import FoxgloveClient, decode_protobuf
+from epuck_bringup.foxglove_client import FoxgloveClient, decode_protobuf
 from launch_helpers import Launched
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def as_protobuf(message):
@@ -121,9 +126,11 @@ def test_the_launcher_serves_foxglove_on_loopback_and_stops_it(tmp_path):
         run.wait_for("every node is up")
         assert _listening_addresses(port) == {"127.0.0.1"}
         client = FoxgloveClient(f"ws://127.0.0.1:{port}")
+        layout_topics = topics_named(json.loads((ROOT / "docs" / "foxglove_layout.json").read_text()))
         try:
             client.subscribe("/scene", "/cmd_vel")
             client.wait(lambda: len(client.messages.get("/cmd_vel", [])) >= 3 and client.messages.get("/scene"))
+            client.wait(lambda: layout_topics <= set(client.channels))     # the layout shows live channels
         finally:
             client.close()
         twist = bag.typestore().deserialize_cdr(client.messages["/cmd_vel"][-1], "geometry_msgs/msg/Twist")
@@ -131,6 +138,12 @@ def test_the_launcher_serves_foxglove_on_loopback_and_stops_it(tmp_path):
     finally:
         assert run.stop() == 0
     assert _listening_addresses(port) == set()
+
+
+def test_the_layout_file_is_the_one_the_code_makes():
+    assert (ROOT / "docs" / "foxglove_layout.json").read_text() == layout_json()
+    named = topics_named(json.loads(layout_json()))
+    assert {"/scene", "/tf", "/camera/image_raw", "/ps0", "/ps7", "/cmd_vel"} <= named
 
 
 def test_a_port_that_is_taken_is_one_line_and_exit_2():

@@ -258,6 +258,12 @@ def test_the_command_lines_the_readme_shows_are_the_parsers():
         return found
     assert documented_options("ann_core") <= options(ann_parser())
     assert documented_options("epuck_bringup.evaluate") <= options(evaluate_parser())
+    from epuck_bringup.live_view import build_parser as live_view_parser
+    from epuck_bringup.record import build_parser as record_parser
+    from epuck_bringup.replay import build_parser as replay_parser
+    assert documented_options("epuck_bringup.record") <= options(record_parser())
+    assert documented_options("epuck_bringup.replay") <= options(replay_parser())
+    assert documented_options("epuck_bringup.live_view") <= options(live_view_parser())
     ann_lines = [line for line in README.splitlines() if line.startswith(".venv/bin/python -m ann_core ")]
     commands = {line.split()[3] for line in ann_lines}
     assert commands == {"train", "test", "check", "show"}

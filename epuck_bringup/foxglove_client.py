@@ -1,7 +1,9 @@
-"""A minimal client of the Foxglove WebSocket protocol (v1), as Foxglove itself speaks it:
+"""A small client of the Foxglove WebSocket protocol (v1), as Foxglove itself speaks it:
 serverInfo and advertise in JSON, subscribe, then binary message data (opcode 1:
 subscription id u32, log time u64, payload).  Protobuf channels are decoded with the
-schema the server advertised (a FileDescriptorSet), cdr channels with rosbags."""
+schema the server advertised (a FileDescriptorSet), cdr channels with rosbags.  The tests
+and docs/pictures.py look at the live view through it; it is also a way to script against
+a running system from anywhere a WebSocket reaches, without ROS."""
 from __future__ import annotations
 
 import base64
@@ -9,6 +11,7 @@ import json
 import struct
 import time
 
+from websockets.exceptions import ConnectionClosed
 from websockets.sync.client import connect
 
 SUBPROTOCOL = "foxglove.sdk.v1"
@@ -22,15 +25,26 @@ class FoxgloveClient:
         self.server_info: dict | None = None
         self.channels: dict[str, dict] = {}            # topic -> advertised channel
         self.messages: dict[str, list[bytes]] = {}     # topic -> payloads received
+        self.log_times: dict[str, list[int]] = {}      # topic -> their log times (ns)
         self._by_sub: dict[int, str] = {}
+        self.closed = False
 
     def close(self) -> None:
         self._connection.__exit__(None, None, None)
 
+    def pump(self, timeout: float) -> None:
+        """Take what the server sent within `timeout` s (one WebSocket message at most)."""
+        self._pump(timeout)
+
     def _pump(self, timeout: float) -> None:
+        if self.closed:
+            return
         try:
             m = self.ws.recv(timeout=timeout)
         except TimeoutError:
+            return
+        except ConnectionClosed:
+            self.closed = True                         # the server stopped (the run ended)
             return
         if isinstance(m, str):
             d = json.loads(m)
@@ -40,8 +54,9 @@ class FoxgloveClient:
                 for ch in d["channels"]:
                     self.channels[ch["topic"]] = ch
         elif m[0] == MESSAGE_DATA:
-            sub, _ = struct.unpack_from("<IQ", m, 1)
+            sub, log_time = struct.unpack_from("<IQ", m, 1)
             self.messages.setdefault(self._by_sub[sub], []).append(bytes(m[13:]))
+            self.log_times.setdefault(self._by_sub[sub], []).append(log_time)
 
     def wait(self, condition, timeout: float = 20.0):
         deadline = time.monotonic() + timeout

@@ -61,12 +61,14 @@ class Recorder(Node):
         if topic == topics.CLOCK and self.sim_time:
             self.clock_ns = stamp_ns(deserialize_message(raw, Clock).clock)
         now = self.clock_ns if self.sim_time else self.get_clock().now().nanoseconds
-        if self.first_ns is None:
+        if self.first_ns is None and (self.tap.wanted is None or self.tap.ready(self.tap.wanted)):
+            # --duration counts from the first message, or, with topics named, from when
+            # every one of them is being recorded
             self.first_ns = now
         self.bag.write(topic, now, raw)
         if topic == self.odom_topic or topic == self.truth_topic:
             self._pose(topic, raw, now)
-        if self.duration_ns is not None and now - self.first_ns >= self.duration_ns:
+        if self.duration_ns is not None and self.first_ns is not None and now - self.first_ns >= self.duration_ns:
             self.finished = True
 
     def _pose(self, topic: str, raw: bytes, now: int) -> None:

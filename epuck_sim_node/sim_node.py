@@ -74,9 +74,8 @@ class EpuckSimNode(Node):
         self.sim = Simulation(self.config, self.seed, self.settings, StepperConfig(
             lockstep=self.lockstep, lockstep_timeout=self.lockstep_timeout, resend_period=LOCKSTEP_RESEND,
             cmd_timeout=self.cmd_timeout))
+        self._clock_msg = ClockMsg()
         self._make_endpoints(stamped)
-        self._info = self._camera_info()
-        self._last_frame = self._frame_messages()     # (publisher, message), rewritten every frame
         self._last_topdown_ns = -10**18
         self.paused = start_paused
         self._publish_frame()
@@ -92,20 +91,12 @@ class EpuckSimNode(Node):
         return self.sim.world
 
     def _make_endpoints(self, stamped: bool) -> None:
-        def pub(msg_type, topic, profile=qos.RELIABLE):
-            return self.create_publisher(msg_type, topic, profile, event_callbacks=qos.no_event_handlers_pub())
-        self.pub_clock = pub(ClockMsg, topics.CLOCK, qos.CLOCK)
-        self.pub_ir = [pub(Range, topics.IR[name]) for name in epuck.IR_NAMES]
-        self.pub_image = pub(Image, topics.CAMERA_IMAGE)
-        self.pub_info = pub(CameraInfo, topics.CAMERA_INFO)
-        self.pub_odom = pub(Odometry, topics.ODOM)
-        self.pub_truth = pub(Odometry, topics.SIM_GROUND_TRUTH)
-        self.pub_collisions = pub(UInt32, topics.SIM_COLLISIONS)
-        self.pub_distance = pub(Float64, topics.SIM_TARGET_DISTANCE)
-        self.pub_reached = pub(Bool, topics.SIM_TARGET_REACHED)
-        self.pub_topdown = pub(Image, topics.SIM_TOPDOWN)
+        self.pub_clock = self.create_publisher(ClockMsg, topics.CLOCK, qos.CLOCK,
+                                               event_callbacks=qos.no_event_handlers_pub())
+        self.pub_topdown = self.create_publisher(Image, topics.SIM_TOPDOWN, qos.RELIABLE,
+                                                 event_callbacks=qos.no_event_handlers_pub())
         self.stamped = stamped
-        self.create_subscription(TwistStamped if stamped else Twist, topics.CMD_VEL, self._on_cmd, qos.RELIABLE)
+        self.robots = [RobotIO(self, i, robot.name, stamped) for i, robot in enumerate(self.world.robots)]
         self.create_service(Trigger, topics.SIM_RESET, self._on_reset)
         self.create_service(SetBool, topics.SIM_PAUSE, self._on_pause)
 
@@ -126,13 +117,14 @@ class EpuckSimNode(Node):
         self.seed = seed
 
     # ---- inputs ----------------------------------------------------------------------
-    def _on_cmd(self, msg) -> None:
+    def _on_cmd(self, msg, robot: int = 0) -> None:
         twist = msg.twist if self.stamped else msg
         try:
             answered = self.sim.command(twist.linear.x, twist.angular.z,
-                                        stamp_ns(msg.header.stamp) if self.stamped else None)
+                                        stamp_ns(msg.header.stamp) if self.stamped else None, robot)
         except ValueError as err:
-            self.get_logger().warn(f"ignoring a command on {topics.CMD_VEL}: {err}", throttle_duration_sec=2.0)
+            self.get_logger().warn(f"ignoring a command on {self.robots[robot].cmd_topic}: {err}",
+                                   throttle_duration_sec=2.0)
             return
         if answered and self.rtf == 0:
             self.tick()             # as fast as possible: step the moment the answer is in
@@ -183,90 +175,25 @@ class EpuckSimNode(Node):
 
     def _resend(self) -> None:
         """The last frame again, same stamp and data (no new noise is drawn)."""
-        for pub, msg in self._last_frame:
-            pub.publish(msg)
+        self.pub_clock.publish(self._clock_msg)
+        for io in self.robots:
+            io.publish()
         self.sim.stepper.resent(time.monotonic())
 
-    def _frame_messages(self) -> list:
-        """(publisher, message) of every topic of a frame, built once: each frame only
-        writes its values into them (rclpy serialises at publish, so reuse is safe; a
-        resend sends the same frame again)."""
-        def stamped(msg, frame_id: str):
-            msg.header.frame_id = frame_id
-            return msg
-        ranges = [stamped(Range(radiation_type=Range.INFRARED, field_of_view=epuck.IR_APERTURE,
-                                min_range=float(epuck.IR_TABLE_DISTANCE[0]), max_range=epuck.IR_MAX_RANGE),
-                          frames.ir(name)) for name in epuck.IR_NAMES]
-        image = stamped(Image(height=epuck.CAMERA_HEIGHT, width=epuck.CAMERA_WIDTH, encoding="rgb8",
-                              is_bigendian=0, step=3 * epuck.CAMERA_WIDTH), frames.CAMERA)
-        odom = stamped(Odometry(child_frame_id=frames.BASE_LINK), frames.ODOM)
-        truth = stamped(Odometry(child_frame_id=frames.BASE_LINK), frames.WORLD)
-        return ([(self.pub_clock, ClockMsg())] + list(zip(self.pub_ir, ranges))
-                + [(self.pub_image, image), (self.pub_info, self._info), (self.pub_odom, odom),
-                   (self.pub_truth, truth), (self.pub_collisions, UInt32()), (self.pub_distance, Float64()),
-                   (self.pub_reached, Bool())])
-
     def _publish_frame(self) -> None:
-        f = self.sim.frame()
-        now = stamp(f.time_ns)
-        frame = self._last_frame
-        (_, clock), ir = frame[0], frame[1:9]
-        (_, img), (_, info), (_, odom), (_, truth), (_, collisions), (_, distance), (_, reached) = frame[9:]
-        clock.clock = now
-        for (_, msg), r in zip(ir, f.ir.range.tolist()):
-            msg.header.stamp = now
-            msg.range = r
-        img.header.stamp = info.header.stamp = now
-        img.data = f.image.tobytes()
-        self._odometry(odom, now)
-        self._ground_truth(truth, now)
-        collisions.data = self.world.collisions
-        distance.data = f.target_distance
-        reached.data = f.target_reached
-        for pub, msg in frame:
-            pub.publish(msg)
-        if (self.topdown_period > 0 and f.time_ns - self._last_topdown_ns >= self.topdown_period * 1e9
+        now = stamp(self.world.time_ns)
+        self._clock_msg.clock = now
+        self.pub_clock.publish(self._clock_msg)
+        for io, frame in zip(self.robots, self.sim.frames()):
+            io.write(frame, now)
+            io.publish()
+        if (self.topdown_period > 0 and self.world.time_ns - self._last_topdown_ns >= self.topdown_period * 1e9
                 and self.pub_topdown.get_subscription_count() > 0):
-            self._last_topdown_ns = f.time_ns
+            self._last_topdown_ns = self.world.time_ns
             self.pub_topdown.publish(self._topdown(now))
         self.sim.stepper.frame_sent(time.monotonic())
 
     # ---- messages --------------------------------------------------------------------
-    def _camera_info(self) -> CameraInfo:
-        cam = self.world.camera
-        info = CameraInfo()
-        info.header.frame_id = frames.CAMERA
-        info.width, info.height = cam.width, cam.height
-        f, cx, cy = cam.focal_px, cam.width / 2, cam.height / 2
-        info.distortion_model = "plumb_bob"
-        info.d = [0.0] * 5
-        info.k = [f, 0.0, cx, 0.0, f, cy, 0.0, 0.0, 1.0]
-        info.r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
-        info.p = [f, 0.0, cx, 0.0, 0.0, f, cy, 0.0, 0.0, 0.0, 1.0, 0.0]
-        return info
-
-    def _odometry(self, msg: Odometry, now) -> None:
-        # REP 105: the odom frame starts where the robot started.
-        x0, y0, th0 = self.world.config.robot_pose
-        x, y, th = self.world.odom
-        c, s = math.cos(-th0), math.sin(-th0)
-        msg.header.stamp = now
-        msg.pose.pose.position.x = c * (x - x0) - s * (y - y0)
-        msg.pose.pose.position.y = s * (x - x0) + c * (y - y0)
-        set_yaw(msg.pose.pose.orientation, th - th0)
-        msg.twist.twist.linear.x, msg.twist.twist.angular.z = self.world.odom_twist
-
-    def _ground_truth(self, msg: Odometry, now) -> None:
-        x, y, th = self.world.pose
-        vx, vy, wz = self.world.velocity
-        msg.header.stamp = now
-        msg.pose.pose.position.x, msg.pose.pose.position.y = x, y
-        set_yaw(msg.pose.pose.orientation, th)
-        # twist in the child frame (body axes), as nav_msgs/Odometry specifies
-        msg.twist.twist.linear.x = math.cos(th) * vx + math.sin(th) * vy
-        msg.twist.twist.linear.y = -math.sin(th) * vx + math.cos(th) * vy
-        msg.twist.twist.angular.z = wz
-
     def _topdown(self, now) -> Image:
         pic = topdown.render(self.world, px_per_m=200)
         img = Image()
@@ -275,6 +202,102 @@ class EpuckSimNode(Node):
         img.encoding, img.step = "rgb8", 3 * pic.shape[1]
         img.data = pic.tobytes()
         return img
+
+
+class RobotIO:
+    """One robot's topics on the simulator node, and its frame's messages, built once: each
+    frame only writes its values into them (rclpy serialises at publish, so reuse is safe;
+    a resend sends the same frame again).
+
+    A robot with a name has its topics under it (`epuck1/ps0`, `epuck1/cmd_vel`, ...) and
+    its frame ids prefixed (`epuck1/base_link`); the one robot of a world without
+    `robots:` has neither.
+    """
+
+    def __init__(self, node: EpuckSimNode, index: int, name: str, stamped: bool) -> None:
+        self.node, self.index, self.name = node, index, name
+        prefix = f"{name}/" if name else ""
+
+        def pub(msg_type, topic):
+            return node.create_publisher(msg_type, prefix + topic, qos.RELIABLE,
+                                         event_callbacks=qos.no_event_handlers_pub())
+
+        def with_frame(msg, frame_id: str):
+            msg.header.frame_id = prefix + frame_id if frame_id != frames.WORLD else frame_id
+            return msg
+        self.cmd_topic = prefix + topics.CMD_VEL
+        node.create_subscription(TwistStamped if stamped else Twist, self.cmd_topic,
+                                 lambda msg: node._on_cmd(msg, index), qos.RELIABLE)
+        ranges = [with_frame(Range(radiation_type=Range.INFRARED, field_of_view=epuck.IR_APERTURE,
+                                   min_range=float(epuck.IR_TABLE_DISTANCE[0]), max_range=epuck.IR_MAX_RANGE),
+                             frames.ir(n)) for n in epuck.IR_NAMES]
+        self.ranges = list(zip([pub(Range, topics.IR[n]) for n in epuck.IR_NAMES], ranges))
+        self.image = with_frame(Image(height=epuck.CAMERA_HEIGHT, width=epuck.CAMERA_WIDTH, encoding="rgb8",
+                                      is_bigendian=0, step=3 * epuck.CAMERA_WIDTH), frames.CAMERA)
+        self.info = with_frame(camera_info(node.world.camera), frames.CAMERA)
+        self.odom = with_frame(Odometry(child_frame_id=prefix + frames.BASE_LINK), frames.ODOM)
+        self.truth = with_frame(Odometry(child_frame_id=prefix + frames.BASE_LINK), frames.WORLD)
+        self.collisions, self.distance, self.reached = UInt32(), Float64(), Bool()
+        self.messages = self.ranges + [
+            (pub(Image, topics.CAMERA_IMAGE), self.image), (pub(CameraInfo, topics.CAMERA_INFO), self.info),
+            (pub(Odometry, topics.ODOM), self.odom), (pub(Odometry, topics.SIM_GROUND_TRUTH), self.truth),
+            (pub(UInt32, topics.SIM_COLLISIONS), self.collisions),
+            (pub(Float64, topics.SIM_TARGET_DISTANCE), self.distance),
+            (pub(Bool, topics.SIM_TARGET_REACHED), self.reached)]
+
+    def write(self, f, now) -> None:
+        """This frame's values into the messages."""
+        robot = self.node.world.robots[self.index]
+        for (_, msg), r in zip(self.ranges, f.ir.range.tolist()):
+            msg.header.stamp = now
+            msg.range = r
+        self.image.header.stamp = self.info.header.stamp = now
+        self.image.data = f.image.tobytes()
+        odometry(self.odom, robot, now)
+        ground_truth(self.truth, robot, now)
+        self.collisions.data = robot.collisions
+        self.distance.data = f.target_distance
+        self.reached.data = f.target_reached
+
+    def publish(self) -> None:
+        for pub, msg in self.messages:
+            pub.publish(msg)
+
+
+def camera_info(cam) -> CameraInfo:
+    info = CameraInfo()
+    info.width, info.height = cam.width, cam.height
+    f, cx, cy = cam.focal_px, cam.width / 2, cam.height / 2
+    info.distortion_model = "plumb_bob"
+    info.d = [0.0] * 5
+    info.k = [f, 0.0, cx, 0.0, f, cy, 0.0, 0.0, 1.0]
+    info.r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+    info.p = [f, 0.0, cx, 0.0, 0.0, f, cy, 0.0, 0.0, 0.0, 1.0, 0.0]
+    return info
+
+
+def odometry(msg: Odometry, robot, now) -> None:
+    # REP 105: the odom frame starts where the robot started.
+    x0, y0, th0 = robot.spec.pose
+    x, y, th = robot.odom
+    c, s = math.cos(-th0), math.sin(-th0)
+    msg.header.stamp = now
+    msg.pose.pose.position.x = c * (x - x0) - s * (y - y0)
+    msg.pose.pose.position.y = s * (x - x0) + c * (y - y0)
+    set_yaw(msg.pose.pose.orientation, th - th0)
+    msg.twist.twist.linear.x, msg.twist.twist.angular.z = robot.odom_twist
+
+
+def ground_truth(msg: Odometry, robot, now) -> None:
+    x, y, th = robot.pose
+    vx, vy, wz = robot.velocity
+    msg.header.stamp = now
+    msg.pose.pose.position.x, msg.pose.pose.position.y = x, y
+    set_yaw(msg.pose.pose.orientation, th)
+    # twist in the child frame (body axes), as nav_msgs/Odometry specifies
+    msg.twist.twist.linear.x = math.cos(th) * vx + math.sin(th) * vy
+    msg.twist.twist.linear.y = -math.sin(th) * vx + math.cos(th) * vy
+    msg.twist.twist.angular.z = wz
 
 
 def main(args=None) -> int:

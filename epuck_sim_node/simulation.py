@@ -6,7 +6,8 @@ The node and the evaluation's fast path both run this loop:
     sim.command(v, omega)        # the controller's answer, as a Twist would bring it
     sim.step()                   # the command watchdog, then one control period
 
-so the fast path is the node's loop with the controller called directly.
+so the fast path is the node's loop with the controller called directly.  With several
+robots, frame(i) and command(..., robot=i) are per robot, and step() moves them all.
 """
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ import numpy as np
 
 from epuck_common import epuck
 
-from .stepper import Stepper, StepperConfig
+from .stepper import Steppers, StepperConfig
 from .world import IrReading, SimSettings, World
 from .world_config import WorldConfig
 
@@ -36,7 +37,7 @@ class Simulation:
     def __init__(self, config: WorldConfig, seed: int = 0, settings: SimSettings = SimSettings(),
                  stepper: StepperConfig = StepperConfig()) -> None:
         self.config, self.settings = config, settings
-        self.stepper = Stepper(stepper)
+        self.stepper = Steppers(stepper, len(config.robots))
         self.reset(seed)
 
     def reset(self, seed: int) -> None:
@@ -45,25 +46,32 @@ class Simulation:
         self.world = World(self.config, seed=seed, settings=self.settings)
         self.stepper.restart()
 
-    def frame(self) -> Frame:
+    def frame(self, robot: int = 0) -> Frame:
         w = self.world
-        distance = w.target_distance()
-        return Frame(w.time_ns, w.read_ir(), w.camera_image(), distance, distance <= w.config.reach_distance)
+        distance = w.target_distance(robot)
+        return Frame(w.time_ns, w.read_ir(robot), w.camera_image(robot), distance,
+                     distance <= w.config.reach_distance)
 
-    def command(self, v: float, omega: float, stamp_ns: int | None = None) -> bool:
-        """Take a velocity command (m/s, rad/s); True when it answers the frame lockstep
-        waits for.  ValueError for a non-finite one (the wheels keep their speeds)."""
+    def frames(self) -> list[Frame]:
+        """Every robot's frame, in robot order (the noise drawn in that order)."""
+        return [self.frame(i) for i in range(len(self.world.robots))]
+
+    def command(self, v: float, omega: float, stamp_ns: int | None = None, robot: int = 0) -> bool:
+        """Take a robot's velocity command (m/s, rad/s); True when it completes the frame
+        lockstep waits for (every robot has answered).  ValueError for a non-finite one
+        (the wheels keep their speeds)."""
         if not (math.isfinite(v) and math.isfinite(omega)):
             raise ValueError(f"non-finite command (linear.x {v}, angular.z {omega})")
-        self.world.set_wheel_speeds(*epuck.wheels_from_twist(v, omega))
-        return self.stepper.command(self.world.time_ns, stamp_ns)
+        self.world.set_wheel_speeds(*epuck.wheels_from_twist(v, omega), robot=robot)
+        return self.stepper.command(self.world.time_ns, stamp_ns, robot)
 
     def step(self) -> bool:
         """The command watchdog, then one control period.  True when the watchdog stopped
         wheels that a command had set going (the controllers fell behind, or are gone)."""
         stalled = False
-        if self.stepper.wheels_stop(self.world.time_ns):
-            stalled = self.stepper.commanded and bool(np.any(self.world.wheels != 0.0))
-            self.world.set_wheel_speeds(0.0, 0.0)
+        for i, robot in enumerate(self.world.robots):
+            if self.stepper.wheels_stop(self.world.time_ns, i):
+                stalled |= self.stepper.each[i].commanded and bool(np.any(robot.wheels != 0.0))
+                robot.set_wheel_speeds(0.0, 0.0)
         self.world.step()
         return stalled

@@ -88,3 +88,53 @@ class Stepper:
     def wheels_stop(self, time_ns: int) -> bool:
         """True when the command watchdog stops the wheels for the step from `time_ns`."""
         return self._last_cmd_ns is None or time_ns - self._last_cmd_ns > self.config.cmd_timeout * 1e9
+
+
+class Steppers:
+    """One Stepper per robot, deciding together: a frame goes out to every robot at once,
+    and the world steps when every robot's command is in (or one waited too long)."""
+
+    def __init__(self, config: StepperConfig = StepperConfig(), robots: int = 1) -> None:
+        self.config = config
+        self.each = [Stepper(config) for _ in range(robots)]
+
+    def restart(self) -> None:
+        for s in self.each:
+            s.restart()
+
+    @property
+    def commanded(self) -> bool:
+        return any(s.commanded for s in self.each)
+
+    @property
+    def awaiting(self) -> bool:
+        return any(s.awaiting for s in self.each)
+
+    def frame_sent(self, wall: float) -> None:
+        for s in self.each:
+            s.frame_sent(wall)
+
+    def resent(self, wall: float) -> None:
+        for s in self.each:
+            s.resent(wall)
+
+    def resumed(self, wall: float) -> None:
+        for s in self.each:
+            s.resumed(wall)
+
+    def command(self, frame_ns: int, stamp_ns: int | None, robot: int = 0) -> bool:
+        """True when this command completes the frame: every robot has answered it."""
+        return self.each[robot].command(frame_ns, stamp_ns) and not self.awaiting
+
+    def resend_due(self, wall: float) -> bool:
+        return self.each[0].resend_due(wall)
+
+    def next_action(self, wall: float) -> Action:
+        actions = {s.next_action(wall) for s in self.each}
+        for action in (Action.STEP_LATE, Action.RESEND, Action.WAIT):
+            if action in actions:
+                return action
+        return Action.STEP
+
+    def wheels_stop(self, time_ns: int, robot: int = 0) -> bool:
+        return self.each[robot].wheels_stop(time_ns)

@@ -32,7 +32,6 @@ def render(world: World, px_per_m: float = 400.0, trail: bool = True,
     elsewhere, e.g. from `sim/ground_truth`); the start is marked with a ring, the end by
     the robot itself, the target by a ring at its reach distance.
     """
-    points = world.trail if path is None else path
     c = world.config
     margin = c.wall_thickness + 0.01
     w_m, h_m = c.arena_width + 2 * margin, c.arena_height + 2 * margin
@@ -70,20 +69,26 @@ def render(world: World, px_per_m: float = 400.0, trail: bool = True,
         bb = shape.bb
         verts = [shape.body.local_to_world(v) for v in shape.get_vertices()]
         paint((bb.left, bb.bottom, bb.right, bb.top), lambda x, y, v=verts: _in_polygon(x, y, v), surf.color)
-    if world.target_shape is not None:
-        bb = world.target_shape.bb
-        cx, cy = (bb.left + bb.right) / 2, (bb.bottom + bb.top) / 2
-        r = max(bb.right - bb.left, bb.top - bb.bottom) / 2 + c.reach_distance + epuck.BODY_RADIUS
-        ring(cx, cy, r, 1.2, TARGET_RING)
-    if trail and len(points) > 1:
-        _draw_polyline(img, np.array(points), xs[0], ys[0], px_per_m, TRAIL_COLOR)
-        ring(*points[0], 0.012, 1.5, START_COLOR)
-    x, y, th = world.pose if pose is None else pose
-    R = epuck.BODY_RADIUS
-    paint((x - R, y - R, x + R, y + R), lambda px, py: np.hypot(px - x, py - y) <= R, ROBOT_COLOR)
-    nose = (x + 0.9 * R * np.cos(th), y + 0.9 * R * np.sin(th))
-    paint((x - R, y - R, x + R, y + R),
-          lambda px, py: _near_segment(px, py, (x, y), nose, 0.004), (1.0, 1.0, 1.0))
+    robots = world.robots
+    for k, robot in enumerate(robots):
+        if robot.target_shape is not None:
+            bb = robot.target_shape.bb
+            cx, cy = (bb.left + bb.right) / 2, (bb.bottom + bb.top) / 2
+            r = max(bb.right - bb.left, bb.top - bb.bottom) / 2 \
+                + c.reach_distance + epuck.BODY_RADIUS
+            ring(cx, cy, r, 1.2, TARGET_RING)
+    for k, robot in enumerate(robots):
+        points = (robot.trail if path is None else path) if k == 0 else robot.trail
+        if trail and len(points) > 1:
+            _draw_polyline(img, np.array(points), xs[0], ys[0], px_per_m, TRAIL_COLOR)
+            ring(*points[0], 0.012, 1.5, START_COLOR)
+        x, y, th = (robot.pose if pose is None else pose) if k == 0 else robot.pose
+        R = epuck.BODY_RADIUS
+        body = ROBOT_COLOR if not world.config.multi_robot else np.asarray(robot.spec.color)
+        paint((x - R, y - R, x + R, y + R), lambda px, py: np.hypot(px - x, py - y) <= R, body)
+        nose = (x + 0.9 * R * np.cos(th), y + 0.9 * R * np.sin(th))
+        paint((x - R, y - R, x + R, y + R),
+              lambda px, py: _near_segment(px, py, (x, y), nose, 0.004), (1.0, 1.0, 1.0))
     return np.clip(np.rint(img * 255), 0, 255).astype(np.uint8)
 
 

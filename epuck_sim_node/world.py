@@ -25,10 +25,10 @@ from .camera import CameraModel
 from .raycast import PolygonCaster
 from .world_config import Block, WorldConfig, with_seed_layout
 
-# Collision types and the robot's filter category.
+# Collision types.  Each robot has a filter category bit of its own, so that its rays see
+# everything but its own body (other robots included).
 ROBOT, WALL, BLOCK, TARGET = 1, 2, 3, 4
-ROBOT_CATEGORY = 0b1
-# Rays see everything but the robot's own body.
+ROBOT_CATEGORY = 0b1                 # the first robot's
 RAY_FILTER = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ ROBOT_CATEGORY)
 
 
@@ -83,6 +83,95 @@ class Surface:
     name: str
 
 
+class Robot:
+    """One e-puck of the world: its body, wheels, odometry, contacts and trail."""
+
+    def __init__(self, world: "World", spec, index: int) -> None:
+        self.spec, self.index, self.world = spec, index, world
+        x, y, yaw = spec.pose
+        r = epuck.BODY_RADIUS
+        self.category = 1 << index
+        self.ray_filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ self.category)
+        self.body = pymunk.Body(epuck.BODY_MASS, pymunk.moment_for_circle(epuck.BODY_MASS, 0, r))
+        self.body.position = (x, y)
+        self.body.angle = yaw
+        self.shape = pymunk.Circle(self.body, r)
+        self.shape.collision_type = ROBOT
+        self.shape.filter = pymunk.ShapeFilter(categories=self.category)
+        self.shape.friction = 0.2
+        self.surface = Surface(ROBOT, np.asarray(spec.color, dtype=float), epuck.BODY_HEIGHT, spec.name or "robot")
+        self.control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self.control.position = (x, y)
+        self.control.angle = yaw
+        pivot = pymunk.PivotJoint(self.control, self.body, (0, 0), (0, 0))
+        pivot.max_bias = 0.0               # velocity matching only: no spring toward the control body
+        pivot.max_force = 3.0              # N: what the wheels can push with
+        gear = pymunk.GearJoint(self.control, self.body, 0.0, 1.0)
+        gear.error_bias = 0.0
+        gear.max_bias = 20.0               # rad/s to correct a heading error
+        gear.max_force = 0.05              # N m
+        world.space.add(self.body, self.shape, self.control, pivot, gear)
+        self.target_shape = next((s for s, f in world.surfaces.items() if spec.target is not None
+                                  and f.name == spec.target), None)
+        self.wheels = np.zeros(2)          # commanded (left, right), rad/s
+        self.odom = tuple(map(float, spec.pose))   # wheel odometry x, y, yaw
+        self.odom_twist = (0.0, 0.0)       # v, omega from the wheels
+        self.collisions = 0                # with walls, blocks and other robots
+        self.touching: set[pymunk.Shape] = set()
+        self.begun: set[pymunk.Shape] = set()
+        self.trail: list[tuple[float, float]] = [self.pose[:2]]
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    @property
+    def pose(self) -> tuple[float, float, float]:
+        x, y = self.body.position
+        return float(x), float(y), float(self.body.angle)
+
+    @property
+    def velocity(self) -> tuple[float, float, float]:
+        """World-frame vx, vy (m/s) and yaw rate (rad/s)."""
+        vx, vy = self.body.velocity
+        return float(vx), float(vy), float(self.body.angular_velocity)
+
+    def target_distance(self) -> float:
+        """Distance (m) from the body edge to the robot's target block; inf without one."""
+        if self.target_shape is None:
+            return math.inf
+        d = self.target_shape.point_query(self.body.position).distance
+        return max(0.0, d - epuck.BODY_RADIUS)
+
+    def set_wheel_speeds(self, left: float, right: float) -> None:
+        m = epuck.MAX_WHEEL_SPEED
+        self.wheels = np.clip(np.array([left, right], dtype=float), -m, m)
+
+    def before_step(self) -> None:
+        self._v, self._omega = epuck.twist_from_wheels(*self.wheels)
+        self._touching_before = set(self.touching)
+        self.begun.clear()
+        self.odom_twist = (self._v, self._omega)
+
+    def drive(self, dt: float) -> None:
+        """One physics sub-step's drive: the control body moves along the robot's heading
+        (a diff drive moves along its own x axis), from the gear joint's target; then the
+        odometry integrates the wheels."""
+        v, omega = self._v, self._omega
+        heading = self.control.angle
+        self.control.velocity = (v * math.cos(heading), v * math.sin(heading))
+        self.control.angular_velocity = omega
+        x, y, th = self.odom
+        mid = th + omega * dt / 2          # midpoint rule: exact for arcs up to O(dt^3)
+        self.odom = (x + v * dt * math.cos(mid), y + v * dt * math.sin(mid), th + omega * dt)
+
+    def after_step(self) -> None:
+        # A contact counts once: when it begins in a step without having been there before.
+        new = {s for s in self.begun if s not in self._touching_before}
+        self.collisions += sum(1 for s in new if self.world.surface(s).kind in (WALL, BLOCK, ROBOT))
+        self.trail.append(self.pose[:2])
+
+
 class World:
     def __init__(self, config: WorldConfig, seed: int = 0, settings: SimSettings = SimSettings()) -> None:
         self.seed = seed
@@ -102,24 +191,35 @@ class World:
         self.space = pymunk.Space()
         self.space.gravity = (0.0, 0.0)
         self.space.damping = 0.02          # floor friction for pushed blocks: keep 2 % of speed per s
-        self.surfaces: dict[pymunk.Shape, Surface] = {}
-        self.target_shape: pymunk.Shape | None = None
+        self.surfaces: dict[pymunk.Shape, Surface] = {}        # walls and blocks (polygons)
+        self.targets: set[str] = {r.target for r in self.config.robots if r.target is not None}
         self._build_arena()
-        self._build_robot()
-        # The camera's caster: every shape but the robot, with its colour and height.
+        self.robots = [Robot(self, spec, i) for i, spec in enumerate(self.config.robots)]
+        self._robot_of = {r.shape: r for r in self.robots}
+        # The camera's caster: every polygon (walls, blocks), with its colour and height;
+        # other robots are added as discs per camera (camera_image).
         polys = list(self.surfaces)
         self._caster = PolygonCaster(polys)
-        self._heights = np.array([self.surfaces[p].height for p in polys])
-        self._colors = np.array([self.surfaces[p].color for p in polys])
-        self.wheels = np.zeros(2)          # commanded (left, right), rad/s
-        self.odom = tuple(map(float, self.config.robot_pose))   # wheel odometry x, y, yaw
-        self.odom_twist = (0.0, 0.0)       # v, omega from the wheels
-        self.collisions = 0
-        self._touching: set[pymunk.Shape] = set()
-        self._begun: set[pymunk.Shape] = set()
-        self.trail: list[tuple[float, float]] = [self.pose[:2]]
-        for kind in (WALL, BLOCK, TARGET):
+        self._heights = np.array([self.surfaces[p].height for p in polys] + [epuck.BODY_HEIGHT] * len(self.robots))
+        self._colors = np.array([self.surfaces[p].color for p in polys] + [r.spec.color for r in self.robots])
+        for kind in (WALL, BLOCK, TARGET, ROBOT):
             self.space.on_collision(ROBOT, kind, begin=self._on_begin, separate=self._on_separate)
+
+    # The first robot's state, as a one-robot world has it.
+    body = property(lambda self: self.robots[0].body)
+    shape = property(lambda self: self.robots[0].shape)
+    control = property(lambda self: self.robots[0].control)
+    wheels = property(lambda self: self.robots[0].wheels)
+    odom = property(lambda self: self.robots[0].odom)
+    odom_twist = property(lambda self: self.robots[0].odom_twist)
+    collisions = property(lambda self: self.robots[0].collisions)
+    trail = property(lambda self: self.robots[0].trail)
+    target_shape = property(lambda self: self.robots[0].target_shape)
+
+    def surface(self, shape: pymunk.Shape) -> Surface:
+        """What a ray hit: a wall, a block or a robot."""
+        s = self.surfaces.get(shape)
+        return s if s is not None else self._robot_of[shape].surface
 
     # ---- construction --------------------------------------------------------------
     def _add_surface(self, shape: pymunk.Shape, kind: int, color, height: float, name: str) -> None:
@@ -145,7 +245,7 @@ class World:
             self._add_block(block)
 
     def _add_block(self, b: Block) -> None:
-        kind = TARGET if b.name == self.config.target else BLOCK
+        kind = TARGET if b.name in self.targets else BLOCK
         if b.movable:
             body = pymunk.Body(b.mass, pymunk.moment_for_box(b.mass, (b.sx, b.sy)))
         else:
@@ -155,71 +255,58 @@ class World:
         shape = pymunk.Poly.create_box(body, (b.sx, b.sy))
         self._add_surface(shape, kind, b.color, b.height, b.name)
         self.space.add(body, shape)
-        if kind == TARGET:
-            self.target_shape = shape
-
-    def _build_robot(self) -> None:
-        x, y, yaw = self.config.robot_pose
-        r = epuck.BODY_RADIUS
-        self.body = pymunk.Body(epuck.BODY_MASS, pymunk.moment_for_circle(epuck.BODY_MASS, 0, r))
-        self.body.position = (x, y)
-        self.body.angle = yaw
-        self.shape = pymunk.Circle(self.body, r)
-        self.shape.collision_type = ROBOT
-        self.shape.filter = pymunk.ShapeFilter(categories=ROBOT_CATEGORY)
-        self.shape.friction = 0.2
-        self.control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        self.control.position = (x, y)
-        self.control.angle = yaw
-        pivot = pymunk.PivotJoint(self.control, self.body, (0, 0), (0, 0))
-        pivot.max_bias = 0.0               # velocity matching only: no spring toward the control body
-        pivot.max_force = 3.0              # N: what the wheels can push with
-        gear = pymunk.GearJoint(self.control, self.body, 0.0, 1.0)
-        gear.error_bias = 0.0
-        gear.max_bias = 20.0               # rad/s to correct a heading error
-        gear.max_force = 0.05              # N m
-        self.space.add(self.body, self.shape, self.control, pivot, gear)
 
     # ---- contacts ------------------------------------------------------------------
     def _on_begin(self, arbiter: pymunk.Arbiter, space, data) -> None:
-        other = arbiter.shapes[1] if arbiter.shapes[0] is self.shape else arbiter.shapes[0]
-        self._begun.add(other)
-        self._touching.add(other)
+        a, b = arbiter.shapes
+        for me, other in ((a, b), (b, a)):
+            robot = self._robot_of.get(me)
+            if robot is not None:
+                robot.begun.add(other)
+                robot.touching.add(other)
 
     def _on_separate(self, arbiter: pymunk.Arbiter, space, data) -> None:
-        other = arbiter.shapes[1] if arbiter.shapes[0] is self.shape else arbiter.shapes[0]
-        self._touching.discard(other)
+        a, b = arbiter.shapes
+        for me, other in ((a, b), (b, a)):
+            robot = self._robot_of.get(me)
+            if robot is not None:
+                robot.touching.discard(other)
 
     # ---- stepping ------------------------------------------------------------------
-    def set_wheel_speeds(self, left: float, right: float) -> None:
-        """Command the wheels (rad/s); clamped to the e-puck's max speed."""
-        m = epuck.MAX_WHEEL_SPEED
-        self.wheels = np.clip(np.array([left, right], dtype=float), -m, m)
+    def set_wheel_speeds(self, left: float, right: float, robot: int = 0) -> None:
+        """Command a robot's wheels (rad/s); clamped to the e-puck's max speed."""
+        self.robots[robot].set_wheel_speeds(left, right)
 
     def step(self) -> None:
-        """Advance one control period."""
-        v, omega = epuck.twist_from_wheels(*self.wheels)
-        touching_before = set(self._touching)
-        self._begun.clear()
-        self.odom_twist = (v, omega)
+        """Advance one control period (every robot)."""
+        for r in self.robots:
+            r.before_step()
         for _ in range(self.substeps):
-            # Drive the control body in the robot's current heading (a diff drive moves
-            # along its own x axis); the heading comes from the gear joint's target.
-            heading = self.control.angle
-            self.control.velocity = (v * math.cos(heading), v * math.sin(heading))
-            self.control.angular_velocity = omega
+            for r in self.robots:
+                r.drive(self.dt)
             self.space.step(self.dt)
-            self._integrate_odometry(v, omega, self.dt)
         self.steps += 1
-        # A contact counts once: when it begins in a step without having been there before.
-        new = {s for s in self._begun if s not in touching_before}
-        self.collisions += sum(1 for s in new if self.surfaces[s].kind in (WALL, BLOCK))
-        self.trail.append(self.pose[:2])
+        for r in self.robots:
+            r.after_step()
 
-    def _integrate_odometry(self, v: float, omega: float, dt: float) -> None:
-        x, y, th = self.odom
-        mid = th + omega * dt / 2          # midpoint rule: exact for arcs up to O(dt^3)
-        self.odom = (x + v * dt * math.cos(mid), y + v * dt * math.sin(mid), th + omega * dt)
+    def _other_robots(self, me: int, origin, angles: np.ndarray, dist: np.ndarray, owner: np.ndarray):
+        """The camera's first hits with the other robots' discs taken in: a ray o + t r meets
+        a disc (c, R) at t = b - sqrt(b^2 - |o - c|^2 + R^2), b = r . (c - o)."""
+        r = np.stack([np.cos(angles), np.sin(angles)], axis=1)           # (n, 2)
+        base = len(self.surfaces)
+        for k, robot in enumerate(self.robots):
+            if k == me:
+                continue
+            q = np.asarray(robot.body.position) - np.asarray(origin)       # (2,)
+            b = r @ q                                                       # (n,)
+            disc = b * b - q @ q + epuck.BODY_RADIUS ** 2
+            with np.errstate(invalid="ignore"):
+                t = np.where(disc >= 0, b - np.sqrt(np.maximum(disc, 0.0)), np.inf)
+            t = np.where(t >= 0, t, np.inf)
+            nearer = t < dist
+            dist = np.where(nearer, t, dist)
+            owner = np.where(nearer, base + k, owner)
+        return dist, owner
 
     # ---- time and ground truth ------------------------------------------------------
     @property
@@ -232,49 +319,41 @@ class World:
 
     @property
     def pose(self) -> tuple[float, float, float]:
-        x, y = self.body.position
-        return float(x), float(y), float(self.body.angle)
+        return self.robots[0].pose
 
     @property
     def velocity(self) -> tuple[float, float, float]:
-        """World-frame vx, vy (m/s) and yaw rate (rad/s)."""
-        vx, vy = self.body.velocity
-        return float(vx), float(vy), float(self.body.angular_velocity)
+        return self.robots[0].velocity
 
-    def target_distance(self) -> float:
-        """Distance (m) from the robot's body edge to the target block; inf without one."""
-        if self.target_shape is None:
-            return math.inf
-        d = self.target_shape.point_query(self.body.position).distance
-        return max(0.0, d - epuck.BODY_RADIUS)
+    def target_distance(self, robot: int = 0) -> float:
+        return self.robots[robot].target_distance()
 
-    def target_reached(self) -> bool:
-        return self.target_distance() <= self.config.reach_distance
+    def target_reached(self, robot: int = 0) -> bool:
+        return self.robots[robot].target_distance() <= self.config.reach_distance
 
     # ---- sensors ------------------------------------------------------------------
-    def _cast(self, x: float, y: float, angle: float, length: float):
-        end = (x + length * math.cos(angle), y + length * math.sin(angle))
-        return self.space.segment_query_first((x, y), end, 0.0, RAY_FILTER)
-
-    def ir_hits(self) -> tuple[np.ndarray, np.ndarray]:
+    def ir_hits(self, robot: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """(8,) distances (m, inf when nothing within the table's range) and (8,) the red
         component of what each ray hit (for Webots' colour scaling)."""
-        bx, by, th = self.pose
+        r = self.robots[robot]
+        bx, by, th = r.pose
         c, s = math.cos(th), math.sin(th)
         dist = np.full(len(epuck.IR_SENSORS), math.inf)
         red = np.ones(len(epuck.IR_SENSORS))
         for i, sensor in enumerate(epuck.IR_SENSORS):
             x = bx + c * sensor.x - s * sensor.y
             y = by + s * sensor.x + c * sensor.y
-            hit = self._cast(x, y, th + sensor.heading, epuck.IR_MAX_RANGE)
+            angle, length = th + sensor.heading, epuck.IR_MAX_RANGE
+            end = (x + length * math.cos(angle), y + length * math.sin(angle))
+            hit = self.space.segment_query_first((x, y), end, 0.0, r.ray_filter)
             if hit is not None:
                 dist[i] = hit.alpha * epuck.IR_MAX_RANGE
-                red[i] = self.surfaces[hit.shape].color[0]
+                red[i] = self.surface(hit.shape).color[0]
         return dist, red
 
-    def read_ir(self) -> "IrReading":
-        """One reading of all eight sensors (one draw of the noise)."""
-        dist, red = self.ir_hits()
+    def read_ir(self, robot: int = 0) -> "IrReading":
+        """One reading of a robot's eight sensors (one draw of the noise)."""
+        dist, red = self.ir_hits(robot)
         d = np.minimum(dist, epuck.IR_MAX_RANGE)
         raw = epuck.ir_raw(d)
         if self.config.ir_color_scaling:
@@ -288,12 +367,14 @@ class World:
         ranges = np.where(np.isfinite(dist), epuck.ir_distance(raw), math.inf).astype(np.float32)
         return IrReading(raw=raw, range=ranges, true_distance=dist)
 
-    def camera_image(self) -> np.ndarray:
-        """(39, 52, 3) uint8 RGB image from the robot's camera."""
-        bx, by, th = self.pose
+    def camera_image(self, robot: int = 0) -> np.ndarray:
+        """(39, 52, 3) uint8 RGB image from a robot's camera."""
+        bx, by, th = self.robots[robot].pose
         origin = (bx + self.camera.x * math.cos(th), by + self.camera.x * math.sin(th))
         self._caster.refresh()
         dist, owner = self._caster.cast(origin, th + self._angles, self._camera_reach)
+        if len(self.robots) > 1:
+            dist, owner = self._other_robots(robot, origin, th + self._angles, dist, owner)
         hit = owner >= 0
         top = np.where(hit, self._heights[owner], 0.0)
         color = np.where(hit[:, None], self._colors[owner], 0.0)

@@ -14,15 +14,24 @@
     camera_noise: 0.0                     # pixel noise std, in 0..255 units
     ir_color_scaling: false               # Webots: IR response times 0.2 + 0.8 * red
     random: {blocks: 6, seed: 3}          # optional: place N blocks and the robot at random
+    robots:                               # optional: several e-pucks (instead of robot/target)
+      - {name: epuck1, pose: [-0.3, -0.3, 0.0], color: gray, target: green}
+      - {name: epuck2, pose: [0.3, -0.3, 3.14], color: [0.3, 0.3, 0.6], target: red}
 
 Colours are a name (`green`, `red`, ...) or [r, g, b] in 0..1.  With `random`, the listed
 blocks are kept where they are, N more blocks of non-target colours are added, the target
 (if it is not among the listed blocks) is added in the target colour, and the robot's start
 is drawn too, all without overlaps; `seed` fixes the layout (without it, the simulator's
 seed does).
+
+With `robots:`, each robot has a name (its ROS namespace), a start pose, a body colour and
+a target block (by name; its colour is what the robot seeks).  `random: {robots: N}` places
+N robots named epuck1..epuckN, each with a target block of its own colour.  A world without
+either has one robot, named "" (no namespace), at `robot.pose` with `target`.
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
@@ -72,9 +81,18 @@ class Wall:
 
 
 @dataclass(frozen=True)
+class RobotSpec:
+    name: str                                   # "" for the one robot of a world without robots:
+    pose: tuple[float, float, float]
+    color: Color = (0.25, 0.25, 0.3)
+    target: str | None = None                   # the name of its target block
+
+
+@dataclass(frozen=True)
 class RandomSpec:
     blocks: int
     seed: int | None
+    robots: int = 0
 
 
 @dataclass(frozen=True)
@@ -95,13 +113,35 @@ class WorldConfig:
     camera_noise: float = 0.0
     ir_color_scaling: bool = False
     random: RandomSpec | None = None
+    robot_specs: tuple[RobotSpec, ...] = ()     # from robots:; empty: one robot from robot/target
 
     def block(self, name: str) -> Block | None:
         return next((b for b in self.blocks if b.name == name), None)
 
+    @property
+    def robots(self) -> tuple[RobotSpec, ...]:
+        """Every robot of the world (one, named "", without a robots: list)."""
+        return self.robot_specs or (RobotSpec("", self.robot_pose, target=self.target),)
+
+    @property
+    def multi_robot(self) -> bool:
+        return bool(self.robot_specs)
+
+
+# Robots in one world: each has a collision category bit of its own (pymunk has 32).
+MAX_ROBOTS = 16
+ROBOT_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+# Colours that seek_node can seek by name: targets of generated robots, in this order.
+ROBOT_TARGETS = ("green", "red", "blue", "yellow", "cyan", "magenta")
+
+
+def color_name(rgb: Color) -> str | None:
+    """The name of a colour given by name in a world file (the first of equal ones)."""
+    return next((name for name, c in COLORS.items() if tuple(c) == tuple(rgb)), None)
+
 
 TOP_KEYS = ("arena", "floor_color", "background_color", "walls", "blocks", "robot", "target",
-            "reach_distance", "camera_noise", "ir_color_scaling", "random")
+            "reach_distance", "camera_noise", "ir_color_scaling", "random", "robots")
 
 
 def default_world_path() -> Path:
@@ -231,15 +271,54 @@ def parse_world(src: Source) -> WorldConfig:
         kw["ir_color_scaling"] = F.boolean(src, "ir_color_scaling", top["ir_color_scaling"])
     if top.get("random") is not None:
         r = F.mapping(src, "random", top["random"])
-        F.check_keys(src, "random", r, ("blocks", "seed"))
+        F.check_keys(src, "random", r, ("blocks", "seed", "robots"))
         seed = r.get("seed")
         n = F.positive_int(src, "random.blocks", r.get("blocks", 5), minimum=0)
         if n + len(blocks) > MAX_BLOCKS:
             raise src.error("random.blocks", f"at most {MAX_BLOCKS} blocks in all, got {len(blocks)} + {n}")
-        kw["random"] = RandomSpec(n, None if seed is None else F.positive_int(src, "random.seed", seed, minimum=0))
+        k = F.positive_int(src, "random.robots", r.get("robots", 0), minimum=0)
+        if k > MAX_ROBOTS:
+            raise src.error("random.robots", f"at most {MAX_ROBOTS} robots, got {k}")
+        if k > len(ROBOT_TARGETS):
+            raise src.error("random.robots", f"at most {len(ROBOT_TARGETS)} generated robots (one target "
+                                             f"colour each: {', '.join(ROBOT_TARGETS)}), got {k}")
+        if k and "robots" in top:
+            raise src.error("random.robots", "give robots: or random.robots, not both")
+        kw["random"] = RandomSpec(n, None if seed is None else F.positive_int(src, "random.seed", seed, minimum=0), k)
+    if top.get("robots") is not None:
+        if "robot" in top or "target" in top:
+            raise src.error("robots", "with robots: each robot has its pose and target; leave out robot: and target:")
+        kw["robot_specs"] = _robots(src, top["robots"])
     cfg = WorldConfig(**kw)
     _check_geometry(src, cfg)
     return cfg
+
+
+def _robots(src: Source, value: Any) -> tuple[RobotSpec, ...]:
+    out: list[RobotSpec] = []
+    items = _list(src, "robots", value, MAX_ROBOTS)
+    if not items:
+        raise src.error("robots", "an empty list: give at least one robot (or leave robots: out)")
+    for i, raw in enumerate(items):
+        p = f"robots.{i}"
+        r = F.mapping(src, p, raw)
+        F.check_keys(src, p, r, ("name", "pose", "color", "target"))
+        name = F.text(src, f"{p}.name", r.get("name", f"epuck{i + 1}"))
+        if not ROBOT_NAME.fullmatch(name):
+            raise src.error(f"{p}.name", f"'{name}' is not a ROS name (letters, digits and _, not starting "
+                                         f"with a digit): it is the robot's namespace")
+        if any(o.name == name for o in out):
+            raise src.error(f"{p}.name", f"two robots are named '{name}'")
+        if "pose" not in r:
+            raise src.error(f"{p}.pose", "missing 'pose' ([x, y] or [x, y, yaw])")
+        pose = r["pose"]
+        if isinstance(pose, list) and len(pose) == 2:
+            pose = [*pose, 0.0]
+        target = r.get("target")
+        out.append(RobotSpec(name, _vector(src, f"{p}.pose", pose, 3, "[x, y] or [x, y, yaw]"),
+                             _color(src, f"{p}.color", r.get("color", [0.25, 0.25, 0.3])),
+                             None if target is None else F.text(src, f"{p}.target", target)))
+    return tuple(out)
 
 
 def _list(src: Source, path: str, value: Any, most: int) -> list:
@@ -258,19 +337,26 @@ def _check_geometry(src: Source, cfg: WorldConfig) -> None:
         if not (-hw < b.x < hw and -hh < b.y < hh):
             raise src.error(f"blocks.{i}.pose", f"block '{b.name}' at ({b.x}, {b.y}) is outside "
                                                 f"the {cfg.arena_width} x {cfg.arena_height} m arena")
-    x, y, _ = cfg.robot_pose
-    if cfg.random is None:
-        if not (-hw + BODY_RADIUS < x < hw - BODY_RADIUS and -hh + BODY_RADIUS < y < hh - BODY_RADIUS):
-            raise src.error("robot.pose", f"the robot at ({x}, {y}) does not fit inside the arena")
-        for b in cfg.blocks:
-            if _box_distance(b, x, y) < BODY_RADIUS:
-                raise src.error("robot.pose", f"the robot at ({x}, {y}) overlaps block '{b.name}'")
-        for i, w in enumerate(cfg.walls):
-            if _segment_distance(w, x, y) < BODY_RADIUS + w.thickness / 2:
-                raise src.error("robot.pose", f"the robot at ({x}, {y}) overlaps wall {i}")
-    if cfg.target is not None and cfg.block(cfg.target) is None and cfg.random is None:
-        raise src.error("target", f"no block named '{cfg.target}'"
-                                  f"{did_you_mean(cfg.target, [b.name for b in cfg.blocks])}")
+    if cfg.random is None or cfg.multi_robot:
+        for k, robot in enumerate(cfg.robots):
+            field = f"robots.{k}.pose" if cfg.multi_robot else "robot.pose"
+            x, y, _ = robot.pose
+            if not (-hw + BODY_RADIUS < x < hw - BODY_RADIUS and -hh + BODY_RADIUS < y < hh - BODY_RADIUS):
+                raise src.error(field, f"the robot at ({x}, {y}) does not fit inside the arena")
+            for b in cfg.blocks:
+                if _box_distance(b, x, y) < BODY_RADIUS:
+                    raise src.error(field, f"the robot at ({x}, {y}) overlaps block '{b.name}'")
+            for i, w in enumerate(cfg.walls):
+                if _segment_distance(w, x, y) < BODY_RADIUS + w.thickness / 2:
+                    raise src.error(field, f"the robot at ({x}, {y}) overlaps wall {i}")
+            for other in cfg.robots[:k]:
+                if np.hypot(x - other.pose[0], y - other.pose[1]) < 2 * BODY_RADIUS:
+                    raise src.error(field, f"the robot at ({x}, {y}) overlaps robot '{other.name}'")
+    names = [b.name for b in cfg.blocks]
+    for k, robot in enumerate(cfg.robots):
+        if robot.target is not None and cfg.block(robot.target) is None and (cfg.random is None or cfg.multi_robot):
+            raise src.error(f"robots.{k}.target" if cfg.multi_robot else "target",
+                            f"no block named '{robot.target}'{did_you_mean(robot.target, names)}")
 
 
 def _box_distance(b: Block, x: float, y: float) -> float:
@@ -297,6 +383,7 @@ def with_seed_layout(cfg: WorldConfig, rng: np.random.Generator) -> WorldConfig:
     hw, hh = cfg.arena_width / 2, cfg.arena_height / 2
     margin = cfg.wall_thickness / 2 + 0.01
     placed = [(b.x, b.y, 0.5 * float(np.hypot(b.sx, b.sy))) for b in cfg.blocks]
+    placed += [(r.pose[0], r.pose[1], BODY_RADIUS) for r in cfg.robot_specs]     # listed robots stay
     blocks = list(cfg.blocks)
     target_color = COLORS["green"]
     palette = [c for name, c in COLORS.items()
@@ -312,16 +399,33 @@ def with_seed_layout(cfg: WorldConfig, rng: np.random.Generator) -> WorldConfig:
         raise InputError("cannot place everything without overlaps: too many blocks for the arena",
                          file=cfg.file, path="random.blocks")
 
-    need_target = cfg.target is not None and cfg.block(cfg.target) is None
     size = 0.08
     radius = size * 0.71                 # half the block's diagonal, rounded up
-    for i in range(cfg.random.blocks + int(need_target)):
-        is_target = need_target and i == cfg.random.blocks
+    k = cfg.random.robots
+    if k:
+        # one target per robot, in the seekable colours; the other blocks in colours none seeks
+        targets = [(name, COLORS[name]) for name in ROBOT_TARGETS[:k]]
+        palette = [c for c in palette if c not in [t for _, t in targets]]
+    elif cfg.target is not None and cfg.block(cfg.target) is None:
+        targets = [(cfg.target, target_color)]
+    else:
+        targets = []
+    for i in range(cfg.random.blocks + len(targets)):
+        j = i - cfg.random.blocks                  # >= 0: a target
         x, y = place(radius, 0.08)
-        name = cfg.target if is_target else f"random{i}"
-        color = target_color if is_target else palette[int(rng.integers(len(palette)))]
+        name = targets[j][0] if j >= 0 else f"random{i}"
+        color = targets[j][1] if j >= 0 else palette[int(rng.integers(len(palette)))]
         blocks.append(Block(name, x, y, float(rng.uniform(-np.pi, np.pi)), size, size, color))
         placed.append((x, y, radius))
-    x, y = place(BODY_RADIUS, 0.1)
-    pose = (x, y, float(rng.uniform(-np.pi, np.pi)))
-    return replace(cfg, blocks=tuple(blocks), robot_pose=pose, random=None)
+    if cfg.robot_specs:
+        return replace(cfg, blocks=tuple(blocks), random=None)
+    if not k:
+        x, y = place(BODY_RADIUS, 0.1)
+        pose = (x, y, float(rng.uniform(-np.pi, np.pi)))
+        return replace(cfg, blocks=tuple(blocks), robot_pose=pose, random=None)
+    robots = []
+    for i in range(k):
+        x, y = place(BODY_RADIUS, 0.1)
+        placed.append((x, y, BODY_RADIUS))
+        robots.append(RobotSpec(f"epuck{i + 1}", (x, y, float(rng.uniform(-np.pi, np.pi))), target=targets[i][0]))
+    return replace(cfg, blocks=tuple(blocks), robot_specs=tuple(robots), random=None)

@@ -279,5 +279,6 @@ def test_standalone_record_stops_after_its_duration_with_the_topics_it_was_given
     counts = Counter(m.topic for m in bag.read_bag(folder))
     assert set(counts) == {"/ps0", "/sim/ground_truth", "/odom", "/clock", "/tf", "/tf_static"}
     meta = yaml.safe_load((folder / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    assert 2.0e9 <= meta["duration"]["nanoseconds"] <= 2.2e9          # sim time, first to last message
-    assert counts["/ps0"] >= 20                                      # 2 s at 15.6 frames/s
+    assert meta["duration"]["nanoseconds"] >= 2.0e9                   # sim time, first to last message
+    span = stamps_of(folder, "/ps0")
+    assert span[-1] - span[0] >= 1.9e9 and counts["/ps0"] >= 29       # 2 s at 15.6 frames/s, every frame

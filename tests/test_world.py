@@ -198,7 +198,8 @@ def test_the_default_world_is_the_reports_arena():
     ("blocks:\n  - {pose: [3, 0]}\n", "blocks.0.pose", 2, "outside"),
     ("robot: {pose: [0, 0]}\ntarget: gren\nblocks:\n  - {name: green, pose: [0.3, 0]}\n", "target", 2,
      "did you mean 'green'"),
-    ("robots: {pose: [0, 0]}\n", "robots", 1, "did you mean 'robot'"),
+    ("robt: {pose: [0, 0]}\n", "robt", 1, "did you mean 'robot'"),
+    ("robots: {pose: [0, 0]}\n", "robots", 1, "expected a list"),
 ])
 def test_bad_world_files(text, path, line, words):
     with pytest.raises(InputError) as err:

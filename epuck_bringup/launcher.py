@@ -95,13 +95,25 @@ class Child:
             self._reader.join(timeout=2.0)
 
 
-def node_commands(args: argparse.Namespace) -> list[Child]:
-    """One child per row of the system table, with this run's parameters."""
+def node_commands(args: argparse.Namespace, config) -> list[Child]:
+    """One child per row of the system table, with this run's parameters; in a world with
+    several robots, the controller rows once per robot, in its namespace."""
+    from .system import target_color
     run = RunOptions(world=args.world, seed=args.seed, rtf=args.rtf, lockstep=args.lockstep,
                      free_run=args.free_run, cmd_vel_stamped=args.cmd_vel_stamped, start_paused=True)
     params = str(Path(args.params_file).resolve()) if args.params_file else None
-    return [Child(spec.package, [sys.executable, "-m", spec.package] + ros_args(spec, run, args.namespace, params))
-            for spec in SYSTEM]
+    children = []
+    for spec in SYSTEM:
+        if spec.per_robot and config.multi_robot:
+            for robot in config.robots:
+                ns = f"{args.namespace.rstrip('/')}/{robot.name}"
+                extra = spec.robot_params(target_color(config, robot))
+                children.append(Child(f"{robot.name}/{spec.package}", [sys.executable, "-m", spec.package]
+                                      + ros_args(spec, run, ns, params, extra)))
+        else:
+            children.append(Child(spec.package, [sys.executable, "-m", spec.package]
+                                  + ros_args(spec, run, args.namespace, params)))
+    return children
 
 
 class Starter:
@@ -130,10 +142,11 @@ class Starter:
     def _ready(self) -> bool:
         m, t = self.monitor, self.topics
         ns = m.get_namespace().rstrip("/")
+        prefixes = [f"{ns}/{name}/" if name else f"{ns}/" for name in m.robots]
         return (m.last_ns is not None                 # the monitor has the first frame (sent while paused)
-                and m.count_subscribers(f"{ns}/{t.IR['ps0']}") > 0
-                and m.count_subscribers(f"{ns}/{t.CAMERA_IMAGE}") > 0
-                and m.count_publishers(f"{ns}/{t.CMD_VEL}") > 0
+                and all(m.count_subscribers(f"{p}{t.IR['ps0']}") > 0
+                        and m.count_subscribers(f"{p}{t.CAMERA_IMAGE}") > 0
+                        and m.count_publishers(f"{p}{t.CMD_VEL}") > 0 for p in prefixes)
                 and self.client.service_is_ready()
                 and all(ready() for ready in self.also_ready))
 
@@ -152,19 +165,32 @@ class Starter:
             say("launch", "every node is up: the simulation runs")
 
 
-def write_report(folder: Path, outcome, world: str | None, seed: int) -> tuple[Path, Path]:
+COLUMNS = ["t_s", "x_m", "y_m", "yaw_rad"]
+
+
+def write_report(folder: Path, outcomes: dict, world: str | None, seed: int) -> tuple[Path, Path]:
+    """metrics.json, trajectory.json and trajectory.png of a run; `outcomes` by robot name.
+    One robot: its metrics at the top level.  Several: a `robots` list of them, each with
+    its `name`, and the trajectories likewise."""
     from epuck_sim_node.world import World
     from epuck_sim_node.world_config import load_world
 
     from .trajectory_figure import draw
 
-    metrics = outcome.metrics()
+    names = list(outcomes)
+    if names == [""]:
+        o = outcomes[""]
+        metrics = o.metrics()
+        trajectory = {"columns": COLUMNS, "rows": o.trajectory, "collisions": o.collision_points}
+    else:
+        metrics = {"robots": [{"name": n, **o.metrics()} for n, o in outcomes.items()], "seed": seed,
+                   "world": next(iter(outcomes.values())).world}
+        trajectory = {"columns": COLUMNS, "robots": [{"name": n, "rows": o.trajectory, "collisions": o.collision_points}
+                                                     for n, o in outcomes.items()]}
     metrics_file = atomic.write_text(folder / "metrics.json", json.dumps(metrics, indent=2) + "\n")
-    atomic.write_text(folder / "trajectory.json", json.dumps(
-        {"columns": ["t_s", "x_m", "y_m", "yaw_rad"], "rows": outcome.trajectory,
-         "collisions": outcome.collision_points}) + "\n")
+    atomic.write_text(folder / "trajectory.json", json.dumps(trajectory) + "\n")
     world_obj = World(load_world(world), seed=seed)       # the same layout the simulator built
-    return metrics_file, draw(world_obj, outcome, folder / "trajectory.png")
+    return metrics_file, draw(world_obj, list(outcomes.values()), folder / "trajectory.png", names)
 
 
 def summary_line(o) -> str:
@@ -194,6 +220,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-respawn", dest="respawn", action="store_false", help="do not restart nodes that die")
     p.add_argument("--params-file", help="ROS 2 parameter file (YAML keyed by node name, each with "
                                          "ros__parameters) passed to every node; the launcher's own options win")
+    p.add_argument("--robots", type=int, metavar="N",
+                   help="N robots (epuck1..epuckN, each in its namespace, each seeking its own colour) in a "
+                        "generated world; with --world, use the robots: that file lists")
     p.add_argument("--record", metavar="DIR", help="record every topic, /tf and /tf_static into a new rosbag2 "
                                                    "folder (MCAP), as ros2 bag record -a -s mcap")
     p.add_argument("--foxglove", nargs="?", type=int, const=8765, metavar="PORT",
@@ -233,6 +262,12 @@ def check_args(args: argparse.Namespace) -> str | None:
             folder = folder.parent
         if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
             return f"--report: cannot write in {folder}"
+    if args.robots is not None:
+        from epuck_sim_node.world_config import ROBOT_TARGETS
+        if args.world:
+            return "--robots: give --world (its robots: list) or --robots N (a generated world), not both"
+        if not 1 <= args.robots <= len(ROBOT_TARGETS):
+            return f"--robots: 1..{len(ROBOT_TARGETS)} robots (one target colour each), got {args.robots}"
     if args.foxglove is not None:
         from .live_view import check_port
         problem = check_port(args.foxglove)
@@ -293,9 +328,9 @@ def supervise(children: list[Child], monitor, starter: Starter, executor, args, 
     while not stop.is_set():
         executor.spin_once(timeout_sec=0.05)
         starter.poll(children[0])
-        o = monitor.outcome
-        if args.until_target and o.reached_target:
-            say("launch", f"target reached at t = {o.time_to_target_s:.2f} s")
+        if args.until_target and monitor.all_reached:
+            times = ", ".join(f"{n + ' ' if n else ''}at t = {o.time_to_target_s:.2f} s" for n, o in monitor.outcomes.items())
+            say("launch", f"target reached {times}")
             return 0
         if args.duration is not None and monitor.sim_time >= args.duration:
             say("launch", f"{args.duration:g} s of sim time done")
@@ -337,6 +372,24 @@ def after_exit(code: int, restarts: int, respawn: bool) -> tuple[str, float]:
     return "restart", RESPAWN_DELAY * 2 ** restarts
 
 
+ROBOTS_WORLD = """\
+# {n} e-pucks, each with a target block of its own colour, placed from seed {seed}
+# (python -m epuck_bringup --robots {n} --seed {seed})
+arena: {{width: {side}, height: {side}, wall_thickness: 0.02, wall_height: 0.1}}
+random: {{blocks: {blocks}, robots: {n}, seed: {seed}}}
+"""
+
+
+def generated_world(n: int, seed: int) -> Path:
+    """The world of `--robots N`: a 1 m arena for one or two robots, 1.5 m for more."""
+    import tempfile
+    folder = Path(tempfile.mkdtemp(prefix="epuck_robots_"))
+    side = 1.0 if n <= 2 else 1.5
+    path = folder / f"robots_{n}_seed_{seed}.yml"
+    path.write_text(ROBOTS_WORLD.format(n=n, seed=seed, side=side, blocks=4 if n <= 2 else 6))
+    return path
+
+
 def start_recorder(args, executor):
     """The recorder of `--record`, in the launcher's process, on sim time."""
     from .recorder import Recorder
@@ -363,6 +416,9 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     if args.namespace and not args.namespace.startswith("/"):
         args.namespace = "/" + args.namespace
+    if args.robots is not None:
+        args.world = str(generated_world(args.robots, args.seed))
+        say("launch", f"{args.robots} robots in a generated world: {args.world}")
     keep_dds_local(DEFAULT_DOMAIN)
     say("launch", f"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']}, "
                   f"ROS_AUTOMATIC_DISCOVERY_RANGE={os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']}")
@@ -386,9 +442,13 @@ def main(argv: list[str] | None = None) -> int:
 
     from .monitor import RunMonitor
 
-    children = node_commands(args)
+    from epuck_sim_node.world import World
+    from epuck_sim_node.world_config import load_world
+    config = World(load_world(args.world), seed=args.seed).config       # robots placed as the simulator will
+    children = node_commands(args, config)
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-    monitor = RunMonitor(args.world or "default", args.seed, namespace=args.namespace or None)
+    monitor = RunMonitor(args.world or "default", args.seed, tuple(r.name for r in config.robots),
+                         namespace=args.namespace or None)
     executor = make_executor()
     executor.add_node(monitor)
     recorder = view = None
@@ -421,7 +481,7 @@ def main(argv: list[str] | None = None) -> int:
         stop_children(children)
         for _ in range(5):                   # drain what the simulator sent last
             executor.spin_once(timeout_sec=0.01)
-        outcome = monitor.finish()
+        monitor.finish()
         if view is not None:
             executor.remove_node(view)
             view.destroy_node()
@@ -438,10 +498,11 @@ def main(argv: list[str] | None = None) -> int:
         print(next((c.last_error for c in children if c.last_error), "error: a node stopped on bad input"),
               file=sys.stderr)
         return BAD_INPUT
-    say("launch", summary_line(outcome))
+    for name, o in monitor.outcomes.items():
+        say("launch", (f"{name}: " if name else "") + summary_line(o))
     if failed:
         return failed
     if args.report:
-        metrics, picture = write_report(Path(args.report), outcome, args.world, args.seed)
+        metrics, picture = write_report(Path(args.report), monitor.outcomes, args.world, args.seed)
         say("launch", f"wrote {metrics}, {Path(args.report) / 'trajectory.json'} and the picture {picture}")
-    return 1 if args.until_target and not outcome.reached_target else 0
+    return 1 if args.until_target and not monitor.all_reached else 0

@@ -1,4 +1,5 @@
-"""The launcher's observer: it follows the run on the simulator's ground-truth topics."""
+"""The launcher's observer: it follows the run on the simulator's ground-truth topics,
+for every robot of the world (each under its namespace when the world has several)."""
 from __future__ import annotations
 
 import time
@@ -18,51 +19,73 @@ TRAJECTORY_QOS = QoSProfile(depth=1000)
 
 
 class RunMonitor(Node):
-    def __init__(self, world: str, seed: int, **kwargs) -> None:
+    def __init__(self, world: str, seed: int, robots: tuple[str, ...] = ("",), **kwargs) -> None:
+        """`robots`: the robots' names ("" for the one robot of a world without robots:)."""
         super().__init__("epuck_run_monitor", **kwargs)
-        self.world, self.seed = world, seed
-        self.outcome = Outcome(world=world, seed=seed)
-        self.last_ns: int | None = None
+        self.world, self.seed, self.robots = world, seed, tuple(robots)
+        self.outcomes = {name: Outcome(world=world, seed=seed) for name in self.robots}
+        self._last = {name: None for name in self.robots}        # newest stamp per robot
         self._t0 = time.monotonic()
         # Readers of the simulator's own reliable topics: no mismatch possible, so no event
         # handlers to wait on (see epuck_common.qos).
         quiet = qos.no_event_handlers_sub
-        self.truth_sub = self.create_subscription(Odometry, topics.SIM_GROUND_TRUTH, self._on_truth, TRAJECTORY_QOS,
-                                                  event_callbacks=quiet())
-        self.create_subscription(UInt32, topics.SIM_COLLISIONS, self._on_collisions, TRAJECTORY_QOS,
-                                 event_callbacks=quiet())
-        self.create_subscription(Bool, topics.SIM_TARGET_REACHED, self._on_reached, TRAJECTORY_QOS,
-                                 event_callbacks=quiet())
+        for name in self.robots:
+            prefix = f"{name}/" if name else ""
+            self.create_subscription(Odometry, prefix + topics.SIM_GROUND_TRUTH,
+                                     lambda m, n=name: self._on_truth(n, m), TRAJECTORY_QOS, event_callbacks=quiet())
+            self.create_subscription(UInt32, prefix + topics.SIM_COLLISIONS,
+                                     lambda m, n=name: self.outcomes[n].count_collisions(int(m.data)),
+                                     TRAJECTORY_QOS, event_callbacks=quiet())
+            self.create_subscription(Bool, prefix + topics.SIM_TARGET_REACHED,
+                                     lambda m, n=name: self._on_reached(n, m), TRAJECTORY_QOS, event_callbacks=quiet())
+
+    @property
+    def outcome(self) -> Outcome:
+        """The first robot's (the only one's, in a one-robot world)."""
+        return self.outcomes[self.robots[0]]
+
+    @property
+    def last_ns(self) -> int | None:
+        """The newest frame every robot has been seen in (None before the first)."""
+        stamps = list(self._last.values())
+        return None if any(s is None for s in stamps) else min(stamps)
 
     @property
     def sim_time(self) -> float:
         return 0.0 if self.last_ns is None else self.last_ns * 1e-9
 
-    def _on_truth(self, msg: Odometry) -> None:
+    @property
+    def all_reached(self) -> bool:
+        return all(o.reached_target for o in self.outcomes.values())
+
+    def _on_truth(self, name: str, msg: Odometry) -> None:
         t = stamp_ns(msg.header.stamp)
-        if self.last_ns is not None and t < self.last_ns:
+        last = self._last[name]
+        if last is not None and t < last:
             # The simulator was restarted: its run begins again at t = 0.
             self.get_logger().warn("the simulator restarted: the run starts over")
-            self.outcome = Outcome(world=self.world, seed=self.seed)
-        if self.last_ns is not None and t == self.last_ns:
+            self.outcomes = {n: Outcome(world=self.world, seed=self.seed) for n in self.robots}
+            self._last = {n: None for n in self.robots}
+        if last is not None and t == last:
             return                                   # a lockstep frame sent again
-        self.last_ns = t
+        self._last[name] = t
         p = msg.pose.pose
-        self.outcome.record(t * 1e-9, p.position.x, p.position.y, quaternion_yaw(p.orientation))
-        self.outcome.sim_time_s = t * 1e-9
+        out = self.outcomes[name]
+        out.record(t * 1e-9, p.position.x, p.position.y, quaternion_yaw(p.orientation))
+        out.sim_time_s = t * 1e-9
 
-    def _on_collisions(self, msg: UInt32) -> None:
-        self.outcome.count_collisions(int(msg.data))
-
-    def _on_reached(self, msg: Bool) -> None:
-        if msg.data and not self.outcome.reached_target:
-            self.outcome.reached_target = True
-            self.outcome.time_to_target_s = self.sim_time
+    def _on_reached(self, name: str, msg: Bool) -> None:
+        out = self.outcomes[name]
+        if msg.data and not out.reached_target:
+            out.reached_target = True
+            out.time_to_target_s = out.sim_time_s
 
     def restart_wall_clock(self) -> None:
         """The run's wall time counts from now (the simulator was waiting for the nodes)."""
         self._t0 = time.monotonic()
 
     def finish(self) -> Outcome:
-        self.outcome.wall_time_s = time.monotonic() - self._t0
+        wall = time.monotonic() - self._t0
+        for out in self.outcomes.values():
+            out.wall_time_s = wall
         return self.outcome

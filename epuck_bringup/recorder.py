@@ -36,6 +36,7 @@ class Recorder(Node):
         self.bag = bag.BagWriter(path)           # raises InputError for a bad folder
         self.duration_ns = None if duration is None else int(duration * 1e9)
         self.first_ns: int | None = None
+        self._seen: set[str] = set()
         self.finished = False                   # run_node stops when True (--duration)
         self.tap = TopicTap(self, self._on_message, self._on_topic, topic_names)
         self.odom_topic, self.truth_topic = self.tap.resolve(topics.ODOM), self.tap.resolve(topics.SIM_GROUND_TRUTH)
@@ -61,10 +62,12 @@ class Recorder(Node):
         if topic == topics.CLOCK and self.sim_time:
             self.clock_ns = stamp_ns(deserialize_message(raw, Clock).clock)
         now = self.clock_ns if self.sim_time else self.get_clock().now().nanoseconds
-        if self.first_ns is None and (self.tap.wanted is None or self.tap.ready(self.tap.wanted)):
+        if self.first_ns is None:
             # --duration counts from the first message, or, with topics named, from when
-            # every one of them is being recorded
-            self.first_ns = now
+            # every one of them has delivered one
+            self._seen.add(topic)
+            if self.tap.wanted is None or self._seen >= self.tap.wanted:
+                self.first_ns = now
         self.bag.write(topic, now, raw)
         if topic == self.odom_topic or topic == self.truth_topic:
             self._pose(topic, raw, now)

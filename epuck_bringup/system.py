@@ -34,6 +34,9 @@ class NodeSpec:
     node_class: str                                  # "module:Class", a Node taking **kwargs
     sim_time: bool                                   # runs on the simulator's /clock
     params: Callable[[RunOptions], dict[str, Any]]   # its parameters for a run
+    per_robot: bool = False                          # one per robot, in the robot's namespace
+    # its parameters for one robot of a world with several: (target colour) -> params
+    robot_params: Callable[[str | None], dict[str, Any]] = lambda color: {}
 
     def parameters(self, run: RunOptions) -> dict[str, Any]:
         p = dict(self.params(run))
@@ -56,11 +59,24 @@ def _sim(run: RunOptions) -> dict[str, Any]:
 
 SYSTEM: tuple[NodeSpec, ...] = (
     NodeSpec("epuck_sim", "epuck_sim_node", "epuck_sim_node.sim_node:EpuckSimNode", False, _sim),
-    NodeSpec("avoid_node", "avoid_node", "avoid_node.avoid_node:AvoidNode", True, lambda run: {}),
-    NodeSpec("seek_node", "seek_node", "seek_node.seek_node:SeekNode", True, lambda run: {}),
+    NodeSpec("avoid_node", "avoid_node", "avoid_node.avoid_node:AvoidNode", True, lambda run: {}, per_robot=True),
+    NodeSpec("seek_node", "seek_node", "seek_node.seek_node:SeekNode", True, lambda run: {}, per_robot=True,
+             robot_params=lambda color: {"target_color": color} if color else {}),
     NodeSpec("arbiter_node", "arbiter_node", "arbiter_node.arbiter_node:ArbiterNode", True,
-             lambda run: {"cmd_vel_stamped": run.cmd_vel_stamped}),
+             lambda run: {"cmd_vel_stamped": run.cmd_vel_stamped}, per_robot=True),
 )
+
+
+def target_color(config, robot) -> str | None:
+    """What a robot's seek node seeks: its target block's colour, by name if seek_node
+    knows the name, else as 'r,g,b'; None without a target."""
+    from epuck_sim_node.world_config import color_name
+    from seek_node.preprocess import TARGET_COLORS
+    block = config.block(robot.target) if robot.target else None
+    if block is None:
+        return None
+    name = color_name(block.color)
+    return name if name in TARGET_COLORS else ",".join(f"{c:g}" for c in block.color)
 
 
 def yaml_value(value: Any) -> str:
@@ -75,11 +91,12 @@ def yaml_value(value: Any) -> str:
     return "'" + str(value).replace("'", "''") + "'"
 
 
-def ros_args(spec: NodeSpec, run: RunOptions, namespace: str = "", params_file: str | None = None) -> list[str]:
+def ros_args(spec: NodeSpec, run: RunOptions, namespace: str = "", params_file: str | None = None,
+             extra: dict[str, Any] | None = None) -> list[str]:
     """`--ros-args [--params-file F] -p k:=v ... [-r __ns:=NS]` for one node of a run (a
-    `-p` wins over the file, as in ROS 2)."""
+    `-p` wins over the file, as in ROS 2); `extra`: more parameters (a robot's own)."""
     args = ["--ros-args"] + (["--params-file", params_file] if params_file else [])
-    for name, value in spec.parameters(run).items():
+    for name, value in {**spec.parameters(run), **(extra or {})}.items():
         args += ["-p", f"{name}:={yaml_value(value)}"]
     if namespace:
         args += ["-r", f"__ns:={namespace}"]

@@ -37,13 +37,16 @@ class Simulation:
     def __init__(self, config: WorldConfig, seed: int = 0, settings: SimSettings = SimSettings(),
                  stepper: StepperConfig = StepperConfig()) -> None:
         self.config, self.settings = config, settings
-        self.stepper = Steppers(stepper, len(config.robots))
+        self.stepper_config = stepper
+        self.stepper: Steppers | None = None
         self.reset(seed)
 
     def reset(self, seed: int) -> None:
         """Back to the start of the world, with new noise from `seed`."""
         self.seed = seed
         self.world = World(self.config, seed=seed, settings=self.settings)
+        if self.stepper is None or len(self.stepper.each) != len(self.world.robots):
+            self.stepper = Steppers(self.stepper_config, len(self.world.robots))   # a generated world's robots
         self.stepper.restart()
 
     def frame(self, robot: int = 0) -> Frame:

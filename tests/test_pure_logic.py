@@ -226,7 +226,7 @@ def test_a_report_places_each_collision_and_draws_the_run(tmp_path):
     world = write_worlds(tmp_path, 0, 4)[3]
     out = run_fast(world, episode_seed(0, 3), BraitenbergController())
     assert out.collisions > 0                               # this layout has some
-    metrics, picture = write_report(tmp_path / "r", out, str(world), episode_seed(0, 3))
+    metrics, picture = write_report(tmp_path / "r", {"": out}, str(world), episode_seed(0, 3))
     doc = json.loads((tmp_path / "r" / "trajectory.json").read_text())
     assert len(doc["collisions"]) == json.loads(metrics.read_text())["collisions"] == out.collisions
     assert all(any(abs(t - row[0]) < 1e-9 for row in doc["rows"]) for t, _, _ in doc["collisions"])

@@ -1,0 +1,185 @@
+"""Several e-pucks in one world: world files, mutual sensing, collisions, namespaced topics,
+lockstep over every robot, and the launcher with --robots."""
+from __future__ import annotations
+
+import json
+import math
+import textwrap
+
+import numpy as np
+import pytest
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import Range
+
+from epuck_common import epuck, qos
+from epuck_sim_node.simulation import Simulation
+from epuck_sim_node.world import World
+from epuck_sim_node.world_config import ROBOT_TARGETS, load_world, parse_world
+from launch_helpers import Launched
+from safeio.errors import InputError
+from safeio.yamlfile import parse_yaml
+
+FACING = """\
+arena: {width: 1.0, height: 1.0}
+blocks:
+  - {name: green, pose: [0.4, 0.4], color: green}
+  - {name: red, pose: [-0.4, 0.4], color: red}
+robots:
+  - {name: left, pose: [-0.05, 0.0, 0.0], color: magenta, target: green}
+  - {name: right, pose: [0.05, 0.0, 3.14159265], color: cyan, target: red}
+"""
+
+
+def world_of(text: str, seed: int = 0, **settings) -> World:
+    return World(parse_world(parse_yaml(textwrap.dedent(text), "robots.yml")), seed=seed)
+
+
+def test_a_world_lists_robots_with_names_poses_colours_and_targets():
+    w = world_of(FACING)
+    assert [r.name for r in w.robots] == ["left", "right"]
+    assert [r.spec.target for r in w.robots] == ["green", "red"]
+    assert w.robots[1].pose[:2] == pytest.approx((0.05, 0.0))
+    # each robot's target is its own block
+    # the left robot's target is green at (0.4, 0.4): corner (0.36, 0.36), its edge 0.037 nearer
+    assert w.robots[0].target_distance() == pytest.approx(math.hypot(0.41, 0.36) - 0.037, abs=1e-6)
+    assert w.robots[0].target_shape is not w.robots[1].target_shape
+
+
+def test_a_world_without_robots_has_one_nameless_robot_as_before():
+    w = World(load_world(None), seed=0)
+    assert [r.name for r in w.robots] == [""] and not w.config.multi_robot
+
+
+@pytest.mark.parametrize("text, path, words", [
+    ("robots: []\n", "robots", "at least one robot"),
+    ("robots:\n  - {name: a, pose: [0, 0]}\n  - {name: a, pose: [0.3, 0]}\n", "robots.1.name", "two robots are named 'a'"),
+    ("robots:\n  - {name: 1st, pose: [0, 0]}\n", "robots.0.name", "not a ROS name"),
+    ("robots:\n  - {name: a, pose: [0, 0]}\n  - {name: b, pose: [0.05, 0]}\n", "robots.1.pose", "overlaps robot 'a'"),
+    ("robots:\n  - {name: a, pose: [0, 0], target: gren}\nblocks:\n  - {name: green, pose: [0.3, 0]}\n",
+     "robots.0.target", "did you mean 'green'"),
+    ("robot: {pose: [0, 0]}\nrobots:\n  - {name: a, pose: [0.2, 0]}\n", "robots", "leave out robot: and target:"),
+    ("random: {robots: 7}\n", "random.robots", "at most 6 generated robots"),
+])
+def test_bad_robot_lists_are_one_line_naming_the_field(text, path, words):
+    with pytest.raises(InputError) as err:
+        parse_world(parse_yaml(text, "w.yml"))
+    assert "w.yml:" in str(err.value) and f" {path}:" in str(err.value) and words in str(err.value)
+
+
+def test_random_robots_each_get_a_target_of_their_own_colour():
+    w = world_of("arena: {width: 1.5, height: 1.5}\nrandom: {blocks: 5, robots: 4, seed: 3}\n")
+    assert [r.name for r in w.robots] == ["epuck1", "epuck2", "epuck3", "epuck4"]
+    assert [r.spec.target for r in w.robots] == list(ROBOT_TARGETS[:4])
+    targets = {r.target_shape for r in w.robots}
+    assert len(targets) == 4 and None not in targets
+    others = [b.color for b in w.config.blocks if b.name not in ROBOT_TARGETS]
+    assert len(others) == 5 and not {tuple(c) for c in others} & {tuple(w.surfaces[t].color) for t in targets}
+    # nobody overlaps: robots among themselves and with blocks
+    for i, a in enumerate(w.robots):
+        for b in w.robots[:i]:
+            assert math.dist(a.pose[:2], b.pose[:2]) > 2 * epuck.BODY_RADIUS
+
+
+def test_robots_see_each_other_with_ir_and_camera():
+    w = world_of(FACING)
+    for i in range(2):
+        near = w.ir_hits(i)[0]
+        # the front sensors see the other robot's body where a ray meets its disc
+        x, y, th = w.robots[i].pose
+        other = np.array(w.robots[1 - i].pose[:2])
+        for k in (0, 7):
+            s = epuck.IR_SENSORS[k]
+            origin = np.array([x + math.cos(th) * s.x - math.sin(th) * s.y, y + math.sin(th) * s.x + math.cos(th) * s.y])
+            r = np.array([math.cos(th + s.heading), math.sin(th + s.heading)])
+            q = other - origin
+            b = r @ q
+            expected = b - math.sqrt(b * b - q @ q + epuck.BODY_RADIUS ** 2)
+            assert 0 < expected < epuck.IR_MAX_RANGE and near[k] == pytest.approx(expected, abs=1e-3)
+        assert np.isinf(near[3]) and np.isinf(near[4])             # nothing behind
+    image = w.camera_image(0).astype(float) / 255
+    centre = image[epuck.CAMERA_HEIGHT // 2, epuck.CAMERA_WIDTH // 2]
+    cyan = np.array([0.1, 0.8, 0.85])
+    assert np.abs(centre / centre.max() - cyan / cyan.max()).max() < 0.15   # the other robot's body colour
+    alone = world_of(FACING.replace("  - {name: right, pose: [0.05, 0.0, 3.14159265], color: cyan, target: red}\n", ""))
+    assert np.isinf(alone.ir_hits(0)[0][0])
+
+
+def test_two_robots_driving_into_each_other_count_one_collision_each():
+    sim = Simulation(parse_world(parse_yaml(FACING.replace("[-0.05,", "[-0.1,").replace("[0.05,", "[0.1,"), "w.yml")))
+    for _ in range(30):
+        sim.frames()
+        sim.command(0.1, 0.0, robot=0)
+        sim.command(0.1, 0.0, robot=1)
+        sim.step()
+    assert [r.collisions for r in sim.world.robots] == [1, 1]
+    assert sim.world.robots[1].pose[0] - sim.world.robots[0].pose[0] >= 2 * epuck.BODY_RADIUS - 0.003
+
+
+def test_lockstep_waits_for_every_robot():
+    from epuck_sim_node.stepper import Action, StepperConfig
+    sim = Simulation(parse_world(parse_yaml(FACING, "w.yml")), stepper=StepperConfig(lockstep=True))
+    sim.stepper.frame_sent(0.0)
+    assert sim.command(0.1, 0.0, robot=1) is False              # one of two answered: not yet
+    assert sim.stepper.next_action(0.05) is Action.WAIT
+    assert sim.command(0.1, 0.0, robot=0) is True               # both: step
+    assert sim.stepper.next_action(0.05) is Action.STEP
+
+
+def test_the_simulator_publishes_each_robot_under_its_namespace(add_node, wait_until, tmp_path):
+    from epuck_sim_node.sim_node import EpuckSimNode
+    world = tmp_path / "two.yml"
+    world.write_text(FACING)
+    sim = add_node(EpuckSimNode, parameter_overrides=[Parameter("world", value=str(world)),
+                                                      Parameter("lockstep", value=True)])
+    probe = add_node("probe")
+    got: dict[str, object] = {}
+    for name in ("left", "right"):
+        probe.create_subscription(Range, f"/{name}/ps0", lambda m, n=name: got.setdefault(f"{n}/ps0", m),
+                                  qos.SENSOR_SUBSCRIBE)
+        probe.create_subscription(Odometry, f"/{name}/odom", lambda m, n=name: got.setdefault(f"{n}/odom", m),
+                                  qos.RELIABLE)
+        probe.create_subscription(Odometry, f"/{name}/sim/ground_truth",
+                                  lambda m, n=name: got.setdefault(f"{n}/truth", m), qos.RELIABLE)
+    wait_until(lambda: len(got) == 6, timeout=10)
+    assert got["left/ps0"].header.frame_id == "left/ps0" and got["right/ps0"].header.frame_id == "right/ps0"
+    assert got["left/ps0"].range < epuck.IR_MAX_RANGE                # it sees the other robot
+    assert (got["left/odom"].header.frame_id, got["left/odom"].child_frame_id) == ("left/odom", "left/base_link")
+    assert got["right/truth"].header.frame_id == "world"
+    assert got["right/truth"].pose.pose.position.x == pytest.approx(0.05)
+    names = {n for n, _ in probe.get_topic_names_and_types()}
+    assert {"/left/cmd_vel", "/right/camera/image_raw", "/right/sim/collisions", "/clock", "/sim/topdown"} <= names
+    assert "/ps0" not in names and "/cmd_vel" not in names
+    # lockstep: a command from one robot does not step the world, the second one does
+    pubs = {n: probe.create_publisher(Twist, f"/{n}/cmd_vel", qos.RELIABLE) for n in ("left", "right")}
+    wait_until(lambda: all(p.get_subscription_count() for p in pubs.values()))
+    t0 = sim.world.time_ns
+    pubs["left"].publish(Twist())
+    wait_until(lambda: sim.sim.stepper.each[0].awaiting is False, timeout=5)
+    assert sim.world.time_ns == t0
+    pubs["right"].publish(Twist())
+    wait_until(lambda: sim.world.time_ns > t0, timeout=5)
+
+
+def test_four_robots_in_one_world_each_get_their_topics(add_node, wait_until, tmp_path):
+    from epuck_sim_node.sim_node import EpuckSimNode
+    world = tmp_path / "four.yml"
+    world.write_text("arena: {width: 1.5, height: 1.5}\nrandom: {blocks: 4, robots: 4, seed: 2}\n")
+    add_node(EpuckSimNode, parameter_overrides=[Parameter("world", value=str(world))])
+    probe = add_node("probe")
+    expected = {f"/epuck{i}/{t}" for i in range(1, 5) for t in ("ps7", "camera/image_raw", "cmd_vel", "odom")}
+    wait_until(lambda: expected <= {n for n, _ in probe.get_topic_names_and_types()}, timeout=10)
+
+
+def test_the_launcher_runs_two_robots_each_to_its_own_target(tmp_path):
+    run = Launched("--robots", "2", "--rtf", "0", "--until-target", "--duration", "120", "--report", str(tmp_path))
+    assert run.wait_exit(timeout=240) == 0, "\n".join(run.lines[-30:])
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert [r["name"] for r in metrics["robots"]] == ["epuck1", "epuck2"]
+    assert all(r["reached_target"] for r in metrics["robots"])
+    assert {"time_to_target_s", "collisions", "path_length_m", "sim_time_s"} <= set(metrics["robots"][0])
+    trajectory = json.loads((tmp_path / "trajectory.json").read_text())
+    assert [len(r["rows"]) > 10 for r in trajectory["robots"]] == [True, True]
+    assert any("-r __ns:=/epuck2" in line and "target_color:='red'" in line for line in run.lines)
+    assert (tmp_path / "trajectory.png").stat().st_size > 20_000

@@ -7,7 +7,7 @@ PY     := $(VENV)/bin/python
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_DOMAIN_ID ?= 42
 
-.PHONY: help demo networks evaluate test bench docs clean
+.PHONY: help demo networks evaluate test bench docs multihost clean
 
 help:
 	@echo "make demo      run the robot in the default world until it reaches the green block (out/demo/)"
@@ -16,6 +16,7 @@ help:
 	@echo "make evaluate  the networks and the Braitenberg baseline on 20 generated worlds (out/evaluate/)"
 	@echo "make bench     the benchmarks (out/bench/*.json)"
 	@echo "make docs      redraw the README's pictures from the current code (docs/*.png)"
+	@echo "make multihost the system over two network namespaces (root), checked against one host"
 	@echo "make clean     remove .venv and out/"
 
 $(VENV)/.installed: pyproject.toml
@@ -48,6 +49,11 @@ bench: $(VENV)/.installed
 	MPLBACKEND=Agg $(PY) bench/bench_sim.py
 	$(PY) bench/bench_controllers.py
 	MPLBACKEND=Agg $(PY) bench/bench_system.py
+
+# The simulator and the controllers on two "hosts" (network namespaces joined by a veth
+# pair, made and removed by the run; needs root), compared with the one-host run.
+multihost: $(VENV)/.installed
+	$(PY) -m epuck_bringup.multihost
 
 docs: demo
 	MPLBACKEND=Agg $(PY) docs/pictures.py

@@ -104,6 +104,8 @@ def node_commands(args: argparse.Namespace, config) -> list[Child]:
     params = str(Path(args.params_file).resolve()) if args.params_file else None
     children = []
     for spec in SYSTEM:
+        if args.nodes and spec.name not in args.nodes:
+            continue                         # started elsewhere (another host, another launcher)
         if spec.per_robot and config.multi_robot:
             for robot in config.robots:
                 ns = f"{args.namespace.rstrip('/')}/{robot.name}"
@@ -223,6 +225,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--robots", type=int, metavar="N",
                    help="N robots (epuck1..epuckN, each in its namespace, each seeking its own colour) in a "
                         "generated world; with --world, use the robots: that file lists")
+    p.add_argument("--nodes", type=lambda text: [n for n in text.split(",") if n], metavar="NODE,...",
+                   help="start only these nodes of the system (epuck_sim, avoid_node, seek_node, arbiter_node): "
+                        "the others run elsewhere, e.g. on another host")
     p.add_argument("--record", metavar="DIR", help="record every topic, /tf and /tf_static into a new rosbag2 "
                                                    "folder (MCAP), as ros2 bag record -a -s mcap")
     p.add_argument("--foxglove", nargs="?", type=int, const=8765, metavar="PORT",
@@ -262,6 +267,14 @@ def check_args(args: argparse.Namespace) -> str | None:
             folder = folder.parent
         if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
             return f"--report: cannot write in {folder}"
+    if args.nodes is not None:
+        known = [spec.name for spec in SYSTEM]
+        unknown = [n for n in args.nodes if n not in known]
+        if unknown or not args.nodes:
+            from safeio.errors import did_you_mean
+            hint = did_you_mean(unknown[0], known) if unknown else ""
+            return (f"--nodes: {'unknown node ' + repr(unknown[0]) + hint if unknown else 'no node given'}; "
+                    f"the system's nodes are {', '.join(known)}")
     if args.robots is not None:
         from epuck_sim_node.world_config import ROBOT_TARGETS
         if args.world:
@@ -322,12 +335,14 @@ def check_params_file(path: str) -> str | None:
     return None
 
 
-def supervise(children: list[Child], monitor, starter: Starter, executor, args, stop: threading.Event) -> int:
+def supervise(children: list[Child], monitor, starter: Starter | None, executor, args, stop: threading.Event) -> int:
     """Spin the monitor and keep the children running until the run is over; returns 0, or
-    the exit code when a node cannot be kept running (2: it stopped on bad input)."""
+    the exit code when a node cannot be kept running (2: it stopped on bad input).  No
+    starter when the simulator is not one of the children (it runs elsewhere)."""
     while not stop.is_set():
         executor.spin_once(timeout_sec=0.05)
-        starter.poll(children[0])
+        if starter is not None:
+            starter.poll(children[0])
         if args.until_target and monitor.all_reached:
             times = ", ".join(f"{n + ' ' if n else ''}at t = {o.time_to_target_s:.2f} s" for n, o in monitor.outcomes.items())
             say("launch", f"target reached {times}")
@@ -355,7 +370,7 @@ def supervise(children: list[Child], monitor, starter: Starter, executor, args, 
             if verdict == "restart" and now - child.died_at >= delay:
                 child.restarts += 1
                 child.start()
-                if child is children[0]:
+                if child is children[0] and starter is not None:
                     starter.reset()          # a new simulator starts paused again
     return 0
 
@@ -448,6 +463,7 @@ def main(argv: list[str] | None = None) -> int:
     children = node_commands(args, config)
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     monitor = RunMonitor(args.world or "default", args.seed, tuple(r.name for r in config.robots),
+                         until_s=args.duration, until_target=args.until_target,
                          namespace=args.namespace or None)
     executor = make_executor()
     executor.add_node(monitor)
@@ -474,7 +490,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         for child in children:
             child.start()
-        failed = supervise(children, monitor, Starter(monitor, also_ready), executor, args, stop)
+        starter = Starter(monitor, also_ready) if children and children[0].name == SYSTEM[0].package else None
+        if starter is None:
+            say("launch", f"{SYSTEM[0].name} runs elsewhere: following its run on the topics")
+        failed = supervise(children, monitor, starter, executor, args, stop)
     finally:
         if received:
             say("launch", f"{signal.Signals(received[0]).name}: stopping every node")

@@ -19,12 +19,20 @@ TRAJECTORY_QOS = QoSProfile(depth=1000)
 
 
 class RunMonitor(Node):
-    def __init__(self, world: str, seed: int, robots: tuple[str, ...] = ("",), **kwargs) -> None:
-        """`robots`: the robots' names ("" for the one robot of a world without robots:)."""
+    def __init__(self, world: str, seed: int, robots: tuple[str, ...] = ("",), until_s: float | None = None,
+                 until_target: bool = False, **kwargs) -> None:
+        """`robots`: the robots' names ("" for the one robot of a world without robots:).
+        The run is what happened up to `until_s` of sim time (and, with `until_target`, up
+        to the frame each robot reached its target): frames the simulator sends while the
+        launcher is stopping it are left out, so that identical lockstep runs give
+        identical trajectories."""
         super().__init__("epuck_run_monitor", **kwargs)
         self.world, self.seed, self.robots = world, seed, tuple(robots)
+        self.until_ns = None if until_s is None else round(until_s * 1e9)
+        self.until_target = until_target
         self.outcomes = {name: Outcome(world=world, seed=seed) for name in self.robots}
         self._last = {name: None for name in self.robots}        # newest stamp per robot
+        self._recorded = {name: None for name in self.robots}    # newest stamp in the trajectory
         self._t0 = time.monotonic()
         # Readers of the simulator's own reliable topics: no mismatch possible, so no event
         # handlers to wait on (see epuck_common.qos).
@@ -34,7 +42,7 @@ class RunMonitor(Node):
             self.create_subscription(Odometry, prefix + topics.SIM_GROUND_TRUTH,
                                      lambda m, n=name: self._on_truth(n, m), TRAJECTORY_QOS, event_callbacks=quiet())
             self.create_subscription(UInt32, prefix + topics.SIM_COLLISIONS,
-                                     lambda m, n=name: self.outcomes[n].count_collisions(int(m.data)),
+                                     lambda m, n=name: self._on_collisions(n, m),
                                      TRAJECTORY_QOS, event_callbacks=quiet())
             self.create_subscription(Bool, prefix + topics.SIM_TARGET_REACHED,
                                      lambda m, n=name: self._on_reached(n, m), TRAJECTORY_QOS, event_callbacks=quiet())
@@ -66,16 +74,33 @@ class RunMonitor(Node):
             self.get_logger().warn("the simulator restarted: the run starts over")
             self.outcomes = {n: Outcome(world=self.world, seed=self.seed) for n in self.robots}
             self._last = {n: None for n in self.robots}
+            self._recorded = {n: None for n in self.robots}
         if last is not None and t == last:
             return                                   # a lockstep frame sent again
         self._last[name] = t
-        p = msg.pose.pose
         out = self.outcomes[name]
+        if self._over(name):
+            return                                   # after the end of the run
+        self._recorded[name] = t
+        p = msg.pose.pose
         out.record(t * 1e-9, p.position.x, p.position.y, quaternion_yaw(p.orientation))
         out.sim_time_s = t * 1e-9
 
+    def _over(self, name: str) -> bool:
+        """The run of this robot has ended: its last recorded frame was at the duration, or
+        (until_target) the one it reached its target in."""
+        end = self._recorded[name]
+        return end is not None and ((self.until_ns is not None and end >= self.until_ns)
+                                    or (self.until_target and self.outcomes[name].reached_target))
+
+    def _on_collisions(self, name: str, msg: UInt32) -> None:
+        if self._last[name] == self._recorded[name]:          # this frame is part of the run
+            self.outcomes[name].count_collisions(int(msg.data))
+
     def _on_reached(self, name: str, msg: Bool) -> None:
         out = self.outcomes[name]
+        if self._last[name] != self._recorded[name]:
+            return                                             # a frame after the end
         if msg.data and not out.reached_target:
             out.reached_target = True
             out.time_to_target_s = out.sim_time_s

@@ -71,7 +71,8 @@ class BraitenbergController:
 CONTROLLERS = {"ann": AnnController, "braitenberg": BraitenbergController}
 
 
-def make(name: str):
+def make(name: str, target_color: str | None = None):
+    """A controller by name, seeking `target_color` (default: green)."""
     if name not in CONTROLLERS:
         raise ValueError(f"unknown controller '{name}' ({' or '.join(CONTROLLERS)})")
-    return CONTROLLERS[name]()
+    return CONTROLLERS[name](target_color=target_color) if target_color else CONTROLLERS[name]()

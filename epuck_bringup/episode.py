@@ -55,18 +55,20 @@ class Outcome:
             self.collision_points += [(t, x, y)] * (total - self.collisions)
         self.collisions = max(self.collisions, total)
 
-    def observe(self, world: World, steps: int, until_target: bool) -> bool:
-        """Record the frame the world has just sent out; True when the run is over."""
-        self.record(world.time, *world.pose)
-        self.count_collisions(world.collisions)
-        if world.target_reached() and self.time_to_target_s is None:
+    def observe(self, world: World, steps: int, until_target: bool, robot: int = 0) -> bool:
+        """Record the frame the world has just sent out (for one of its robots); True when
+        the run is over."""
+        r = world.robots[robot]
+        self.record(world.time, *r.pose)
+        self.count_collisions(r.collisions)
+        if world.target_reached(robot) and self.time_to_target_s is None:
             self.reached_target, self.time_to_target_s = True, world.time
             if until_target:
                 return True
         return world.steps >= steps
 
-    def finish(self, world: World, started: float) -> "Outcome":
-        self.collisions, self.sim_time_s = world.collisions, world.time
+    def finish(self, world: World, started: float, robot: int = 0) -> "Outcome":
+        self.collisions, self.sim_time_s = world.robots[robot].collisions, self.trajectory[-1][0]
         self.wall_time_s = time.perf_counter() - started
         return self
 
@@ -84,3 +86,30 @@ def run_fast(world_file: str | Path | None, seed: int, controller, budget_s: flo
         sim.command(*controller.command(frame.time_ns, frame.ir.range, frame.image))
         sim.step()
     return out.finish(sim.world, t0)
+
+
+def run_fast_robots(world_file: str | Path | None, seed: int, make_controller, budget_s: float = DEFAULT_BUDGET,
+                    until_target: bool = True) -> list[Outcome]:
+    """A world with several robots: `make_controller(target_colour)` gives each robot its
+    own controller.  With until_target, a robot that has reached its target stands still
+    (its episode is over) while the others drive on; the run ends when all are over."""
+    from .system import target_color
+    t0 = time.perf_counter()
+    cfg = load_world(world_file)
+    sim = Simulation(cfg, seed)
+    robots = sim.world.robots
+    controllers = [make_controller(target_color(sim.world.config, r.spec)) for r in robots]
+    outs = [Outcome(world=str(world_file or cfg.file), seed=seed) for _ in robots]
+    steps = round(budget_s / sim.settings.control_period)
+    over = [False] * len(robots)
+    while True:
+        for i, out in enumerate(outs):
+            if not over[i]:
+                over[i] = out.observe(sim.world, steps, until_target, robot=i)
+        if all(over):
+            break
+        for i, (controller, frame) in enumerate(zip(controllers, sim.frames())):
+            v, w = (0.0, 0.0) if over[i] else controller.command(frame.time_ns, frame.ir.range, frame.image)
+            sim.command(v, w, robot=i)
+        sim.step()
+    return [out.finish(sim.world, t0, robot=i) for i, out in enumerate(outs)]

@@ -183,3 +183,29 @@ def test_the_launcher_runs_two_robots_each_to_its_own_target(tmp_path):
     assert [len(r["rows"]) > 10 for r in trajectory["robots"]] == [True, True]
     assert any("-r __ns:=/epuck2" in line and "target_color:='red'" in line for line in run.lines)
     assert (tmp_path / "trajectory.png").stat().st_size > 20_000
+
+
+def test_a_multi_robot_episode_runs_each_robot_to_its_own_target():
+    from epuck_bringup.controllers import make
+    from epuck_bringup.episode import run_fast_robots
+    import pathlib
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        file = pathlib.Path(tmp) / "two.yml"
+        file.write_text(FACING.replace("[-0.05,", "[-0.3,").replace("[0.05,", "[0.3,"))
+        seen = []
+        outs = run_fast_robots(file, 0, lambda color: seen.append(color) or make("ann", color), budget_s=90)
+    assert seen == ["green", "red"]                       # each robot seeks its own target's colour
+    assert [o.reached_target for o in outs] == [True, True]
+    assert outs[0].time_to_target_s != outs[1].time_to_target_s
+    # a robot whose episode is over stands still: its trajectory ends where it reached
+    assert outs[0].trajectory[-1][0] == pytest.approx(outs[0].time_to_target_s)
+
+
+def test_evaluate_with_two_robots_reports_each_robot(tmp_path, capsys):
+    from epuck_bringup import evaluate
+    assert evaluate.main(["--robots", "2", "--episodes", "2", "--budget", "60", "--json", str(tmp_path / "e.json")]) == 0
+    report = json.loads((tmp_path / "e.json").read_text())
+    assert [e["robot"] for e in report["episodes"]] == ["epuck1", "epuck2", "epuck1", "epuck2"]
+    assert 0.0 <= report["success_rate"] <= 1.0 and "epuck2" in capsys.readouterr().out
+    assert evaluate.main(["--robots", "9"]) == 2

@@ -95,7 +95,7 @@ class BagWriter:
     def write_tf(self, t_ns: int, transforms: list[Transform], static: bool = False) -> None:
         topic = TF_STATIC if static else TF
         if topic not in self._connections:
-            self.add_topic(topic, TF_TYPE, [qos(reliable=True, transient_local=static, depth=100 if not static else 1)])
+            self.add_topic(topic, TF_TYPE, [qos(reliable=True, transient_local=static, depth=100)])
         self.write(topic, t_ns, self.store.serialize_cdr(tf_message(self.store, t_ns, transforms), TF_TYPE))
 
     def close(self) -> Path:

@@ -49,10 +49,15 @@ class LiveView(Node):
         self.tf_channel = foxglove.channels.FrameTransformsChannel(TF_TOPIC, context=self.fox)
         self.channels: dict[str, foxglove.Channel] = {}
         self.tap = TopicTap(self, self._on_message, self._on_topic)
-        self.truth_topic = self.tap.resolve(topics.SIM_GROUND_TRUTH)
-        self.odom_topic = self.tap.resolve(topics.ODOM)
-        self.ir_topics = {self.tap.resolve(topics.IR[n]): i for i, n in enumerate(IR_NAMES)}
-        self._ranges = [math.inf] * len(IR_NAMES)
+        # topic -> (robot, what it is): each robot's topics, under its name in a world of several
+        self.routes: dict[str, tuple[int, str, int]] = {}
+        for k, robot in enumerate(world.robots):
+            prefix = f"{robot.name}/" if robot.name else ""
+            self.routes[self.tap.resolve(prefix + topics.SIM_GROUND_TRUTH)] = (k, "truth", 0)
+            self.routes[self.tap.resolve(prefix + topics.ODOM)] = (k, "odom", 0)
+            for i, n in enumerate(IR_NAMES):
+                self.routes[self.tap.resolve(prefix + topics.IR[n])] = (k, "ir", i)
+        self._ranges = [[math.inf] * len(IR_NAMES) for _ in world.robots]
         self.create_timer(SCENE_PERIOD, self._publish_scene, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"Foxglove live view on ws://{host}:{self.port} (Open connection in Foxglove)")
 
@@ -69,17 +74,21 @@ class LiveView(Node):
         channel = self.channels[topic]
         if channel.has_sinks():
             channel.log(raw)
-        if topic == self.truth_topic or topic == self.odom_topic:
-            msg = deserialize_message(raw, Odometry)
-            p = msg.pose.pose
-            pose = (p.position.x, p.position.y, quaternion_yaw(p.orientation))
-            t = stamp_ns(msg.header.stamp)
-            if topic == self.truth_topic:
-                self.scene.update(t, truth=pose, ranges=self._ranges)
-            else:
-                self.scene.update(t, odom=pose)
-        elif topic in self.ir_topics:
-            self._ranges[self.ir_topics[topic]] = deserialize_message(raw, Range).range
+        route = self.routes.get(topic)
+        if route is None:
+            return
+        robot, kind, i = route
+        if kind == "ir":
+            self._ranges[robot][i] = deserialize_message(raw, Range).range
+            return
+        msg = deserialize_message(raw, Odometry)
+        p = msg.pose.pose
+        pose = (p.position.x, p.position.y, quaternion_yaw(p.orientation))
+        t = stamp_ns(msg.header.stamp)
+        if kind == "truth":
+            self.scene.update(t, truth=pose, ranges=self._ranges[robot], robot=robot)
+        else:
+            self.scene.update(t, odom=pose, robot=robot)
 
     def _publish_scene(self) -> None:
         if self.scene_channel.has_sinks():

@@ -39,9 +39,10 @@ class Recorder(Node):
         self._seen: set[str] = set()
         self.finished = False                   # run_node stops when True (--duration)
         self.tap = TopicTap(self, self._on_message, self._on_topic, topic_names)
-        self.odom_topic, self.truth_topic = self.tap.resolve(topics.ODOM), self.tap.resolve(topics.SIM_GROUND_TRUTH)
-        self._poses: dict[str, tuple[int, tuple[float, float, float]]] = {}
-        self._last_tf_ns = -1
+        # per robot (its topic prefix: "" or "/epuck1"): the newest odometry and truth poses
+        self._poses: dict[tuple[str, str], tuple[int, tuple[float, float, float]]] = {}
+        self._last_tf_ns: dict[str, int] = {}
+        self._frame_prefix: dict[str, str] = {}
         self._closed = False
         self.get_logger().info(f"recording to {self.bag.path} "
                                f"({'all topics' if topic_names is None else ', '.join(sorted(self.tap.wanted))})")
@@ -69,24 +70,30 @@ class Recorder(Node):
             if self.tap.wanted is None or self._seen >= self.tap.wanted:
                 self.first_ns = now
         self.bag.write(topic, now, raw)
-        if topic == self.odom_topic or topic == self.truth_topic:
-            self._pose(topic, raw, now)
+        for kind in (topics.ODOM, topics.SIM_GROUND_TRUTH):
+            if topic.endswith("/" + kind):
+                self._pose(topic[: -len(kind) - 1], kind, raw)
         if self.duration_ns is not None and self.first_ns is not None and now - self.first_ns >= self.duration_ns:
             self.finished = True
 
-    def _pose(self, topic: str, raw: bytes, now: int) -> None:
-        """Pair odometry and ground truth of one frame into that frame's /tf message."""
+    def _pose(self, robot: str, kind: str, raw: bytes) -> None:
+        """Pair a robot's odometry and ground truth of one frame into that frame's /tf."""
         msg = deserialize_message(raw, Odometry)
         t = stamp_ns(msg.header.stamp)
         p = msg.pose.pose
-        self._poses[topic] = (t, (p.position.x, p.position.y, quaternion_yaw(p.orientation)))
-        odom, truth = self._poses.get(self.odom_topic), self._poses.get(self.truth_topic)
-        if odom is None or truth is None or odom[0] != truth[0] or t <= self._last_tf_ns:
+        self._poses[robot, kind] = (t, (p.position.x, p.position.y, quaternion_yaw(p.orientation)))
+        if kind == topics.ODOM:
+            # the frame ids the simulator gave the robot: 'epuck1/base_link' in a world of several
+            self._frame_prefix[robot] = tf_tree.frame_prefix(msg.child_frame_id)
+        odom, truth = self._poses.get((robot, topics.ODOM)), self._poses.get((robot, topics.SIM_GROUND_TRUTH))
+        last = self._last_tf_ns.get(robot, -1)
+        if odom is None or truth is None or odom[0] != truth[0] or t <= last:
             return                               # the other half not there yet, or a frame sent again
-        if self._last_tf_ns < 0:
-            self.bag.write_tf(t, tf_tree.static_transforms(), static=True)
-        self._last_tf_ns = t
-        self.bag.write_tf(t, tf_tree.dynamic_transforms(odom[1], truth[1]))
+        prefix = self._frame_prefix.get(robot, "")
+        if last < 0:
+            self.bag.write_tf(t, tf_tree.static_transforms(prefix), static=True)
+        self._last_tf_ns[robot] = t
+        self.bag.write_tf(t, tf_tree.dynamic_transforms(odom[1], truth[1], prefix))
 
     def ready(self, topic_names: Iterable[str]) -> bool:
         return self.tap.ready(topic_names)

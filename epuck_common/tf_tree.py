@@ -52,19 +52,26 @@ def _wrap(angle: float) -> float:
     return math.atan2(math.sin(angle), math.cos(angle))
 
 
-def static_transforms() -> list[Transform]:
-    """base_link -> each IR sensor (its frame is its name) and -> camera."""
-    out = [Transform(frames.BASE_LINK, frames.ir(s.name), s.x, s.y, epuck.IR_HEIGHT, float(s.heading))
+def static_transforms(prefix: str = "") -> list[Transform]:
+    """base_link -> each IR sensor (its frame is its name) and -> camera; `prefix` is a
+    robot's frame prefix in a world with several (`epuck1/`)."""
+    base = prefix + frames.BASE_LINK
+    out = [Transform(base, prefix + frames.ir(s.name), s.x, s.y, epuck.IR_HEIGHT, float(s.heading))
            for s in epuck.IR_SENSORS]
     cx, cy, cz = epuck.CAMERA_POSITION
-    out.append(Transform(frames.BASE_LINK, frames.CAMERA, cx, cy, cz, 0.0))
+    out.append(Transform(base, prefix + frames.CAMERA, cx, cy, cz, 0.0))
     return out
 
 
-def dynamic_transforms(odom: tuple[float, float, float],
-                       truth: tuple[float, float, float]) -> list[Transform]:
+def dynamic_transforms(odom: tuple[float, float, float], truth: tuple[float, float, float],
+                       prefix: str = "") -> list[Transform]:
     """world -> odom and odom -> base_link for one frame, from the odometry pose (x, y, yaw
     in `odom`) and the ground-truth pose (in `world`)."""
     world_odom = compose(truth, inverse(odom))
-    return [Transform(frames.WORLD, frames.ODOM, world_odom[0], world_odom[1], 0.0, world_odom[2]),
-            Transform(frames.ODOM, frames.BASE_LINK, odom[0], odom[1], 0.0, odom[2])]
+    return [Transform(frames.WORLD, prefix + frames.ODOM, world_odom[0], world_odom[1], 0.0, world_odom[2]),
+            Transform(prefix + frames.ODOM, prefix + frames.BASE_LINK, odom[0], odom[1], 0.0, odom[2])]
+
+
+def frame_prefix(base_link_frame: str) -> str:
+    """'epuck1/base_link' -> 'epuck1/'; 'base_link' -> ''."""
+    return base_link_frame[: -len(frames.BASE_LINK)] if base_link_frame.endswith(frames.BASE_LINK) else ""

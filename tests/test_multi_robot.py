@@ -209,3 +209,42 @@ def test_evaluate_with_two_robots_reports_each_robot(tmp_path, capsys):
     assert [e["robot"] for e in report["episodes"]] == ["epuck1", "epuck2", "epuck1", "epuck2"]
     assert 0.0 <= report["success_rate"] <= 1.0 and "epuck2" in capsys.readouterr().out
     assert evaluate.main(["--robots", "9"]) == 2
+
+
+def test_a_recording_of_two_robots_has_each_robots_transform_tree(tmp_path):
+    from epuck_bringup import bag
+    folder = tmp_path / "bag"
+    run = Launched("--robots", "2", "--rtf", "0", "--duration", "3", "--record", str(folder))
+    assert run.wait_exit(timeout=120) == 0, "\n".join(run.lines[-30:])
+    store = bag.typestore()
+    static = [store.deserialize_cdr(m.raw, m.msgtype) for m in bag.read_bag(folder, ["/tf_static"])]
+    children = {t.child_frame_id for msg in static for t in msg.transforms}
+    assert {f"epuck{k}/{f}" for k in (1, 2) for f in ("ps0", "ps7", "camera")} <= children
+    pairs = set()
+    for m in bag.read_bag(folder, ["/tf"]):
+        pairs |= {(t.header.frame_id, t.child_frame_id) for t in store.deserialize_cdr(m.raw, m.msgtype).transforms}
+    assert pairs == {("world", "epuck1/odom"), ("epuck1/odom", "epuck1/base_link"),
+                     ("world", "epuck2/odom"), ("epuck2/odom", "epuck2/base_link")}
+    topics = {c.topic for c in bag.open_bag(folder).connections}
+    assert {"/epuck1/ps0", "/epuck2/cmd_vel", "/epuck2/camera/image_raw", "/clock"} <= topics
+
+
+def test_the_live_view_shows_every_robot(add_node, wait_until, tmp_path):
+    from epuck_bringup.foxglove_client import decode_protobuf
+    from epuck_bringup.live_view import start
+    from epuck_sim_node.sim_node import EpuckSimNode
+    world = tmp_path / "two.yml"
+    world.write_text(FACING)
+    sim = add_node(EpuckSimNode, parameter_overrides=[Parameter("world", value=str(world))])
+    view = start(str(world), 0, 0, "127.0.0.1", context=sim.context)
+    add_node(lambda context: view)
+    wait_until(lambda: all(len(r.trail) >= 2 or r.pose != (0, 0, 0) for r in view.scene.robots) and
+               view.scene.robots[1].ranges[0] < epuck.IR_MAX_RANGE, timeout=10)
+    update = view.scene.scene_update()
+    schema = type(update).get_schema()
+    ids = {e.id for e in decode_protobuf(schema.name, schema.data, update.encode()).entities}
+    assert {"arena", "reach", "left/robot", "left/ir", "right/robot", "right/trail"} <= ids
+    tf = view.scene.transforms()
+    schema = type(tf).get_schema()
+    pairs = {(t.parent_frame_id, t.child_frame_id) for t in decode_protobuf(schema.name, schema.data, tf.encode()).transforms}
+    assert {("world", "left/odom"), ("right/odom", "right/base_link"), ("left/base_link", "left/ps3")} <= pairs

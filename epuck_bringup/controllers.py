@@ -68,11 +68,38 @@ class BraitenbergController:
         return epuck.twist_from_wheels(left / m * epuck.MAX_WHEEL_SPEED, right / m * epuck.MAX_WHEEL_SPEED)
 
 
-CONTROLLERS = {"ann": AnnController, "braitenberg": BraitenbergController}
+class NoSeekController(AnnController):
+    """The ablation: the ann controller with its camera image blank (the seek layer sees
+    nothing, so it stays quiet)."""
+    name = "no-seek"
+
+    def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
+        return super().command(t, ranges, np.zeros_like(rgb))
 
 
-def make(name: str, target_color: str | None = None):
-    """A controller by name, seeking `target_color` (default: green)."""
+class AvoidOnlyController(AnnController):
+    """The ablation: the avoidance layer alone (every other layer's suggestion is 0)."""
+    name = "avoid-only"
+
+    def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
+        self.arbiter.seek(t, (0.0, 0.0))
+        twist = self.arbiter.avoid(t, self.avoid.suggest_all(ranges), now=t)
+        assert twist is not None
+        return twist
+
+
+CONTROLLERS = {"ann": AnnController, "braitenberg": BraitenbergController, "no-seek": NoSeekController,
+               "avoid-only": AvoidOnlyController}
+CONTROLLER_NAMES = tuple(CONTROLLERS)
+
+
+def make(name: str, target_color: str | None = None, avoid_network: str | None = None,
+         seek_network: str | None = None):
+    """A controller by name, seeking `target_color` (default: green), the ann ones with
+    these network files (default: the shipped ones)."""
     if name not in CONTROLLERS:
         raise ValueError(f"unknown controller '{name}' ({' or '.join(CONTROLLERS)})")
-    return CONTROLLERS[name](target_color=target_color) if target_color else CONTROLLERS[name]()
+    kwargs = {"target_color": target_color} if target_color else {}
+    if issubclass(CONTROLLERS[name], AnnController):
+        kwargs.update(avoid_network=avoid_network, seek_network=seek_network)
+    return CONTROLLERS[name](**kwargs)

@@ -1,23 +1,44 @@
-"""`python -m epuck_bringup.evaluate`: a controller over N randomly generated worlds.
+"""`python -m epuck_bringup.evaluate`: controllers over many worlds, measured as navigation is.
 
-Each episode's world is the default arena with 4 blocks, the green target and the robot's
-start placed by the world generator from seed S * 10000 + i; the controller drives for a
-budget of sim time (default 120 s) or until it reaches the target.  The fast path runs the
-nodes' own logic in one loop without DDS; `--ros` runs every episode through the real
-nodes in-process (lockstep), and both give the same results for the same seed.
+    python -m epuck_bringup.evaluate                                  # 20 generated 1 m arenas
+    python -m epuck_bringup.evaluate --families                       # the world families
+    python -m epuck_bringup.evaluate --family all --episodes 10 --seeds 5 --controller ann braitenberg \\
+        --json out/eval.json --plot out/eval.png
+    python -m epuck_bringup.evaluate --worlds my_worlds/ 'more/*.yml' --target-color red
+
+Worlds: `--family NAME` (repeatable, or `all`) generates `--episodes` worlds of each family
+from `--seed` (see families.py); `--worlds` takes world files, folders and globs; without
+either, `--episodes` 1 m arenas with four blocks from the world generator (seed S * 10000 + i,
+as before).  Each world runs `--seeds` times with noise seeds 0..K-1 (the generated arenas:
+their own seed).  The seek layer seeks the colour of the world's target block
+(`--target-color` overrides it).  An episode lasts `--budget` s of sim time or until the
+target is reached.
+
+Metrics: success; time to target; SPL = S * L / max(P, L) (Anderson et al. 2018), with P the
+path driven and L the shortest collision-free path to the reach distance (shortest_path.py:
+a 1 cm occupancy grid of the world inflated by the robot's radius, movable blocks counted as
+obstacles); collisions; path length; time stuck (moved less than 1 cm and turned less than
+0.3 rad in the 2 s before).  The mean time to target is over the successes and, as
+`mean_time_with_failures_s`, over every episode with a failure counted at the budget.
+The fast path runs the nodes' own classes in one loop without DDS, over `--workers`
+processes (the results do not depend on their number); `--ros` runs each episode through
+the real nodes in-process.
 """
 from __future__ import annotations
 
 import argparse
+import glob
 import json
+import math
+import os
 import sys
 import tempfile
 from pathlib import Path
 
-from safeio import atomic
 from epuck_common.ros_env import keep_dds_local, private_domain
+from safeio import atomic
 
-from .controllers import make
+from .controllers import CONTROLLER_NAMES, make
 from .episode import DEFAULT_BUDGET, Outcome, run_fast, run_fast_robots
 
 WORLD_TEMPLATE = """\
@@ -31,6 +52,9 @@ ROBOTS_TEMPLATE = """\
 arena: {{width: {side}, height: {side}, wall_thickness: 0.02, wall_height: 0.1}}
 random: {{blocks: {blocks}, robots: {robots}, seed: {layout}}}
 """
+STUCK_WINDOW = 2.0          # s
+STUCK_MOVE = 0.01           # m
+STUCK_TURN = 0.3            # rad
 
 
 def episode_seed(seed: int, i: int) -> int:
@@ -51,94 +75,345 @@ def write_worlds(folder: Path, seed: int, episodes: int, blocks: int = 4, robots
     return files
 
 
-def summarize(outcomes: list[Outcome], controller: str, robots: list[str] | None = None) -> dict:
-    """`robots`: the robot of each outcome, in a multi-robot evaluation (one outcome per
-    robot and episode; the rates are over them)."""
-    reached = [o for o in outcomes if o.reached_target]
-    episodes = [o.metrics() for o in outcomes]
-    if robots:
-        episodes = [{"robot": r, **e} for r, e in zip(robots, episodes)]
+def world_paths(specs: list[str]) -> list[Path]:
+    """World files from files, folders (their *.yml, sorted) and globs; InputError when a
+    spec names nothing."""
+    from safeio.errors import InputError
+    out: list[Path] = []
+    for spec in specs:
+        p = Path(spec)
+        if p.is_dir():
+            found = sorted(p.glob("*.yml")) + sorted(p.glob("*.yaml"))
+        elif p.is_file():
+            found = [p]
+        else:
+            found = sorted(Path(f) for f in glob.glob(spec) if Path(f).is_file())
+        if not found:
+            raise InputError("no world files there (a file, a folder of *.yml, or a glob)", file=spec)
+        out += found
+    return out
+
+
+def time_stuck(trajectory: list[tuple[float, float, float, float]]) -> float:
+    """Seconds in which the robot had moved < 1 cm and turned < 0.3 rad over the last 2 s."""
+    if len(trajectory) < 2:
+        return 0.0
+    stuck, j = 0.0, 0
+    for i in range(1, len(trajectory)):
+        t, x, y, yaw = trajectory[i]
+        while trajectory[j][0] < t - STUCK_WINDOW:
+            j += 1
+        if t - trajectory[0][0] < STUCK_WINDOW:
+            continue
+        _, x0, y0, yaw0 = trajectory[j]
+        turned = abs(math.atan2(math.sin(yaw - yaw0), math.cos(yaw - yaw0)))
+        if math.hypot(x - x0, y - y0) < STUCK_MOVE and turned < STUCK_TURN:
+            stuck += t - trajectory[i - 1][0]
+    return stuck
+
+
+def spl(reached: bool, shortest: float, driven: float) -> float:
+    if not reached or not math.isfinite(shortest):
+        return 0.0
+    return shortest / max(driven, shortest) if max(driven, shortest) > 0 else 1.0
+
+
+# ---- one episode (in a worker process) -------------------------------------------------
+
+_SHORTEST: dict[tuple[str, int], float] = {}
+
+
+def shortest_for(world_file: str, seed: int) -> tuple[float, str | None]:
+    """L of a world (cached per process) and the colour of its target."""
+    from epuck_sim_node.world import World
+    from epuck_sim_node.world_config import load_world
+
+    from .shortest_path import shortest_path_length
+    from .system import target_color
+    cfg = load_world(world_file)
+    layout_seed = seed if (cfg.random is not None and cfg.random.seed is None) else 0
+    world = World(cfg, seed=seed)
+    key = (world_file, layout_seed)
+    if key not in _SHORTEST:
+        _SHORTEST[key] = shortest_path_length(world)
+    return _SHORTEST[key], target_color(world.config, world.config.robots[0])
+
+
+def run_episode(task: dict) -> dict:
+    """One episode: the task's world, noise seed and controller; its result row."""
+    L, color = shortest_for(task["world"], task["seed"])
+    color = task.get("target_color") or color or "green"
+    controller = make(task["controller"], color, task.get("avoid_network"), task.get("seek_network"))
+    if task.get("ros"):
+        from .inprocess import run_ros
+        out = run_ros(task["world"], task["seed"], task["budget"], target_color=color)
+    else:
+        out = run_fast(task["world"], task["seed"], controller, task["budget"])
+    return result_row(task, out, L, color)
+
+
+def result_row(task: dict, out: Outcome, L: float, color: str) -> dict:
+    P = out.path_length_m
+    return {"world": task["label"], "family": task["family"], "seed": task["seed"], "target_color": color,
+            "reached_target": out.reached_target,
+            "time_to_target_s": None if out.time_to_target_s is None else round(out.time_to_target_s, 3),
+            "collisions": out.collisions, "path_length_m": round(P, 4),
+            "shortest_path_m": round(L, 4) if math.isfinite(L) else None,
+            "spl": round(spl(out.reached_target, L, P), 4), "time_stuck_s": round(time_stuck(out.trajectory), 3)}
+
+
+# ---- summaries -------------------------------------------------------------------------
+
+def summarize(rows: list[dict], controller: str, budget: float) -> dict:
+    n = len(rows)
+    reached = [r for r in rows if r["reached_target"]]
+    times = [r["time_to_target_s"] for r in reached]
     return {
         "controller": controller,
-        "episodes": episodes,
-        "success_rate": len(reached) / len(outcomes) if outcomes else 0.0,
-        "mean_time_to_target_s": (sum(o.time_to_target_s for o in reached) / len(reached)) if reached else None,
-        "collisions_total": sum(o.collisions for o in outcomes),
+        "episodes": n,
+        "success_rate": round(len(reached) / n, 4) if n else 0.0,
+        "spl": round(sum(r["spl"] for r in rows) / n, 4) if n else 0.0,
+        "collisions_per_episode": round(sum(r["collisions"] for r in rows) / n, 4) if n else 0.0,
+        "collisions_total": sum(r["collisions"] for r in rows),
+        "mean_time_to_target_s": round(sum(times) / len(times), 3) if times else None,
+        "mean_time_with_failures_s": round(sum(r["time_to_target_s"] if r["reached_target"] else budget
+                                               for r in rows) / n, 3) if n else None,
+        "time_stuck_s_per_episode": round(sum(r["time_stuck_s"] for r in rows) / n, 3) if n else 0.0,
+        "results": rows,
     }
 
 
-def table(summary: dict) -> str:
-    several = any("robot" in e for e in summary["episodes"])
-    lines = [f"{'episode':>7} {'seed':>8}{' robot  ' if several else ''} {'reached':>8} {'time to target':>15} "
-             f"{'collisions':>10} {'path m':>7}"]
-    per_episode = len({e["robot"] for e in summary["episodes"]}) if several else 1
-    for i, e in enumerate(summary["episodes"]):
-        t = f"{e['time_to_target_s']:.2f} s" if e["time_to_target_s"] is not None else "-"
-        who = f" {e['robot']:<7}" if several else ""
-        lines.append(f"{i // per_episode:>7} {e['seed']:>8}{who} {'yes' if e['reached_target'] else 'no':>8} {t:>15} "
-                     f"{e['collisions']:>10} {e['path_length_m']:>7.2f}")
-    n = len(summary["episodes"])
-    mean = summary["mean_time_to_target_s"]
-    lines.append(f"{summary['controller']}: success {summary['success_rate']:.0%} ({round(summary['success_rate'] * n)}/{n}), "
-                 f"mean time to target {f'{mean:.2f} s' if mean is not None else '-'}, "
-                 f"collisions {summary['collisions_total']} in total, "
-                 f"{summary['collisions_total'] / n if n else 0:.2f} per episode")
+def by_family(rows: list[dict]) -> dict[str, list[dict]]:
+    out: dict[str, list[dict]] = {}
+    for r in rows:
+        out.setdefault(r["family"], []).append(r)
+    return out
+
+
+def family_table(summaries: list[dict], budget: float) -> str:
+    """Per family and controller: success, SPL, collisions per episode, mean times."""
+    head = (f"{'family':<12} {'controller':<12} {'episodes':>8} {'success':>8} {'SPL':>6} {'coll/ep':>8} "
+            f"{'time (succ.)':>12} {'time (all)':>10} {'stuck/ep':>9}")
+    lines = [head, "-" * len(head)]
+    families = list(by_family(summaries[0]["results"]))
+    for fam in families + ["all"]:
+        for s in summaries:
+            rows = s["results"] if fam == "all" else by_family(s["results"])[fam]
+            f = summarize(rows, s["controller"], budget)
+            t = f"{f['mean_time_to_target_s']:.1f} s" if f["mean_time_to_target_s"] is not None else "-"
+            lines.append(f"{fam:<12} {s['controller']:<12} {f['episodes']:>8} {f['success_rate']:>8.0%} "
+                         f"{f['spl']:>6.2f} {f['collisions_per_episode']:>8.2f} {t:>12} "
+                         f"{f['mean_time_with_failures_s']:>8.1f} s {f['time_stuck_s_per_episode']:>7.1f} s")
     return "\n".join(lines)
 
 
+def draw(summaries: list[dict], budget: float, file: Path) -> Path:
+    """Success and SPL per family, a bar per controller."""
+    import io
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    families = list(by_family(summaries[0]["results"])) + ["all"]
+    fig, axes = plt.subplots(2, 1, figsize=(max(7.0, 1.1 * len(families) + 2), 6.2), sharex=True)
+    width = 0.8 / len(summaries)
+    x = np.arange(len(families))
+    for k, s in enumerate(summaries):
+        per = [summarize(s["results"] if f == "all" else by_family(s["results"])[f], s["controller"], budget)
+               for f in families]
+        for ax, key in zip(axes, ("success_rate", "spl")):
+            ax.bar(x + (k - (len(summaries) - 1) / 2) * width, [p[key] for p in per], width,
+                   label=f"{s['controller']} ({s[key]:.2f} overall)")
+    for ax, label in zip(axes, ("success rate", "SPL")):
+        ax.set_ylim(0, 1.05)
+        ax.set_ylabel(label)
+        ax.grid(axis="y", alpha=0.3)
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0), frameon=False)
+    axes[1].set_xticks(x, families, rotation=20)
+    n = summaries[0]["episodes"]
+    fig.suptitle(f"{n} episodes per controller, {budget:g} s budget: success and SPL by world family", fontsize=11)
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    plt.close(fig)
+    return atomic.write_bytes(file, buf.getvalue())
+
+
+# ---- the command line ------------------------------------------------------------------
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m epuck_bringup.evaluate", description=__doc__.splitlines()[0])
-    p.add_argument("--episodes", type=int, default=20)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--controller", choices=["ann", "braitenberg"], default="ann")
+    p.add_argument("--episodes", type=int, default=20, help="worlds per family, or generated arenas (default 20)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the generated worlds (default 0)")
+    p.add_argument("--family", action="append", metavar="NAME", help="a world family (repeatable; 'all': every one)")
+    p.add_argument("--families", action="store_true", help="list the world families and exit")
+    p.add_argument("--worlds", nargs="+", metavar="PATH", help="world files, folders of *.yml, or globs")
+    p.add_argument("--seeds", type=int, default=1, metavar="K", help="noise seeds 0..K-1 per world (default 1)")
+    p.add_argument("--controller", nargs="+", choices=CONTROLLER_NAMES, default=["ann"],
+                   help="one or more: ann (default), braitenberg, no-seek (camera image blank), avoid-only")
+    p.add_argument("--avoid-network", help="avoidance network file for the ann controllers")
+    p.add_argument("--seek-network", help="seek network file for the ann controllers")
+    p.add_argument("--target-color", help="seek this colour in every world (default: each world's target's)")
     p.add_argument("--budget", type=float, default=DEFAULT_BUDGET, help="sim seconds per episode (default 120)")
-    p.add_argument("--json", help="write the results to this file")
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="parallel episodes (default: the cores)")
+    p.add_argument("--json", help="write the results to this file (a list of them for several controllers)")
+    p.add_argument("--plot", metavar="PNG", help="draw success and SPL per family and controller")
     p.add_argument("--ros", action="store_true", help="run each episode through the real nodes in-process")
     p.add_argument("--robots", type=int, default=1, metavar="N",
                    help="N robots per episode in one arena, each seeking its own colour (default 1)")
     return p
 
 
+def check(args) -> None:
+    """Every argument checked before any episode runs (InputError otherwise)."""
+    from epuck_sim_node.world_config import ROBOT_TARGETS, load_world
+    from safeio.errors import InputError
+
+    from .families import FAMILIES
+    if args.episodes < 1:
+        raise InputError(f"must be at least 1, got {args.episodes}", file="--episodes")
+    if not (math.isfinite(args.budget) and args.budget > 0):
+        raise InputError(f"must be a positive number of sim seconds, got {args.budget}", file="--budget")
+    if args.seeds < 1:
+        raise InputError(f"must be at least 1, got {args.seeds}", file="--seeds")
+    if args.workers < 1:
+        raise InputError(f"must be at least 1, got {args.workers}", file="--workers")
+    if not 1 <= args.robots <= len(ROBOT_TARGETS):
+        raise InputError(f"must be in 1..{len(ROBOT_TARGETS)}, got {args.robots}", file="--robots")
+    if args.robots > 1 and (args.ros or args.family or args.worlds):
+        raise InputError("several robots run in generated arenas, on the fast path (no --ros, --family, --worlds)",
+                         file="--robots")
+    if args.ros and args.controller != ["ann"]:
+        raise InputError("--ros runs the ROS nodes, which are the ann controller", file="--ros")
+    for name in args.family or []:
+        if name != "all" and name not in FAMILIES:
+            from safeio.errors import did_you_mean
+            raise InputError(f"unknown family '{name}'{did_you_mean(name, FAMILIES)}; --families lists them",
+                             file="--family")
+    if args.target_color:
+        from seek_node.preprocess import color_weights, parse_color
+        try:
+            color_weights(parse_color(args.target_color))
+        except ValueError as err:
+            raise InputError(str(err), file="--target-color") from None
+    from avoid_node.layer import AvoidanceLayer
+    from seek_node.layer import SeekLayer
+    if args.avoid_network:
+        AvoidanceLayer.from_file(args.avoid_network)
+    if args.seek_network:
+        SeekLayer.from_file(args.seek_network)
+    for path in world_paths(args.worlds) if args.worlds else []:
+        load_world(path)
+    if args.json:
+        atomic.check_target(args.json, "--json")
+    if args.plot:
+        atomic.check_target(args.plot, "--plot", ".png")
+
+
+def tasks_for(args, folder: Path) -> list[dict]:
+    from .families import FAMILIES, write_family
+    worlds: list[tuple[str, str, list[int]]] = []          # (file, family, noise seeds)
+    seeds = list(range(args.seeds))
+    for name in (list(FAMILIES) if "all" in (args.family or []) else args.family or []):
+        worlds += [(str(p), name, seeds) for p in write_family(folder, name, args.seed, args.episodes)]
+    for p in world_paths(args.worlds) if args.worlds else []:
+        worlds.append((str(p), "worlds", seeds))
+    if not worlds:
+        for i, p in enumerate(write_worlds(folder, args.seed, args.episodes)):
+            s = episode_seed(args.seed, i)
+            worlds.append((str(p), "generated", [s + k for k in range(args.seeds)]))
+    tasks = []
+    for controller in args.controller:
+        for file, family, world_seeds in worlds:
+            label = Path(file).name if family != "worlds" else file
+            for s in world_seeds:
+                tasks.append({"world": file, "label": label, "family": family, "seed": s, "controller": controller,
+                              "budget": args.budget, "ros": args.ros, "target_color": args.target_color,
+                              "avoid_network": args.avoid_network, "seek_network": args.seek_network})
+    return tasks
+
+
+def run_tasks(tasks: list[dict], workers: int, desc: str) -> list[dict]:
+    """Every task's row, in task order, over `workers` processes."""
+    from tqdm import tqdm
+    bar = tqdm(total=len(tasks), desc=desc, unit="episode", file=sys.stderr, disable=None)
+    rows: list[dict] = []
+    try:
+        if workers <= 1 or len(tasks) <= 1:
+            for t in tasks:
+                rows.append(run_episode(t))
+                bar.update()
+        else:
+            import multiprocessing as mp
+            with mp.get_context("fork").Pool(workers) as pool:
+                for row in pool.imap(run_episode, tasks, chunksize=1):
+                    rows.append(row)
+                    bar.update()
+                    bar.set_postfix_str(f"reached {sum(r['reached_target'] for r in rows)}/{len(rows)}")
+    finally:
+        bar.close()
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    if args.episodes < 1 or args.budget <= 0:
-        print("error: --episodes must be at least 1 and --budget positive", file=sys.stderr)
-        return 2
-    from epuck_sim_node.world_config import ROBOT_TARGETS
-    if not 1 <= args.robots <= len(ROBOT_TARGETS):
-        print(f"error: --robots must be in 1..{len(ROBOT_TARGETS)}, got {args.robots}", file=sys.stderr)
-        return 2
-    if args.ros and args.robots > 1:
-        print("error: --ros runs one robot's nodes; several robots run on the fast path", file=sys.stderr)
-        return 2
-    if args.ros and args.controller != "ann":
-        print("error: --ros runs the ROS nodes, which are the ann controller", file=sys.stderr)
+    if args.families:
+        from .families import FAMILIES
+        for name, (text, _) in FAMILIES.items():
+            print(f"{name:<12} {text}")
+        return 0
+    from safeio.errors import InputError
+    try:
+        check(args)
+    except InputError as err:
+        print(f"error: {err}", file=sys.stderr)
         return 2
     if args.ros:
         keep_dds_local(private_domain())
-    from tqdm import tqdm
-    outcomes, names = [], []
+        args.workers = 1                   # one ROS context at a time in this process
+    if args.robots > 1:
+        return main_robots(args)
     with tempfile.TemporaryDirectory() as tmp:
-        worlds = write_worlds(Path(tmp), args.seed, args.episodes, robots=args.robots)
-        bar = tqdm(worlds, desc=f"{args.controller}{' (ros)' if args.ros else ''}", unit="episode", file=sys.stderr)
-        for i, world in enumerate(bar):
-            seed = episode_seed(args.seed, i)
-            if args.robots > 1:
-                outs = run_fast_robots(world, seed, lambda color: make(args.controller, color), args.budget)
-                names += [f"epuck{k + 1}" for k in range(len(outs))]
-            elif args.ros:
-                from .inprocess import run_ros
-                outs = [run_ros(world, seed, args.budget)]
-            else:
-                outs = [run_fast(world, seed, make(args.controller), args.budget)]
-            for out in outs:
-                out.world = f"generated, layout seed {seed}"
-            outcomes += outs
-            bar.set_postfix_str(f"reached {sum(o.reached_target for o in outcomes)}/{len(outcomes)}")
-    summary = summarize(outcomes, args.controller, names or None)
-    print(table(summary))
+        tasks = tasks_for(args, Path(tmp))
+        rows = run_tasks(tasks, args.workers, "evaluate")
+    summaries = []
+    for controller in args.controller:
+        mine = [r for r, t in zip(rows, tasks) if t["controller"] == controller]
+        summaries.append(summarize(mine, controller, args.budget))
+    print(family_table(summaries, args.budget))
     if args.json:
-        print(f"wrote {atomic.write_text(args.json, json.dumps(summary, indent=2) + chr(10))}")
+        doc = summaries[0] if len(summaries) == 1 else summaries
+        print(f"wrote {atomic.write_text(args.json, json.dumps(doc, indent=2) + chr(10))}")
+    if args.plot:
+        print(f"wrote {draw(summaries, args.budget, Path(args.plot))}")
+    return 0
+
+
+def main_robots(args) -> int:
+    """Several robots per episode: generated arenas, a row per robot and episode."""
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for controller in args.controller:
+            for i, world in enumerate(write_worlds(Path(tmp), args.seed, args.episodes, robots=args.robots)):
+                seed = episode_seed(args.seed, i)
+                outs = run_fast_robots(world, seed, lambda color, c=controller: make(c, color), args.budget)
+                for k, out in enumerate(outs):
+                    row = result_row({"label": world.name, "family": "generated", "seed": seed}, out, math.inf,
+                                     f"robot {k + 1}")
+                    rows.append({"robot": f"epuck{k + 1}", "controller": controller, **row})
+    summaries = [summarize([r for r in rows if r["controller"] == c], c, args.budget) for c in args.controller]
+    for s in summaries:
+        print(f"{s['controller']}: {s['episodes']} robot-episodes, success {s['success_rate']:.0%}, "
+              f"collisions {s['collisions_per_episode']:.2f} per robot and episode")
+        for r in s["results"]:
+            t = f"{r['time_to_target_s']:.2f} s" if r["time_to_target_s"] is not None else "-"
+            print(f"  seed {r['seed']:>6} {r['robot']:<7} reached {'yes' if r['reached_target'] else 'no ':<3} "
+                  f"{t:>9}  collisions {r['collisions']}")
+    if args.json:
+        doc = summaries[0] if len(summaries) == 1 else summaries
+        print(f"wrote {atomic.write_text(args.json, json.dumps(doc, indent=2) + chr(10))}")
     return 0
 
 

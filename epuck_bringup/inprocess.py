@@ -12,8 +12,10 @@ from .system import SYSTEM, RunOptions
 
 
 def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_BUDGET,
-            until_target: bool = True, context=None, executor=None, wall_limit_s: float = 600.0) -> Outcome:
-    """Run the real nodes until the budget of sim time is spent (or the target is reached)."""
+            until_target: bool = True, context=None, executor=None, wall_limit_s: float = 600.0,
+            target_color: str | None = None) -> Outcome:
+    """Run the real nodes until the budget of sim time is spent (or the target is reached);
+    the seek node seeks `target_color`, by default the world's target block's colour."""
     import rclpy
     from rclpy.context import Context
     from rclpy.parameter import Parameter
@@ -27,10 +29,18 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
     ex = executor or make_executor(context)
     t0 = time.perf_counter()
     run = RunOptions(world=str(world_file) if world_file else None, seed=seed, rtf=0.0, lockstep=True)
+    if target_color is None:
+        from epuck_sim_node.world import World
+        from epuck_sim_node.world_config import load_world
+
+        from .system import target_color as color_of
+        config = World(load_world(world_file), seed=seed).config
+        target_color = color_of(config, config.robots[0])
     nodes = []
     try:
         for spec in SYSTEM:
-            overrides = [Parameter(k, value=v) for k, v in spec.parameters(run).items()]
+            params = {**spec.parameters(run), **(spec.robot_params(target_color) if spec.per_robot else {})}
+            overrides = [Parameter(k, value=v) for k, v in params.items()]
             nodes.append(spec.load()(context=context, parameter_overrides=overrides))
             ex.add_node(nodes[-1])
         sim = nodes[0]

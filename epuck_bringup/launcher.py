@@ -113,9 +113,22 @@ def node_commands(args: argparse.Namespace, config) -> list[Child]:
                 children.append(Child(f"{robot.name}/{spec.package}", [sys.executable, "-m", spec.package]
                                       + ros_args(spec, run, ns, params, extra)))
         else:
+            # the one robot seeks --target-color, else its world's target colour (unless the
+            # parameter file sets the seek node's target_color)
+            color = args.target_color or (None if params_file_sets(args.params_file, "target_color")
+                                          else target_color(config, config.robots[0]))
+            extra = spec.robot_params(color) if spec.per_robot else {}
             children.append(Child(spec.package, [sys.executable, "-m", spec.package]
-                                  + ros_args(spec, run, args.namespace, params)))
+                                  + ros_args(spec, run, args.namespace, params, extra)))
     return children
+
+
+def params_file_sets(path: str | None, name: str) -> bool:
+    """True when a (checked) ROS 2 parameter file sets parameter `name` for some node."""
+    if not path:
+        return False
+    from safeio.yamlfile import read_yaml
+    return any(name in body["ros__parameters"] for body in read_yaml(path).data.values())
 
 
 class Starter:
@@ -179,19 +192,29 @@ def write_report(folder: Path, outcomes: dict, world: str | None, seed: int) -> 
 
     from .trajectory_figure import draw
 
+    from .evaluate import spl
+    from .shortest_path import shortest_path_length
+
+    world_obj = World(load_world(world), seed=seed)       # the same layout the simulator built
+
+    def with_spl(i: int, o) -> dict:
+        m = o.metrics()
+        L = shortest_path_length(world_obj, i)
+        m["shortest_path_m"] = round(L, 4) if math.isfinite(L) else None
+        m["spl"] = round(spl(o.reached_target, L, o.path_length_m), 4)
+        return m
     names = list(outcomes)
     if names == [""]:
         o = outcomes[""]
-        metrics = o.metrics()
+        metrics = with_spl(0, o)
         trajectory = {"columns": COLUMNS, "rows": o.trajectory, "collisions": o.collision_points}
     else:
-        metrics = {"robots": [{"name": n, **o.metrics()} for n, o in outcomes.items()], "seed": seed,
+        metrics = {"robots": [{"name": n, **with_spl(i, o)} for i, (n, o) in enumerate(outcomes.items())], "seed": seed,
                    "world": next(iter(outcomes.values())).world}
         trajectory = {"columns": COLUMNS, "robots": [{"name": n, "rows": o.trajectory, "collisions": o.collision_points}
                                                      for n, o in outcomes.items()]}
     metrics_file = atomic.write_text(folder / "metrics.json", json.dumps(metrics, indent=2) + "\n")
     atomic.write_text(folder / "trajectory.json", json.dumps(trajectory) + "\n")
-    world_obj = World(load_world(world), seed=seed)       # the same layout the simulator built
     return metrics_file, draw(world_obj, list(outcomes.values()), folder / "trajectory.png", names)
 
 
@@ -225,6 +248,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--robots", type=int, metavar="N",
                    help="N robots (epuck1..epuckN, each in its namespace, each seeking its own colour) in a "
                         "generated world; with --world, use the robots: that file lists")
+    p.add_argument("--target-color", help="the colour the seek layer drives to: a name (green, red, blue, yellow, "
+                                          "cyan, magenta) or 'r,g,b' in 0..1 (default: the world's target block's)")
     p.add_argument("--nodes", type=lambda text: [n for n in text.split(",") if n], metavar="NODE,...",
                    help="start only these nodes of the system (epuck_sim, avoid_node, seek_node, arbiter_node): "
                         "the others run elsewhere, e.g. on another host")
@@ -267,6 +292,12 @@ def check_args(args: argparse.Namespace) -> str | None:
             folder = folder.parent
         if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
             return f"--report: cannot write in {folder}"
+    if args.target_color:
+        from seek_node.preprocess import color_weights, parse_color
+        try:
+            color_weights(parse_color(args.target_color))
+        except ValueError as err:
+            return f"--target-color: {err}"
     if args.nodes is not None:
         known = [spec.name for spec in SYSTEM]
         unknown = [n for n in args.nodes if n not in known]

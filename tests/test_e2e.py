@@ -68,7 +68,8 @@ def test_one_process_and_four_processes_give_the_same_trajectory(ros_context, ex
     assert four == as_sent(one.trajectory)                # to the last bit
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     assert set(metrics) == {"reached_target", "time_to_target_s", "collisions", "sim_time_s", "wall_time_s",
-                            "path_length_m", "seed", "world"}
+                            "path_length_m", "shortest_path_m", "spl", "seed", "world"}
+    assert metrics["shortest_path_m"] > 0 and 0 <= metrics["spl"] <= 1
     assert metrics["seed"] == 5 and metrics["collisions"] == one.collisions
     assert (tmp_path / "trajectory.png").read_bytes()[:4] == b"\x89PNG"
     assert not any("Traceback" in line for line in run.lines)      # every node stopped cleanly

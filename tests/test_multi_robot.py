@@ -206,7 +206,7 @@ def test_evaluate_with_two_robots_reports_each_robot(tmp_path, capsys):
     from epuck_bringup import evaluate
     assert evaluate.main(["--robots", "2", "--episodes", "2", "--budget", "60", "--json", str(tmp_path / "e.json")]) == 0
     report = json.loads((tmp_path / "e.json").read_text())
-    assert [e["robot"] for e in report["episodes"]] == ["epuck1", "epuck2", "epuck1", "epuck2"]
+    assert [e["robot"] for e in report["results"]] == ["epuck1", "epuck2", "epuck1", "epuck2"]
     assert 0.0 <= report["success_rate"] <= 1.0 and "epuck2" in capsys.readouterr().out
     assert evaluate.main(["--robots", "9"]) == 2
 

@@ -1,0 +1,111 @@
+"""The shortest collision-free path from the robot's start to its target: SPL's L.
+
+On an occupancy grid of the world (RESOLUTION, 1 cm): a cell is free when its centre is
+farther than the robot's radius from every wall and block (movable ones too: the robot
+should not have to push), i.e. the obstacles inflated by the robot.  The goal is every
+free cell whose centre is within the body radius plus the reach distance of the target
+block (where the simulator counts the target as reached).  L is the length of the shortest
+path between them, by Dijkstra (scipy) over a 16-connected grid: steps to the 8 neighbours
+and the 8 knight's moves, each costing its Euclidean length, so a straight segment at any
+angle comes out at most 2.7 % long (8-connected: 8 %).  No ROS here.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from epuck_common import epuck
+
+RESOLUTION = 0.01          # m per cell
+STEPS = [(dx, dy) for dx in (-2, -1, 0, 1, 2) for dy in (-2, -1, 0, 1, 2)
+         if (dx, dy) != (0, 0) and (max(abs(dx), abs(dy)) == 1 or abs(dx * dy) == 2)]   # 8 + 8 knight's
+
+
+def polygon_distance(px: np.ndarray, py: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    """Distance from points to a convex polygon (corners counter-clockwise or not); 0 inside."""
+    n = len(corners)
+    best = np.full(px.shape, np.inf)
+    inside = np.ones(px.shape, dtype=bool)
+    area = sum(corners[i, 0] * corners[(i + 1) % n, 1] - corners[(i + 1) % n, 0] * corners[i, 1] for i in range(n))
+    sign = 1.0 if area > 0 else -1.0
+    for i in range(n):
+        ax, ay = corners[i]
+        bx, by = corners[(i + 1) % n]
+        ex, ey = bx - ax, by - ay
+        L2 = ex * ex + ey * ey
+        t = np.clip(((px - ax) * ex + (py - ay) * ey) / L2, 0.0, 1.0)
+        best = np.minimum(best, np.hypot(px - (ax + t * ex), py - (ay + t * ey)))
+        inside &= sign * (ex * (py - ay) - ey * (px - ax)) >= 0
+    return np.where(inside, 0.0, best)
+
+
+def shifted(a: np.ndarray, dx: int, dy: int, fill=False) -> np.ndarray:
+    """b[i, j] = a[i + dx, j + dy] (`fill` outside the grid)."""
+    out = np.full_like(a, fill)
+    nx, ny = a.shape
+    out[max(-dx, 0):nx - max(dx, 0), max(-dy, 0):ny - max(dy, 0)] = \
+        a[max(dx, 0):nx + min(dx, 0), max(dy, 0):ny + min(dy, 0)]
+    return out
+
+
+def shortest_path_length(world, robot: int = 0, resolution: float = RESOLUTION) -> float:
+    """L for a robot of a World (m); inf when no collision-free path reaches the target."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    from epuck_sim_node.world import TARGET
+
+    from .trajectory_figure import _polygon
+
+    c = world.config
+    r = world.robots[robot]
+    if r.target_shape is None:
+        return math.inf
+    nx, ny = int(round(c.arena_width / resolution)), int(round(c.arena_height / resolution))
+    xs = -c.arena_width / 2 + (np.arange(nx) + 0.5) * resolution
+    ys = -c.arena_height / 2 + (np.arange(ny) + 0.5) * resolution
+    X, Y = np.meshgrid(xs, ys, indexing="ij")                           # (nx, ny)
+    clearance = np.full(X.shape, np.inf)
+    goal_distance = None
+    for shape, surface in world.surfaces.items():
+        d = polygon_distance(X, Y, _polygon(shape))
+        clearance = np.minimum(clearance, d)
+        if shape is r.target_shape and surface.kind == TARGET:
+            goal_distance = d
+    free = clearance > epuck.BODY_RADIUS
+    goal = free & (goal_distance <= epuck.BODY_RADIUS + c.reach_distance)
+    if not goal.any():
+        return math.inf
+    index = -np.ones(X.shape, dtype=np.int64)
+    index[free] = np.arange(int(free.sum()))
+    rows, cols, cost = [], [], []
+    for dx, dy in STEPS:
+        ok = free & shifted(free, dx, dy)
+        if abs(dx * dy) == 2:
+            # a knight's move crosses two cells besides its ends: both must be free too
+            ux, uy = int(np.sign(dx)), int(np.sign(dy))
+            if abs(dx) == 2:
+                ok &= shifted(free, ux, 0) & shifted(free, ux, dy)
+            else:
+                ok &= shifted(free, 0, uy) & shifted(free, dx, uy)
+        rows.append(index[ok])
+        cols.append(shifted(index, dx, dy, fill=-1)[ok])
+        cost.append(np.full(int(ok.sum()), math.hypot(dx, dy) * resolution))
+    n = int(free.sum())
+    graph = coo_matrix((np.concatenate(cost), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)).tocsr()
+    sx, sy, _ = r.spec.pose
+    i = min(max(int((sx + c.arena_width / 2) / resolution), 0), nx - 1)
+    j = min(max(int((sy + c.arena_height / 2) / resolution), 0), ny - 1)
+    if not free[i, j]:                    # the start cell is too near something at this resolution: the nearest free one
+        fi, fj = np.nonzero(free)
+        k = int(np.argmin((fi - i) ** 2 + (fj - j) ** 2))
+        i, j = int(fi[k]), int(fj[k])
+    start_offset = math.hypot(xs[i] - sx, ys[j] - sy)
+    dist = dijkstra(graph, indices=int(index[i, j]))
+    best = float(dist[index[goal]].min())
+    if not math.isfinite(best):
+        return math.inf
+    if goal[i, j]:
+        return 0.0
+    return best + start_offset

@@ -1,7 +1,6 @@
 """`python -m epuck_bringup.evaluate`: worlds and families, SPL, metrics, workers, JSON."""
 import json
 import math
-from pathlib import Path
 
 import pytest
 

@@ -80,6 +80,7 @@ class ArbiterNode(Node):
     def _on_seek(self, msg: JointState) -> None:
         values = self._read(msg, topics.SEEK_SUGGESTION)
         if values is not None:
+            values = (*values, suggestion.read_inhibition(msg))
             t = stamp_ns(msg.header.stamp)
             self._send(t, self.arbiter.seek(t, values))
 

@@ -21,6 +21,17 @@ with small residuals instead of exact zeros (the shipped avoidance net gives 0.0
 circle in open space.  So each network output smaller in magnitude than `quiet` (default
 0.05, well below the smallest trained non-zero output, 0.3) counts as 0.  `quiet = 0` gives
 the report's rule to the letter.
+
+Target-aware fusion.  The avoidance layer sees the target block as an obstacle like any
+other and turns the robot away from it a few millimetres short of the reach distance.  So
+the seek layer, which knows the target, inhibits it: its suggestion carries I in 0..1, the
+share of the view ahead that the target fills (it fills it only from about 9 cm away, see
+seek_node.preprocess.fill_ahead), and
+
+    L = (1 - I) A1 + 0.1 S1 + 0.01,    R = (1 - I) A2 + 0.1 S2 + 0.01
+
+With nothing near and ahead I = 0: the report's rule.  The side sensors of a robot heading
+straight for the target see nothing of it, so little is lost of their warnings.
 """
 from __future__ import annotations
 
@@ -44,11 +55,13 @@ class Fusion:
         # whatever a layer sends, so the command is always finite and within the limits.
         return 0.0 if abs(x) < self.quiet else min(max(x, -MAX_SUGGESTION), MAX_SUGGESTION)
 
-    def unit_wheels(self, avoid: tuple[float, float], seek: tuple[float, float]) -> tuple[float, float]:
-        """(left, right) scaled so that the larger magnitude is 1 (0, 0 if both are 0)."""
+    def unit_wheels(self, avoid: tuple[float, float], seek: tuple) -> tuple[float, float]:
+        """(left, right) scaled so that the larger magnitude is 1 (0, 0 if both are 0).
+        `seek` is (S1, S2) or (S1, S2, I), I the avoidance inhibition."""
         q = self._q
-        left = q(avoid[0]) + self.seek_weight * q(seek[0]) + self.bias
-        right = q(avoid[1]) + self.seek_weight * q(seek[1]) + self.bias
+        keep = 1.0 - (min(max(float(seek[2]), 0.0), 1.0) if len(seek) > 2 else 0.0)
+        left = keep * q(avoid[0]) + self.seek_weight * q(seek[0]) + self.bias
+        right = keep * q(avoid[1]) + self.seek_weight * q(seek[1]) + self.bias
         m = max(abs(left), abs(right))
         return (0.0, 0.0) if m == 0 else (left / m, right / m)
 

@@ -31,7 +31,7 @@ class AnnController:
 
     def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
         """The command answering the frame at `t` ns: both layers, then the arbiter."""
-        self.arbiter.seek(t, self.seek.suggest(rgb))
+        self.arbiter.seek(t, self.seek.suggest_all(rgb))
         twist = self.arbiter.avoid(t, self.avoid.suggest_all(ranges), now=t)
         assert twist is not None, "a frame with both suggestions is always answered"
         return twist

@@ -5,6 +5,10 @@ in `header.stamp`, and the two values with their names, `name = [left_wheel_join
 right_wheel_joint]`, `velocity = [left, right]`.  The values are the network's outputs as
 trained (unitless, about -1..1, the report's A and S); the arbiter turns them into wheel
 speeds.  `ros2 topic echo avoid/wheels` shows them by name.
+
+The seek layer's suggestion carries a third named value, `avoidance_inhibition` (0..1):
+how much the avoidance layer is to be held back because what is near and ahead is the
+target itself (the arbiter's fusion rule).  A suggestion without it inhibits nothing.
 """
 from __future__ import annotations
 
@@ -13,14 +17,22 @@ import math
 from sensor_msgs.msg import JointState
 
 WHEEL_NAMES = ("left_wheel_joint", "right_wheel_joint")
+INHIBITION = "avoidance_inhibition"
 
 
-def make(stamp, left: float, right: float) -> JointState:
+def make(stamp, left: float, right: float, inhibition: float | None = None) -> JointState:
     msg = JointState()
     msg.header.stamp = stamp
-    msg.name = list(WHEEL_NAMES)
-    msg.velocity = [float(left), float(right)]
+    msg.name = list(WHEEL_NAMES) + ([INHIBITION] if inhibition is not None else [])
+    msg.velocity = [float(left), float(right)] + ([float(inhibition)] if inhibition is not None else [])
     return msg
+
+
+def read_inhibition(msg: JointState) -> float:
+    """The seek suggestion's avoidance inhibition, clipped to 0..1 (0 when absent or not finite)."""
+    values = dict(zip(msg.name, msg.velocity))
+    x = values.get(INHIBITION, 0.0)
+    return min(max(x, 0.0), 1.0) if math.isfinite(x) else 0.0
 
 
 def read(msg: JointState) -> tuple[float, float]:

@@ -9,7 +9,7 @@ import numpy as np
 from ann_core.network import Ann
 from epuck_common.networks import load_layer_network, packaged, suggestion_of
 
-from .preprocess import DEFAULT_THRESHOLD, SECTORS, binary_inputs, color_weights, parse_color
+from .preprocess import DEFAULT_THRESHOLD, SECTORS, binary_inputs, color_weights, fill_ahead, parse_color
 
 
 class SeekLayer:
@@ -29,3 +29,12 @@ class SeekLayer:
     def suggest(self, rgb: np.ndarray) -> tuple[float, float]:
         """(H, W, 3) uint8 RGB -> (left, right), the network's outputs."""
         return suggestion_of(self.net.run(binary_inputs(rgb, self.weights, self.threshold)))
+
+    def inhibition(self, rgb: np.ndarray) -> float:
+        """0..1: how much the avoidance layer is to be held back, because what is near and
+        ahead is the target (see the arbiter's fusion rule)."""
+        return fill_ahead(rgb, self.weights, self.threshold)
+
+    def suggest_all(self, rgb: np.ndarray) -> tuple[float, float, float]:
+        """(left, right, inhibition): the seek suggestion as the arbiter takes it."""
+        return (*self.suggest(rgb), self.inhibition(rgb))

@@ -70,3 +70,19 @@ def sector_values(rgb: np.ndarray, weights: np.ndarray, sectors: int = SECTORS) 
 
 def binary_inputs(rgb: np.ndarray, weights: np.ndarray, threshold: float = DEFAULT_THRESHOLD) -> np.ndarray:
     return (sector_values(rgb, weights) > threshold).astype(float)
+
+
+NEAR_FILL = 0.7                # a column is filled by the target when this share of its rows is
+AHEAD = (0.25, 0.75)           # the central half of the image's columns
+
+
+def fill_ahead(rgb: np.ndarray, weights: np.ndarray, threshold: float = DEFAULT_THRESHOLD) -> float:
+    """0..1: the share of the central half of the image's columns that the target colour
+    fills (in at least NEAR_FILL of their rows).  The target block is 5 cm tall and the
+    camera 2.8 cm above the floor: it fills a column only from about 9 cm away, where the
+    front IR sensors start to see it, so this is "the target is near, ahead"."""
+    V = rgb.astype(float) @ weights                          # (H, W)
+    filled = (V > threshold).mean(axis=0) >= NEAR_FILL       # (W,)
+    w = filled.shape[0]
+    lo, hi = int(round(AHEAD[0] * w)), int(round(AHEAD[1] * w))
+    return float(filled[lo:hi].mean()) if hi > lo else 0.0

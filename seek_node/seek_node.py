@@ -50,11 +50,11 @@ class SeekNode(Node):
             self.get_logger().warn(f"ignoring an image on {topics.CAMERA_IMAGE}: {err}", throttle_duration_sec=2.0)
             return
         try:
-            left, right = self.layer.suggest(rgb)
+            left, right, inhibition = self.layer.suggest_all(rgb)
         except ValueError as err:
             self.get_logger().warn(f"no suggestion for this image: {err}", throttle_duration_sec=2.0)
             return
-        self.pub.publish(suggestion.make(msg.header.stamp, left, right))
+        self.pub.publish(suggestion.make(msg.header.stamp, left, right, inhibition))
 
 
 def main(args=None) -> int:

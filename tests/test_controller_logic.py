@@ -202,3 +202,65 @@ def test_suggestion_messages():
     msg.name = ["a", "b"]
     with pytest.raises(ValueError):
         suggestion.read(msg)
+
+
+# ---- target-aware fusion --------------------------------------------------------------
+
+def test_the_target_filling_the_view_ahead_inhibits_avoidance_fully_and_a_far_one_not_at_all():
+    import numpy as np
+    from seek_node.preprocess import color_weights, fill_ahead, parse_color
+    w = color_weights(parse_color("green"))
+    img = np.zeros((39, 52, 3), dtype=np.uint8)
+    assert fill_ahead(img, w) == 0.0
+    img[:, 13:39] = (25, 204, 25)                     # the green block over the central half, top to bottom
+    assert fill_ahead(img, w) == 1.0
+    far = np.zeros_like(img)
+    far[15:25, 20:30] = (25, 204, 25)                 # a small green patch: far away
+    assert fill_ahead(far, w) == 0.0
+    half = np.zeros_like(img)
+    half[:, 26:39] = (25, 204, 25)                    # near, but only the right half of the view ahead
+    assert fill_ahead(half, w) == pytest.approx(0.5)
+
+
+def test_inhibition_scales_the_avoidance_suggestion_and_zero_is_the_reports_rule():
+    f = Fusion()
+    A, S = (1.0, 0.7), (0.0, 0.0)
+    assert f.unit_wheels(A, (*S, 0.0)) == f.unit_wheels(A, S)
+    assert f.unit_wheels(A, (*S, 1.0)) == (1.0, 1.0)                     # the target ahead: straight on
+    assert f.unit_wheels(A, (*S, 0.5)) == pytest.approx(f.unit_wheels((0.5, 0.35), S))
+    assert f.unit_wheels(A, (*S, 7.0)) == (1.0, 1.0) and f.unit_wheels(A, (*S, -3.0)) == f.unit_wheels(A, S)
+
+
+def test_the_seek_suggestion_carries_the_inhibition_by_name():
+    from builtin_interfaces.msg import Time
+    from epuck_common import suggestion
+    msg = suggestion.make(Time(sec=1), 0.5, -0.5, 0.25)
+    assert list(msg.name) == ["left_wheel_joint", "right_wheel_joint", "avoidance_inhibition"]
+    assert suggestion.read(msg) == (0.5, -0.5) and suggestion.read_inhibition(msg) == 0.25
+    assert suggestion.read_inhibition(suggestion.make(Time(), 0.1, 0.2)) == 0.0        # absent: none
+    msg.velocity = [0.5, -0.5, float("nan")]
+    assert suggestion.read_inhibition(msg) == 0.0
+
+
+def test_a_robot_heading_for_the_target_drives_into_its_reach_instead_of_turning_away():
+    import math
+    import textwrap
+
+    from epuck_bringup.controllers import AnnController
+    from epuck_bringup.episode import run_fast
+    text = textwrap.dedent("""\
+        arena: {width: 1.0, height: 1.0}
+        blocks: [{name: t, pose: [0.3, 0.0], color: green}]
+        robot: {pose: [-0.2, 0.0, 0.0]}
+        target: t
+    """)
+    import tempfile
+    from pathlib import Path
+    with tempfile.TemporaryDirectory() as tmp:
+        world = Path(tmp) / "ahead.yml"
+        world.write_text(text)
+        out = run_fast(world, 0, AnnController(), budget_s=30)
+    straight = (0.46 - 0.037 - 0.03) / 0.1256                 # distance to the reach line at full speed
+    assert out.reached_target and out.time_to_target_s < straight + 0.5
+    assert out.collisions == 0 and out.path_length_m < (0.46 - 0.067) * 1.05
+    assert math.isfinite(out.trajectory[-1][1])

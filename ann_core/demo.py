@@ -16,7 +16,7 @@ from . import serialize
 from .cli import main as cli_main
 from .draw import draw
 
-CASES = ("learn_xor", "avoidance", "seek")
+CASES = ("learn_xor", "avoidance", "seek", "wander")
 SAME_WITHIN = 1e-9           # weights this close to the shipped ones count as the same network
 
 

@@ -28,7 +28,8 @@ from epuck_common.stamp_join import StampJoin
 from .fusion import Fusion
 
 NO_SEEK = (0.0, 0.0)
-AVOID, SEEK = "avoid", "seek"
+NO_WANDER = (0.0, 0.0)
+AVOID, SEEK, WANDER = "avoid", "seek", "wander"
 
 
 @dataclass(frozen=True)
@@ -36,6 +37,8 @@ class ArbiterConfig:
     fusion: Fusion = field(default_factory=Fusion)
     avoid_timeout: float = 0.5      # s without an avoidance suggestion before the robot stops
     seek_timeout: float = 0.5       # s of stamps without a seek suggestion: drive on avoidance alone
+    wander: bool = True             # layer 3 is part of the controller: wait for its suggestion too
+    wander_timeout: float = 0.5     # s of stamps without a wander suggestion: drive on without it
 
 
 class Arbiter:
@@ -44,12 +47,13 @@ class Arbiter:
         self.log = log                     # log(level, text), level "info" or "warn": the node's logger
         self.stopped = False               # the watchdog is holding the robot
         self._heard_ns: int | None = None  # clock time of the newest avoidance suggestion
-        self._join = StampJoin(parts=2)
+        self._join = StampJoin(parts=3 if config.wander else 2)
         self._start_run()
 
     def _start_run(self) -> None:
         self._first_ns: int | None = None        # stamp of the first avoidance suggestion
         self._last_seek_ns: int | None = None    # stamp of the newest seek suggestion
+        self._last_wander_ns: int | None = None  # stamp of the newest wander suggestion
         self._last_sent_ns: int | None = None    # stamp of the last frame answered
 
     # ---- inputs: each returns the frame's (v, omega) when it is due, else None -------
@@ -67,9 +71,16 @@ class Arbiter:
             self._first_ns = t
         return self._offer(t, AVOID, values)
 
-    def seek(self, t: int, values: tuple[float, float]) -> tuple[float, float] | None:
+    def seek(self, t: int, values: tuple) -> tuple[float, float] | None:
+        """values: (S1, S2) or (S1, S2, I), I the avoidance inhibition (fusion.py)."""
         self._last_seek_ns = t if self._last_seek_ns is None else max(t, self._last_seek_ns)
         return self._offer(t, SEEK, values)
+
+    def wander(self, t: int, values: tuple[float, float]) -> tuple[float, float] | None:
+        if not self.config.wander:
+            return None
+        self._last_wander_ns = t if self._last_wander_ns is None else max(t, self._last_wander_ns)
+        return self._offer(t, WANDER, values)
 
     def watchdog(self, now: int) -> bool:
         """True when the robot must be stopped: the avoidance layer has been silent too long
@@ -85,11 +96,14 @@ class Arbiter:
         return True
 
     # ---- pairing ----------------------------------------------------------------------
+    def _stale(self, t: int, last: int | None, timeout: float) -> bool:
+        # A layer never heard from gets the same grace, counted from the first frame: so
+        # the first frames of a run wait for it too, and a run is the same every time.
+        last = last if last is not None else self._first_ns
+        return t - last > timeout * 1e9
+
     def _seek_stale(self, t: int) -> bool:
-        # A seek layer never heard from gets the same grace, counted from the first frame:
-        # so the first frames of a run wait for it too, and a run is the same every time.
-        last = self._last_seek_ns if self._last_seek_ns is not None else self._first_ns
-        return t - last > self.config.seek_timeout * 1e9
+        return self._stale(t, self._last_seek_ns, self.config.seek_timeout)
 
     def _offer(self, t: int, part: str, values) -> tuple[float, float] | None:
         frame = self._join.add(t, part, values)
@@ -99,6 +113,9 @@ class Arbiter:
             return None
         if SEEK not in frame and not self._seek_stale(t):
             return None                              # the seek layer's answer is on its way
+        if (self.config.wander and WANDER not in frame
+                and not self._stale(t, self._last_wander_ns, self.config.wander_timeout)):
+            return None                              # ... the wander layer's
         self._join.take(t)
         self._last_sent_ns = t
-        return self.config.fusion.twist(frame[AVOID], frame.get(SEEK, NO_SEEK))
+        return self.config.fusion.twist(frame[AVOID], frame.get(SEEK, NO_SEEK), frame.get(WANDER, NO_WANDER))

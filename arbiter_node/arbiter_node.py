@@ -1,4 +1,4 @@
-"""arbiter_node: the two layers' suggestions in, one velocity command per sensor frame out.
+"""arbiter_node: the layers' suggestions in, one velocity command per sensor frame out.
 
 A thin adapter over `Arbiter` (pairing, staleness, resynchronisation, watchdog: see
 arbiter.py) and `Fusion` (the report's rule: see fusion.py).
@@ -34,7 +34,9 @@ class ArbiterNode(Node):
                                       "rad/s of the faster wheel (the e-puck's 6.28, its limit)",
                                       above=0.0, high=epuck.MAX_WHEEL_SPEED),
             quiet=p.declare("quiet", f.quiet, "network outputs smaller than this count as 0 "
-                                              "(a quiet layer); 0: the report's rule to the letter", low=0.0, high=1.0))
+                                              "(a quiet layer); 0: the report's rule to the letter", low=0.0, high=1.0),
+            wander_weight=p.declare("wander_weight", f.wander_weight, "weight of the wander layer (layer 3)",
+                                    low=0.0, high=10.0))
         config = ArbiterConfig(
             fusion=fusion,
             avoid_timeout=p.declare("avoid_timeout", DEFAULTS.avoid_timeout,
@@ -42,7 +44,12 @@ class ArbiterNode(Node):
                                     above=0.0, high=60.0),
             seek_timeout=p.declare("seek_timeout", DEFAULTS.seek_timeout,
                                    "sim s without a seek suggestion before driving on avoidance alone",
-                                   above=0.0, high=60.0))
+                                   above=0.0, high=60.0),
+            wander=p.declare("wander_layer", DEFAULTS.wander, "wait for the wander layer's suggestion (layer 3); "
+                             "false: the report's two layers"),
+            wander_timeout=p.declare("wander_timeout", DEFAULTS.wander_timeout,
+                                     "sim s without a wander suggestion before driving on without it",
+                                     above=0.0, high=60.0))
         watchdog = p.declare("watchdog_period", 0.05, "sim s between watchdog checks", above=0.0, high=10.0)
         self.stamped = p.declare("cmd_vel_stamped", False,
                                  "publish geometry_msgs/TwistStamped (the Webots e-puck driver on Jazzy)")
@@ -52,8 +59,11 @@ class ArbiterNode(Node):
                                          event_callbacks=qos.no_event_handlers_pub())
         self.create_subscription(JointState, topics.AVOID_SUGGESTION, self._on_avoid, qos.RELIABLE)
         self.create_subscription(JointState, topics.SEEK_SUGGESTION, self._on_seek, qos.RELIABLE)
+        if config.wander:
+            self.create_subscription(JointState, topics.WANDER_SUGGESTION, self._on_wander, qos.RELIABLE)
         self.create_timer(watchdog, self._watchdog)
-        self.get_logger().info(f"wheel = A + {fusion.seek_weight:g} S + {fusion.bias:g} "
+        self.get_logger().info(f"wheel = (1 - I) A + {fusion.seek_weight:g} S"
+                               f"{f' + {fusion.wander_weight:g} W' if config.wander else ''} + {fusion.bias:g} "
                                f"(output 1 -> left wheel), stop after {config.avoid_timeout:g} s without "
                                f"avoidance; cmd_vel as {'TwistStamped' if self.stamped else 'Twist'}")
 
@@ -83,6 +93,12 @@ class ArbiterNode(Node):
             values = (*values, suggestion.read_inhibition(msg))
             t = stamp_ns(msg.header.stamp)
             self._send(t, self.arbiter.seek(t, values))
+
+    def _on_wander(self, msg: JointState) -> None:
+        values = self._read(msg, topics.WANDER_SUGGESTION)
+        if values is not None:
+            t = stamp_ns(msg.header.stamp)
+            self._send(t, self.arbiter.wander(t, values))
 
     def _watchdog(self) -> None:
         now = self.get_clock().now().nanoseconds

@@ -32,6 +32,17 @@ seek_node.preprocess.fill_ahead), and
 
 With nothing near and ahead I = 0: the report's rule.  The side sensors of a robot heading
 straight for the target see nothing of it, so little is lost of their warnings.
+
+Three layers.  Layer 3, wander (wander_node), suggests W: turning on the spot now and then
+while the target is out of view, 0 otherwise (so a spotted target leaves layer 2 in
+control).  It comes in with weight 1, as strong as avoidance, since a turn on the spot must
+win over the bias:
+
+    L = (1 - I) A1 + 0.1 S1 + 1.0 Q W1 + 0.01,    R = (1 - I) A2 + 0.1 S2 + 1.0 Q W2 + 0.01
+
+where Q is 1 while the avoidance layer is quiet and 0 while it acts: looking around waits
+until nothing is near (a lower layer gives way to the one that keeps the robot safe).
+Without the wander layer (W = 0) this is the two-layer rule above.
 """
 from __future__ import annotations
 
@@ -49,27 +60,31 @@ class Fusion:
     bias: float = 0.01
     max_wheel_speed: float = epuck.MAX_WHEEL_SPEED
     quiet: float = 0.05
+    wander_weight: float = 1.0
 
     def _q(self, x: float) -> float:
         # Suggestions are about -1..1; clipping far outside that keeps the sum finite
         # whatever a layer sends, so the command is always finite and within the limits.
         return 0.0 if abs(x) < self.quiet else min(max(x, -MAX_SUGGESTION), MAX_SUGGESTION)
 
-    def unit_wheels(self, avoid: tuple[float, float], seek: tuple) -> tuple[float, float]:
+    def unit_wheels(self, avoid: tuple[float, float], seek: tuple,
+                    wander: tuple[float, float] = (0.0, 0.0)) -> tuple[float, float]:
         """(left, right) scaled so that the larger magnitude is 1 (0, 0 if both are 0).
-        `seek` is (S1, S2) or (S1, S2, I), I the avoidance inhibition."""
+        `seek` is (S1, S2) or (S1, S2, I), I the avoidance inhibition; `wander` is (W1, W2)."""
         q = self._q
         keep = 1.0 - (min(max(float(seek[2]), 0.0), 1.0) if len(seek) > 2 else 0.0)
-        left = keep * q(avoid[0]) + self.seek_weight * q(seek[0]) + self.bias
-        right = keep * q(avoid[1]) + self.seek_weight * q(seek[1]) + self.bias
+        a1, a2 = keep * q(avoid[0]), keep * q(avoid[1])
+        w = self.wander_weight if a1 == 0.0 and a2 == 0.0 else 0.0       # wander gives way to avoidance
+        left = a1 + self.seek_weight * q(seek[0]) + w * q(wander[0]) + self.bias
+        right = a2 + self.seek_weight * q(seek[1]) + w * q(wander[1]) + self.bias
         m = max(abs(left), abs(right))
         return (0.0, 0.0) if m == 0 else (left / m, right / m)
 
-    def wheel_speeds(self, avoid, seek) -> tuple[float, float]:
+    def wheel_speeds(self, avoid, seek, wander=(0.0, 0.0)) -> tuple[float, float]:
         """(left, right) wheel speeds in rad/s."""
-        left, right = self.unit_wheels(avoid, seek)
+        left, right = self.unit_wheels(avoid, seek, wander)
         return left * self.max_wheel_speed, right * self.max_wheel_speed
 
-    def twist(self, avoid, seek) -> tuple[float, float]:
+    def twist(self, avoid, seek, wander=(0.0, 0.0)) -> tuple[float, float]:
         """(v m/s, omega rad/s) with the reference's diff-drive formulas."""
-        return epuck.twist_from_wheels(*self.wheel_speeds(avoid, seek))
+        return epuck.twist_from_wheels(*self.wheel_speeds(avoid, seek, wander))

@@ -17,24 +17,36 @@ from arbiter_node.arbiter import Arbiter, ArbiterConfig
 from avoid_node.layer import FRONT, AvoidanceLayer
 from epuck_common import epuck
 from seek_node.layer import SeekLayer
+from wander_node.layer import WanderLayer
 from seek_node.preprocess import DEFAULT_THRESHOLD as V_THRESHOLD, color_weights, parse_color, sector_values
 
 
 class AnnController:
     name = "ann"
+    wander_layer = True
 
     def __init__(self, avoid_network: str | None = None, seek_network: str | None = None,
-                 target_color: str = "green", arbiter: ArbiterConfig = ArbiterConfig()) -> None:
+                 target_color: str = "green", arbiter: ArbiterConfig | None = None,
+                 wander_network: str | None = None) -> None:
         self.avoid = AvoidanceLayer.from_file(avoid_network)
         self.seek = SeekLayer.from_file(seek_network, target_color)
-        self.arbiter = Arbiter(arbiter)
+        self.wander = WanderLayer.from_file(wander_network, target_color) if self.wander_layer else None
+        self.arbiter = Arbiter(arbiter or ArbiterConfig(wander=self.wander_layer))
 
     def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
-        """The command answering the frame at `t` ns: both layers, then the arbiter."""
+        """The command answering the frame at `t` ns: every layer, then the arbiter."""
         self.arbiter.seek(t, self.seek.suggest_all(rgb))
+        if self.wander is not None:
+            self.arbiter.wander(t, self.wander.suggest(t, rgb))
         twist = self.arbiter.avoid(t, self.avoid.suggest_all(ranges), now=t)
-        assert twist is not None, "a frame with both suggestions is always answered"
+        assert twist is not None, "a frame with every suggestion is always answered"
         return twist
+
+
+class NoWanderController(AnnController):
+    """The ablation: the report's two layers (no wander layer)."""
+    name = "no-wander"
+    wander_layer = False
 
 
 @dataclass(frozen=True)
@@ -80,6 +92,7 @@ class NoSeekController(AnnController):
 class AvoidOnlyController(AnnController):
     """The ablation: the avoidance layer alone (every other layer's suggestion is 0)."""
     name = "avoid-only"
+    wander_layer = False
 
     def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
         self.arbiter.seek(t, (0.0, 0.0))
@@ -89,17 +102,17 @@ class AvoidOnlyController(AnnController):
 
 
 CONTROLLERS = {"ann": AnnController, "braitenberg": BraitenbergController, "no-seek": NoSeekController,
-               "avoid-only": AvoidOnlyController}
+               "no-wander": NoWanderController, "avoid-only": AvoidOnlyController}
 CONTROLLER_NAMES = tuple(CONTROLLERS)
 
 
 def make(name: str, target_color: str | None = None, avoid_network: str | None = None,
-         seek_network: str | None = None):
+         seek_network: str | None = None, wander_network: str | None = None):
     """A controller by name, seeking `target_color` (default: green), the ann ones with
     these network files (default: the shipped ones)."""
     if name not in CONTROLLERS:
         raise ValueError(f"unknown controller '{name}' ({' or '.join(CONTROLLERS)})")
     kwargs = {"target_color": target_color} if target_color else {}
     if issubclass(CONTROLLERS[name], AnnController):
-        kwargs.update(avoid_network=avoid_network, seek_network=seek_network)
+        kwargs.update(avoid_network=avoid_network, seek_network=seek_network, wander_network=wander_network)
     return CONTROLLERS[name](**kwargs)

@@ -143,7 +143,8 @@ def run_episode(task: dict) -> dict:
     """One episode: the task's world, noise seed and controller; its result row."""
     L, color = shortest_for(task["world"], task["seed"])
     color = task.get("target_color") or color or "green"
-    controller = make(task["controller"], color, task.get("avoid_network"), task.get("seek_network"))
+    controller = make(task["controller"], color, task.get("avoid_network"), task.get("seek_network"),
+                      task.get("wander_network"))
     if task.get("ros"):
         from .inprocess import run_ros
         out = run_ros(task["world"], task["seed"], task["budget"], target_color=color)
@@ -252,9 +253,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--worlds", nargs="+", metavar="PATH", help="world files, folders of *.yml, or globs")
     p.add_argument("--seeds", type=int, default=1, metavar="K", help="noise seeds 0..K-1 per world (default 1)")
     p.add_argument("--controller", nargs="+", choices=CONTROLLER_NAMES, default=["ann"],
-                   help="one or more: ann (default), braitenberg, no-seek (camera image blank), avoid-only")
+                   help="one or more: ann (default: all three layers), braitenberg, no-seek (camera image "
+                        "blank), no-wander (the report's two layers), avoid-only")
     p.add_argument("--avoid-network", help="avoidance network file for the ann controllers")
     p.add_argument("--seek-network", help="seek network file for the ann controllers")
+    p.add_argument("--wander-network", help="wander network file for the ann controllers")
     p.add_argument("--target-color", help="seek this colour in every world (default: each world's target's)")
     p.add_argument("--budget", type=float, default=DEFAULT_BUDGET, help="sim seconds per episode (default 120)")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="parallel episodes (default: the cores)")
@@ -304,6 +307,9 @@ def check(args) -> None:
         AvoidanceLayer.from_file(args.avoid_network)
     if args.seek_network:
         SeekLayer.from_file(args.seek_network)
+    if args.wander_network:
+        from wander_node.layer import WanderLayer
+        WanderLayer.from_file(args.wander_network)
     for path in world_paths(args.worlds) if args.worlds else []:
         load_world(path)
     if args.json:
@@ -331,7 +337,8 @@ def tasks_for(args, folder: Path) -> list[dict]:
             for s in world_seeds:
                 tasks.append({"world": file, "label": label, "family": family, "seed": s, "controller": controller,
                               "budget": args.budget, "ros": args.ros, "target_color": args.target_color,
-                              "avoid_network": args.avoid_network, "seek_network": args.seek_network})
+                              "avoid_network": args.avoid_network, "seek_network": args.seek_network,
+                              "wander_network": args.wander_network})
     return tasks
 
 

@@ -20,7 +20,7 @@ from safeio.errors import InputError
 from . import bag
 
 # Topics the controllers publish (compared, never played) and topics that are not sensor data.
-OUTPUTS = (topics.CMD_VEL, topics.AVOID_SUGGESTION, topics.SEEK_SUGGESTION)
+OUTPUTS = (topics.CMD_VEL, topics.AVOID_SUGGESTION, topics.SEEK_SUGGESTION, topics.WANDER_SUGGESTION)
 NOT_PLAYED = (bag.TF, bag.TF_STATIC, "/rosout", "/parameter_events")
 TWIST_TYPES = ("geometry_msgs/msg/Twist", "geometry_msgs/msg/TwistStamped")
 

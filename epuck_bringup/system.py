@@ -62,6 +62,8 @@ SYSTEM: tuple[NodeSpec, ...] = (
     NodeSpec("avoid_node", "avoid_node", "avoid_node.avoid_node:AvoidNode", True, lambda run: {}, per_robot=True),
     NodeSpec("seek_node", "seek_node", "seek_node.seek_node:SeekNode", True, lambda run: {}, per_robot=True,
              robot_params=lambda color: {"target_color": color} if color else {}),
+    NodeSpec("wander_node", "wander_node", "wander_node.wander_node:WanderNode", True, lambda run: {}, per_robot=True,
+             robot_params=lambda color: {"target_color": color} if color else {}),
     NodeSpec("arbiter_node", "arbiter_node", "arbiter_node.arbiter_node:ArbiterNode", True,
              lambda run: {"cmd_vel_stamped": run.cmd_vel_stamped}, per_robot=True),
 )

@@ -24,8 +24,9 @@ SIM_PAUSE = "sim/pause"                         # std_srvs/SetBool
 # The controller layers' wheel-speed suggestions (sensor_msgs/JointState, see suggestion.py)
 AVOID_SUGGESTION = "avoid/wheels"
 SEEK_SUGGESTION = "seek/wheels"
+WANDER_SUGGESTION = "wander/wheels"
 
 # Every topic the system publishes (besides /rosout and /parameter_events): what a recording
 # of a run must hold before the run starts.
 PUBLISHED = (CLOCK, *IR.values(), CAMERA_IMAGE, CAMERA_INFO, ODOM, SIM_GROUND_TRUTH, SIM_COLLISIONS,
-             SIM_TARGET_DISTANCE, SIM_TARGET_REACHED, SIM_TOPDOWN, AVOID_SUGGESTION, SEEK_SUGGESTION, CMD_VEL)
+             SIM_TARGET_DISTANCE, SIM_TARGET_REACHED, SIM_TOPDOWN, AVOID_SUGGESTION, SEEK_SUGGESTION, WANDER_SUGGESTION, CMD_VEL)

@@ -73,10 +73,10 @@ def test_train_continues_from_a_saved_network(tmp_path, capsys):
 
 def test_check_accepts_every_shipped_file(capsys):
     files = sorted(str(p) for p in PKG.glob("*/*.yml"))
-    assert len(files) == 9
+    assert len(files) == 12                       # 4 scripts, 4 cases, 4 networks
     assert main(["check", *files]) == 0
     out = capsys.readouterr().out
-    assert out.count(": ok, ") == 9 and "network: 6-6-2" in out and "script: ?-2-1" in out
+    assert out.count(": ok, ") == 12 and "network: 6-6-2" in out and "script: ?-2-1" in out
 
 
 def test_show_prints_weights_activations_and_draws(tmp_path, capsys):

@@ -80,14 +80,15 @@ def test_the_graph_shows_the_documented_nodes_topics_and_rates(add_node, spin_un
     try:
         run.wait_for("every node is up", timeout=60)
         probe = add_node("graph_probe")
-        expected_nodes = {"epuck_sim", "avoid_node", "seek_node", "arbiter_node"}
+        expected_nodes = {"epuck_sim", "avoid_node", "seek_node", "wander_node", "arbiter_node"}
         wait_until(lambda: expected_nodes <= set(probe.get_node_names()), timeout=30.0)
         types = dict(probe.get_topic_names_and_types())
         documented = {"/ps0": "sensor_msgs/msg/Range", "/ps5": "sensor_msgs/msg/Range",
                       "/camera/image_raw": "sensor_msgs/msg/Image", "/camera/camera_info": "sensor_msgs/msg/CameraInfo",
                       "/cmd_vel": "geometry_msgs/msg/Twist", "/odom": "nav_msgs/msg/Odometry",
                       "/clock": "rosgraph_msgs/msg/Clock", "/avoid/wheels": "sensor_msgs/msg/JointState",
-                      "/seek/wheels": "sensor_msgs/msg/JointState", "/sim/ground_truth": "nav_msgs/msg/Odometry"}
+                      "/seek/wheels": "sensor_msgs/msg/JointState", "/wander/wheels": "sensor_msgs/msg/JointState",
+                      "/sim/ground_truth": "nav_msgs/msg/Odometry"}
         for topic, kind in documented.items():
             assert types.get(topic) == [kind], topic
         # what `ros2 node info /avoid_node` would show
@@ -156,7 +157,7 @@ def test_killing_the_simulator_leaves_the_others_waiting_and_sigterm_leaves_noth
     run = Launched("--rtf", "1.0", "--no-respawn")
     try:
         run.wait_for("every node is up", timeout=60)
-        names = ("epuck_sim_node", "avoid_node", "seek_node", "arbiter_node")
+        names = ("epuck_sim_node", "avoid_node", "seek_node", "wander_node", "arbiter_node")
         pids = {name: run.pids(name)[0] for name in names}
         import os
         os.kill(pids["epuck_sim_node"], signal.SIGKILL)
@@ -178,7 +179,7 @@ def test_a_namespace_moves_every_topic_but_the_clock(add_node, wait_until):
         run.wait_for("every node is up", timeout=60)
         probe = add_node("ns_probe")
         wanted = {"/robot1/ps0", "/robot1/camera/image_raw", "/robot1/cmd_vel", "/robot1/avoid/wheels",
-                  "/robot1/seek/wheels", "/robot1/sim/ground_truth", "/clock"}
+                  "/robot1/seek/wheels", "/robot1/wander/wheels", "/robot1/sim/ground_truth", "/clock"}
         wait_until(lambda: wanted <= {n for n, _ in probe.get_topic_names_and_types()}
                    and ("avoid_node", "/robot1") in probe.get_node_names_and_namespaces(), timeout=30.0)
         names = {n for n, _ in probe.get_topic_names_and_types()}

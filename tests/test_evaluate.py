@@ -119,9 +119,9 @@ def test_worlds_from_files_folders_and_globs_with_a_target_colour(tmp_path):
 def test_the_ablations_and_the_baseline_run_on_the_same_worlds(tmp_path):
     out = tmp_path / "e.json"
     assert main(["--episodes", "2", "--seed", "1", "--budget", "30", "--controller", "braitenberg", "no-seek",
-                 "avoid-only", "--json", str(out)]) == 0
+                 "no-wander", "avoid-only", "--json", str(out)]) == 0
     data = json.loads(out.read_text())
-    assert [s["controller"] for s in data] == ["braitenberg", "no-seek", "avoid-only"]
+    assert [s["controller"] for s in data] == ["braitenberg", "no-seek", "no-wander", "avoid-only"]
     assert len({tuple(r["world"] for r in s["results"]) for s in data}) == 1
     # without the seek layer the robot only finds the target by chance: no better than with it
     assert all(s["episodes"] == 2 for s in data)

@@ -30,7 +30,7 @@ def running():
         run.kill()
 
 
-SYSTEM_NODES = ["/arbiter_node", "/avoid_node", "/epuck_run_monitor", "/epuck_sim", "/seek_node"]
+SYSTEM_NODES = ["/arbiter_node", "/avoid_node", "/epuck_run_monitor", "/epuck_sim", "/seek_node", "/wander_node"]
 
 
 def test_nodes_topics_info_echo_and_hz(running):
@@ -50,6 +50,7 @@ def test_nodes_topics_info_echo_and_hz(running):
     info = inspect("info", "/arbiter_node").stdout
     subs, pubs = info.split("  Publishers:")
     assert "/avoid/wheels: sensor_msgs/msg/JointState" in subs and "/seek/wheels: sensor_msgs/msg/JointState" in subs
+    assert "/wander/wheels: sensor_msgs/msg/JointState" in subs
     assert "/cmd_vel: geometry_msgs/msg/Twist" in pubs.split("  Service Servers:")[0]
 
     echo = inspect("echo", "/avoid/wheels", "--once")

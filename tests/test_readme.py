@@ -70,7 +70,7 @@ def running_system(add_node, executor):
     while time.monotonic() < deadline:                       # discovery
         executor.spin_once(timeout_sec=0.05)
         names = {n for n, _ in probe.get_node_names_and_namespaces()}
-        if {"epuck_sim", "avoid_node", "seek_node", "arbiter_node", "epuck_run_monitor"} <= names and \
+        if {"epuck_sim", "avoid_node", "seek_node", "wander_node", "arbiter_node", "epuck_run_monitor"} <= names and \
                 probe.get_publishers_info_by_topic("/cmd_vel") and probe.get_subscriptions_info_by_topic("/sim/collisions"):
             break
     return probe
@@ -84,7 +84,7 @@ def node_names(cell: str) -> list[str]:
     if after.startswith("the launcher's monitor"):
         return ["epuck_run_monitor"]
     if after.startswith("every node"):
-        return ["avoid_node", "seek_node", "arbiter_node"]
+        return ["avoid_node", "seek_node", "wander_node", "arbiter_node"]
     return [re.match(r"\w+", after).group(0)]
 
 

@@ -1,0 +1,5 @@
+import sys
+
+from .wander_node import main
+
+sys.exit(main())

@@ -13,7 +13,7 @@ help:
 	@echo "make demo      run the robot in the default world until it reaches the green block (out/demo/)"
 	@echo "make test      run the whole test suite"
 	@echo "make networks  train and test the shipped networks from the report's cases (out/networks/)"
-	@echo "make evaluate  the networks, the Braitenberg baseline and an ablation on 9 world families (out/evaluate/)"
+	@echo "make evaluate  the controller, its ablations and the Braitenberg baseline on 9 world families (out/evaluate/)"
 	@echo "make bench     the benchmarks (out/bench/*.json)"
 	@echo "make docs      redraw the README's pictures from the current code (docs/*.png)"
 	@echo "make multihost the system over two network namespaces (root), checked against one host"
@@ -36,11 +36,11 @@ demo: $(VENV)/.installed
 networks: $(VENV)/.installed
 	MPLBACKEND=Agg $(PY) -m ann_core.demo out/networks
 
-# Every world family, 10 worlds each, 5 noise seeds per world: the networks, the hand-written
-# baseline and the networks without the camera; the README's per-family table.
+# Every world family, 10 worlds each, 5 noise seeds per world: the full controller, its
+# ablations and the hand-written baseline; the README's per-family table.
 evaluate: $(VENV)/.installed
 	MPLBACKEND=Agg $(PY) -m epuck_bringup.evaluate --family all --episodes 10 --seeds 5 --seed 0 \
-		--controller ann braitenberg no-seek --json out/evaluate/families.json --plot out/evaluate/families.png
+		--controller ann no-wander no-seek avoid-only braitenberg --json out/evaluate/families.json --plot out/evaluate/families.png
 
 test: $(VENV)/.installed
 	$(PY) -m pytest -q

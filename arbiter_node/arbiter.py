@@ -39,6 +39,10 @@ class ArbiterConfig:
     seek_timeout: float = 0.5       # s of stamps without a seek suggestion: drive on avoidance alone
     wander: bool = True             # layer 3 is part of the controller: wait for its suggestion too
     wander_timeout: float = 0.5     # s of stamps without a wander suggestion: drive on without it
+    # s of stamps the seek layer may hold the avoidance layer back in one go: the target is
+    # reached within about a second of filling the view, so an inhibition that lasts is a
+    # block of a look-alike colour the robot is pushing against
+    inhibit_limit: float = 3.0
 
 
 class Arbiter:
@@ -55,6 +59,7 @@ class Arbiter:
         self._last_seek_ns: int | None = None    # stamp of the newest seek suggestion
         self._last_wander_ns: int | None = None  # stamp of the newest wander suggestion
         self._last_sent_ns: int | None = None    # stamp of the last frame answered
+        self._inhibited_since: int | None = None # stamp since which the seek layer inhibits avoidance
 
     # ---- inputs: each returns the frame's (v, omega) when it is due, else None -------
     def avoid(self, t: int, values: tuple[float, float], now: int) -> tuple[float, float] | None:
@@ -118,4 +123,16 @@ class Arbiter:
             return None                              # ... the wander layer's
         self._join.take(t)
         self._last_sent_ns = t
-        return self.config.fusion.twist(frame[AVOID], frame.get(SEEK, NO_SEEK), frame.get(WANDER, NO_WANDER))
+        return self.config.fusion.twist(frame[AVOID], self._limited(t, frame.get(SEEK, NO_SEEK)),
+                                        frame.get(WANDER, NO_WANDER))
+
+    def _limited(self, t: int, seek: tuple) -> tuple:
+        """The seek suggestion with its inhibition dropped once it has lasted inhibit_limit."""
+        if len(seek) < 3 or seek[2] < 0.5:
+            self._inhibited_since = None
+            return seek
+        if self._inhibited_since is None:
+            self._inhibited_since = t
+        if t - self._inhibited_since > self.config.inhibit_limit * 1e9:
+            return (seek[0], seek[1], 0.0)
+        return seek

@@ -49,7 +49,10 @@ class ArbiterNode(Node):
                              "false: the report's two layers"),
             wander_timeout=p.declare("wander_timeout", DEFAULTS.wander_timeout,
                                      "sim s without a wander suggestion before driving on without it",
-                                     above=0.0, high=60.0))
+                                     above=0.0, high=60.0),
+            inhibit_limit=p.declare("inhibit_limit", DEFAULTS.inhibit_limit,
+                                    "sim s the seek layer may hold avoidance back in one go (a look-alike "
+                                    "block is not the target)", above=0.0, high=60.0))
         watchdog = p.declare("watchdog_period", 0.05, "sim s between watchdog checks", above=0.0, high=10.0)
         self.stamped = p.declare("cmd_vel_stamped", False,
                                  "publish geometry_msgs/TwistStamped (the Webots e-puck driver on Jazzy)")

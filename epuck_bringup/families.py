@@ -27,6 +27,15 @@ BLOCK = 0.08                   # m, side of a generated block
 CLEAR = 0.1                    # m between the robot's start and anything
 
 
+def looks_like(colour: str, target: str) -> bool:
+    """True when a block of `colour` would pass the seek layer's test for `target` (the
+    other blocks of a world must not: orange reads as red and as yellow, purple as magenta)."""
+    from epuck_sim_node.world_config import COLORS
+    from seek_node.preprocess import DEFAULT_THRESHOLD, color_weights, parse_color
+    v = 255 * float(np.asarray(COLORS[colour]) @ color_weights(parse_color(target)))
+    return v > 0.8 * DEFAULT_THRESHOLD
+
+
 @dataclass
 class Layout:
     """A world being built: the dict that becomes the world file, and what is placed."""
@@ -76,7 +85,7 @@ class Layout:
         self.block(x, y, self.target_color, name="target")
 
     def others(self, n: int, movable: bool = False, region=None) -> None:
-        colours = [c for c in OTHER_COLOURS if c != self.target_color]
+        colours = [c for c in OTHER_COLOURS if not looks_like(c, self.target_color)]
         for _ in range(n):
             x, y = self.spot(BLOCK * 0.71, 0.06, region)
             self.block(x, y, colours[int(self.rng.integers(len(colours)))], movable=movable)

@@ -23,7 +23,12 @@ from pathlib import Path
 from epuck_common.ros_env import private_domain
 
 SUBNET = "10.63.0"
-CONTROLLERS = "avoid_node,seek_node,arbiter_node"
+def _controllers() -> str:
+    from .system import SYSTEM
+    return ",".join(spec.name for spec in SYSTEM if spec.per_robot)
+
+
+CONTROLLERS = _controllers()          # every node but the simulator
 
 
 def available() -> str | None:

@@ -133,6 +133,7 @@ MAX_ROBOTS = 16
 ROBOT_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 # Colours that seek_node can seek by name: targets of generated robots, in this order.
 ROBOT_TARGETS = ("green", "red", "blue", "yellow", "cyan", "magenta")
+NEUTRAL = ("white", "black", "gray", "brown")      # colours none of those reads as
 
 
 def color_name(rgb: Color) -> str | None:
@@ -403,9 +404,10 @@ def with_seed_layout(cfg: WorldConfig, rng: np.random.Generator) -> WorldConfig:
     radius = size * 0.71                 # half the block's diagonal, rounded up
     k = cfg.random.robots
     if k:
-        # one target per robot, in the seekable colours; the other blocks in colours none seeks
+        # one target per robot, in the seekable colours; the other blocks in colours that no
+        # robot could take for its target (orange reads as red or yellow, purple as magenta)
         targets = [(name, COLORS[name]) for name in ROBOT_TARGETS[:k]]
-        palette = [c for c in palette if c not in [t for _, t in targets]]
+        palette = [COLORS[name] for name in NEUTRAL]
     elif cfg.target is not None and cfg.block(cfg.target) is None:
         targets = [(cfg.target, target_color)]
     else:

@@ -149,6 +149,8 @@ def test_seek_node_refuses_malformed_images_and_runs_on(add_node, spin_until):
 
 
 def arbiter(add_node, **params):
+    """An arbiter of the report's two layers (the wander layer's pairing: test_wander.py)."""
+    params.setdefault("wander_layer", False)
     over = [Parameter("use_sim_time", value=True)] + [Parameter(k, value=v) for k, v in params.items()]
     return add_node(ArbiterNode, parameter_overrides=over)
 

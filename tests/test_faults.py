@@ -118,7 +118,7 @@ def test_a_node_stuck_in_a_callback_still_stops_on_a_signal():
 
 
 def test_the_arbiter_resynchronises_with_a_log_line(add_node, wait_until, capfd):
-    add_node(ArbiterNode)
+    add_node(ArbiterNode, parameter_overrides=[Parameter("wander_layer", value=False)])
     probe = add_node("probe")
     avoid = probe.create_publisher(JointState, topics.AVOID_SUGGESTION, qos.RELIABLE)
     seek = probe.create_publisher(JointState, topics.SEEK_SUGGESTION, qos.RELIABLE)

@@ -27,8 +27,8 @@ blocks:
   - {name: green, pose: [0.4, 0.4], color: green}
   - {name: red, pose: [-0.4, 0.4], color: red}
 robots:
-  - {name: left, pose: [-0.05, 0.0, 0.0], color: magenta, target: green}
-  - {name: right, pose: [0.05, 0.0, 3.14159265], color: cyan, target: red}
+  - {name: left, pose: [-0.05, 0.0, 0.0], color: brown, target: green}
+  - {name: right, pose: [0.05, 0.0, 3.14159265], color: [0.3, 0.3, 0.6], target: red}
 """
 
 
@@ -100,9 +100,9 @@ def test_robots_see_each_other_with_ir_and_camera():
         assert np.isinf(near[3]) and np.isinf(near[4])             # nothing behind
     image = w.camera_image(0).astype(float) / 255
     centre = image[epuck.CAMERA_HEIGHT // 2, epuck.CAMERA_WIDTH // 2]
-    cyan = np.array([0.1, 0.8, 0.85])
-    assert np.abs(centre / centre.max() - cyan / cyan.max()).max() < 0.15   # the other robot's body colour
-    alone = world_of(FACING.replace("  - {name: right, pose: [0.05, 0.0, 3.14159265], color: cyan, target: red}\n", ""))
+    body = np.array([0.3, 0.3, 0.6])
+    assert np.abs(centre / centre.max() - body / body.max()).max() < 0.15   # the other robot's body colour
+    alone = world_of(FACING.replace("  - {name: right, pose: [0.05, 0.0, 3.14159265], color: [0.3, 0.3, 0.6], target: red}\n", ""))
     assert np.isinf(alone.ir_hits(0)[0][0])
 
 

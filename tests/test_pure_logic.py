@@ -5,6 +5,8 @@ import pytest
 from ann_core import serialize
 from arbiter_node.arbiter import Arbiter, ArbiterConfig
 from arbiter_node.fusion import Fusion
+
+TWO = ArbiterConfig(wander=False)          # the report's two layers (the wander layer: test_wander.py)
 from avoid_node.layer import AvoidanceLayer
 from epuck_common.networks import packaged
 from epuck_common.stamp_join import StampJoin
@@ -41,7 +43,7 @@ def log_into(lines):
 
 
 def test_arbiter_answers_a_frame_once_both_layers_are_in():
-    a = Arbiter()
+    a = Arbiter(TWO)
     assert a.avoid(0, (0.0, 0.0), now=0) is None            # seek's answer is due
     cmd = a.seek(0, (1.0, 0.3))
     assert cmd == Fusion().twist((0.0, 0.0), (1.0, 0.3))
@@ -49,7 +51,7 @@ def test_arbiter_answers_a_frame_once_both_layers_are_in():
 
 
 def test_arbiter_goes_on_avoidance_alone_after_the_seek_timeout():
-    a = Arbiter(ArbiterConfig(seek_timeout=0.5))
+    a = Arbiter(ArbiterConfig(seek_timeout=0.5, wander=False))
     sent = [t for t in range(0, 20 * FRAME, FRAME) if a.avoid(t, (1.0, 0.7), now=t) is not None]
     assert sent[0] == 8 * FRAME                              # 512 ms > 0.5 s after the first frame
     assert sent == list(range(8 * FRAME, 20 * FRAME, FRAME))
@@ -58,7 +60,7 @@ def test_arbiter_goes_on_avoidance_alone_after_the_seek_timeout():
 
 def test_arbiter_resynchronises_when_stamps_go_back_and_says_so():
     lines = []
-    a = Arbiter(log=log_into(lines))
+    a = Arbiter(TWO, log=log_into(lines))
     for t in (100 * FRAME, 101 * FRAME):
         a.seek(t, (0.0, 0.0))
         assert a.avoid(t, (0.0, 0.0), now=t) is not None
@@ -69,7 +71,7 @@ def test_arbiter_resynchronises_when_stamps_go_back_and_says_so():
 
 
 def test_a_stamp_far_in_the_future_does_not_silence_the_arbiter():
-    a = Arbiter()
+    a = Arbiter(TWO)
     a.seek(10**18, (0.0, 0.0))
     assert a.avoid(10**18, (0.0, 0.0), now=0) is not None
     a.seek(FRAME, (0.0, 0.0))
@@ -78,7 +80,7 @@ def test_a_stamp_far_in_the_future_does_not_silence_the_arbiter():
 
 
 def test_a_late_seek_suggestion_of_an_answered_frame_is_only_dropped():
-    a = Arbiter()
+    a = Arbiter(TWO)
     a.seek(FRAME, (0.0, 0.0))
     a.avoid(FRAME, (0.0, 0.0), now=FRAME)
     assert a.seek(0, (1.0, 1.0)) is None
@@ -88,7 +90,7 @@ def test_a_late_seek_suggestion_of_an_answered_frame_is_only_dropped():
 
 def test_watchdog_stops_after_the_timeout_by_the_clock_and_resumes():
     lines = []
-    a = Arbiter(ArbiterConfig(avoid_timeout=0.5), log=log_into(lines))
+    a = Arbiter(ArbiterConfig(avoid_timeout=0.5, wander=False), log=log_into(lines))
     assert not a.watchdog(now=500 * MS)                       # a new layer gets its time
     assert a.watchdog(now=501 * MS) and a.stopped
     a.avoid(0, (0.0, 0.0), now=600 * MS)                      # back (whatever its stamp says)

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import textwrap
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -99,3 +98,16 @@ def test_a_robot_facing_away_turns_round_first_and_drives_the_short_way(tmp_path
     two = run_fast(world, 0, NoWanderController(), budget_s=60)
     assert three.reached_target and spl(True, L, three.path_length_m) > 0.85
     assert not two.reached_target or two.path_length_m > three.path_length_m * 1.5
+
+
+def test_an_inhibition_that_lasts_is_dropped_so_a_look_alike_block_cannot_wedge_the_robot():
+    a = Arbiter(ArbiterConfig(wander=False, inhibit_limit=1.0))
+    out = []
+    for k in range(30):
+        t = k * 64_000_000
+        a.seek(t, (0.0, 0.0, 1.0))                       # the target colour fills the view ...
+        out.append(a.avoid(t, (1.0, 0.7), now=t))        # ... and something is right ahead
+    straight = Fusion().twist((0.0, 0.0), (0.0, 0.0))
+    turning = Fusion().twist((1.0, 0.7), (0.0, 0.0))
+    assert out[0] == straight and out[15] == straight   # held back for 1 s of stamps
+    assert out[16] == turning and out[-1] == turning    # then avoidance acts

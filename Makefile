@@ -27,7 +27,7 @@ $(VENV)/.installed: pyproject.toml
 	@touch $@
 	@echo "$(VENV) is ready"
 
-# The robot: simulator and controller as four processes, headless, until the e-puck reaches
+# The robot: simulator and controller as five processes, headless, until the e-puck reaches
 # the green block; metrics and a picture of the run in out/demo/.
 demo: $(VENV)/.installed
 	MPLBACKEND=Agg $(PY) -m epuck_bringup --lockstep --rtf 0 --until-target --duration 120 --report out/demo

@@ -1,6 +1,6 @@
 """The controllers as plain objects of one sensor frame (no ROS), for the evaluation.
 
-`AnnController` is the three controller nodes' own classes put together - `AvoidanceLayer`,
+`AnnController` is the controller nodes' own classes put together - `AvoidanceLayer`,
 `SeekLayer`, `Arbiter` - with nothing computed here: a frame's stamp, eight ranges and
 camera image in, the Twist (v, omega) out.
 

@@ -1,4 +1,4 @@
-"""`python -m epuck_bringup`: the simulator and the three controller nodes as one system.
+"""`python -m epuck_bringup`: the simulator and the controller nodes as one system.
 
 What a launch file would do, without the launch package (none installs here): start the four
 nodes as separate processes with `python -m`, pass parameters, run them on sim time and in
@@ -228,7 +228,7 @@ def summary_line(o) -> str:
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m epuck_bringup",
-                                description="Start the e-puck simulator and the neural controller (four processes).")
+                                description="Start the e-puck simulator and the neural controller (one process per node).")
     p.add_argument("--world", help="world file (default: the packaged default world)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--rtf", type=float, default=1.0, help="real-time factor, 0 for as fast as possible (default 1)")

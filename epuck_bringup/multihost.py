@@ -3,7 +3,7 @@ over two hosts, checked against one host.
 
 The two "hosts" are two network namespaces made for the run and joined only by a veth
 pair (10.63.0.1/24 and 10.63.0.2/24; no route to any real interface, nothing bridged).
-The simulator runs in one, the three controller nodes in the other, each half started by
+The simulator runs in one, the controller nodes in the other, each half started by
 its own launcher (`--nodes`), with `ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET` so that DDS
 discovers across the link (multicast on the veth only).  The lockstep run is then compared
 with the same run on one host: the trajectories must be equal byte for byte.  The

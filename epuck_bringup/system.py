@@ -1,6 +1,6 @@
 """The system in one table: which nodes, from which package, with which parameters.
 
-The launcher (four processes), the in-process runner (one executor) and the evaluation's
+The launcher (a process per node), the in-process runner (one executor) and the evaluation's
 `--ros` path all build the system from `SYSTEM`; adding a layer is one row here.
 """
 from __future__ import annotations

@@ -296,11 +296,9 @@ def check(args) -> None:
             raise InputError(f"unknown family '{name}'{did_you_mean(name, FAMILIES)}; --families lists them",
                              file="--family")
     if args.target_color:
-        from seek_node.preprocess import color_weights, parse_color
-        try:
-            color_weights(parse_color(args.target_color))
-        except ValueError as err:
-            raise InputError(str(err), file="--target-color") from None
+        from seek_node.preprocess import color_problem
+        if color_problem(args.target_color):
+            raise InputError(color_problem(args.target_color), file="--target-color")
     from avoid_node.layer import AvoidanceLayer
     from seek_node.layer import SeekLayer
     if args.avoid_network:

@@ -293,11 +293,9 @@ def check_args(args: argparse.Namespace) -> str | None:
         if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
             return f"--report: cannot write in {folder}"
     if args.target_color:
-        from seek_node.preprocess import color_weights, parse_color
-        try:
-            color_weights(parse_color(args.target_color))
-        except ValueError as err:
-            return f"--target-color: {err}"
+        from seek_node.preprocess import color_problem
+        if color_problem(args.target_color):
+            return f"--target-color: {color_problem(args.target_color)}"
     if args.nodes is not None:
         known = [spec.name for spec in SYSTEM]
         unknown = [n for n in args.nodes if n not in known]

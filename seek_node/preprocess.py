@@ -39,6 +39,15 @@ def parse_color(text: str) -> np.ndarray:
     return rgb
 
 
+def color_problem(text: str) -> str | None:
+    """Why `text` cannot be sought (a parameter check), or None."""
+    try:
+        color_weights(parse_color(text))
+    except ValueError as err:
+        return str(err)
+    return None
+
+
 def color_weights(target: np.ndarray) -> np.ndarray:
     """(3,) w such that V = rgb . w (see the module doc)."""
     t = np.asarray(target, dtype=float)

@@ -13,15 +13,7 @@ from epuck_common.node_main import run_node
 from epuck_common.params import Params
 
 from .layer import SeekLayer
-from .preprocess import DEFAULT_THRESHOLD, ImageError, color_weights, parse_color, to_rgb
-
-
-def _color_problem(text: str) -> str | None:
-    try:
-        color_weights(parse_color(text))
-    except ValueError as err:
-        return str(err)
-    return None
+from .preprocess import DEFAULT_THRESHOLD, ImageError, color_problem, to_rgb
 
 
 class SeekNode(Node):
@@ -31,7 +23,7 @@ class SeekNode(Node):
         path = params.declare("network", packaged("seek"),
                               "trained seek network (5 inputs, 2 outputs); default: the shipped one")
         color = params.declare("target_color", "green", "colour to drive to: a name (green, red, blue, "
-                               "yellow, cyan, magenta) or 'r,g,b' in 0..1", check=_color_problem)
+                               "yellow, cyan, magenta) or 'r,g,b' in 0..1", check=color_problem)
         threshold = params.declare("threshold", DEFAULT_THRESHOLD, "relative colour value V (0..255) above "
                                    "which an image sector counts as 1", low=0.0, high=255.0)
         params.done()

@@ -13,17 +13,9 @@ from epuck_common.conversions import stamp_ns
 from epuck_common.networks import packaged
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
-from seek_node.preprocess import DEFAULT_THRESHOLD, ImageError, color_weights, parse_color, to_rgb
+from seek_node.preprocess import DEFAULT_THRESHOLD, ImageError, color_problem, to_rgb
 
 from .layer import WanderLayer, WanderTiming
-
-
-def _color_problem(text: str) -> str | None:
-    try:
-        color_weights(parse_color(text))
-    except ValueError as err:
-        return str(err)
-    return None
 
 
 class WanderNode(Node):
@@ -34,7 +26,7 @@ class WanderNode(Node):
         path = p.declare("network", packaged("wander"),
                          "trained wander network (2 inputs, 2 outputs); default: the shipped one")
         color = p.declare("target_color", "green", "the colour that counts as the target in view (as seek_node's)",
-                          check=_color_problem)
+                          check=color_problem)
         threshold = p.declare("threshold", DEFAULT_THRESHOLD, "relative colour value V (0..255) above which "
                               "the target is in view", low=0.0, high=255.0)
         look = p.declare("look_time", d.look, "sim s of turning on the spot each time it looks around",

@@ -188,3 +188,15 @@ def test_a_namespace_moves_every_topic_but_the_clock(add_node, wait_until):
     finally:
         run.stop()
         run.kill()
+
+
+def test_two_identical_lockstep_runs_give_byte_identical_trajectories(tmp_path):
+    """The run ends at its duration, not at whatever frame was in flight when it stopped."""
+    files = []
+    for k in range(2):
+        run = Launched("--rtf", "0", "--seed", "3", "--duration", "5", "--report", str(tmp_path / str(k)))
+        assert run.wait_exit(timeout=120) == 0, "\n".join(run.lines[-20:])
+        files.append((tmp_path / str(k) / "trajectory.json").read_bytes())
+    assert files[0] == files[1]
+    rows = json.loads(files[0])["rows"]
+    assert rows[-1][0] == pytest.approx(5.056) and len(rows) == 80        # frames 0 .. 79 at 64 ms

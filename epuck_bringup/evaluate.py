@@ -120,23 +120,23 @@ def spl(reached: bool, shortest: float, driven: float) -> float:
 
 # ---- one episode (in a worker process) -------------------------------------------------
 
-_SHORTEST: dict[tuple[str, int], float] = {}
+_SHORTEST: dict[tuple[str, int], tuple[float, str | None]] = {}
 
 
 def shortest_for(world_file: str, seed: int) -> tuple[float, str | None]:
-    """L of a world (cached per process) and the colour of its target."""
+    """L of a world and the colour of its target, cached per process and layout: the world
+    is built and searched once, whatever the number of noise seeds."""
     from epuck_sim_node.world import World
     from epuck_sim_node.world_config import load_world
 
     from .shortest_path import shortest_path_length
     from .system import target_color
     cfg = load_world(world_file)
-    layout_seed = seed if (cfg.random is not None and cfg.random.seed is None) else 0
-    world = World(cfg, seed=seed)
-    key = (world_file, layout_seed)
+    key = (world_file, seed if (cfg.random is not None and cfg.random.seed is None) else 0)
     if key not in _SHORTEST:
-        _SHORTEST[key] = shortest_path_length(world)
-    return _SHORTEST[key], target_color(world.config, world.config.robots[0])
+        world = World(cfg, seed=seed)
+        _SHORTEST[key] = (shortest_path_length(world), target_color(world.config, world.config.robots[0]))
+    return _SHORTEST[key]
 
 
 def run_episode(task: dict) -> dict:
@@ -403,10 +403,12 @@ def main_robots(args) -> int:
         for controller in args.controller:
             for i, world in enumerate(write_worlds(Path(tmp), args.seed, args.episodes, robots=args.robots)):
                 seed = episode_seed(args.seed, i)
-                outs = run_fast_robots(world, seed, lambda color, c=controller: make(c, color), args.budget)
+                colors: list[str] = []
+                outs = run_fast_robots(world, seed, lambda color, c=controller: colors.append(color) or make(c, color),
+                                       args.budget)
                 for k, out in enumerate(outs):
                     row = result_row({"label": world.name, "family": "generated", "seed": seed}, out, math.inf,
-                                     f"robot {k + 1}")
+                                     colors[k])
                     rows.append({"robot": f"epuck{k + 1}", "controller": controller, **row})
     summaries = [summarize([r for r in rows if r["controller"] == c], c, args.budget) for c in args.controller]
     for s in summaries:

@@ -22,7 +22,7 @@ from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import Range
 
 from epuck_common import topics
-from epuck_common.conversions import quaternion_yaw, stamp_ns
+from epuck_common.conversions import planar_pose, stamp_ns
 from epuck_common.epuck import IR_NAMES
 
 from . import bag
@@ -82,8 +82,7 @@ class LiveView(Node):
             self._ranges[robot][i] = deserialize_message(raw, Range).range
             return
         msg = deserialize_message(raw, Odometry)
-        p = msg.pose.pose
-        pose = (p.position.x, p.position.y, quaternion_yaw(p.orientation))
+        pose = planar_pose(msg.pose.pose)
         t = stamp_ns(msg.header.stamp)
         if kind == "truth":
             self.scene.update(t, truth=pose, ranges=self._ranges[robot], robot=robot)

@@ -10,7 +10,7 @@ from rclpy.qos import QoSProfile
 from std_msgs.msg import Bool, UInt32
 
 from epuck_common import qos, topics
-from epuck_common.conversions import quaternion_yaw, stamp_ns
+from epuck_common.conversions import planar_pose, stamp_ns
 
 from .episode import Outcome
 
@@ -82,8 +82,7 @@ class RunMonitor(Node):
         if self._over(name):
             return                                   # after the end of the run
         self._recorded[name] = t
-        p = msg.pose.pose
-        out.record(t * 1e-9, p.position.x, p.position.y, quaternion_yaw(p.orientation))
+        out.record(t * 1e-9, *planar_pose(msg.pose.pose))
         out.sim_time_s = t * 1e-9
 
     def _over(self, name: str) -> bool:

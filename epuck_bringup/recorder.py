@@ -21,7 +21,7 @@ from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 
 from epuck_common import tf_tree, topics
-from epuck_common.conversions import quaternion_yaw, stamp_ns
+from epuck_common.conversions import planar_pose, stamp_ns
 
 from . import bag
 from .topic_tap import TopicTap
@@ -80,8 +80,7 @@ class Recorder(Node):
         """Pair a robot's odometry and ground truth of one frame into that frame's /tf."""
         msg = deserialize_message(raw, Odometry)
         t = stamp_ns(msg.header.stamp)
-        p = msg.pose.pose
-        self._poses[robot, kind] = (t, (p.position.x, p.position.y, quaternion_yaw(p.orientation)))
+        self._poses[robot, kind] = (t, planar_pose(msg.pose.pose))
         if kind == topics.ODOM:
             # the frame ids the simulator gave the robot: 'epuck1/base_link' in a world of several
             self._frame_prefix[robot] = tf_tree.frame_prefix(msg.child_frame_id)

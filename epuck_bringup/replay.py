@@ -23,6 +23,7 @@ import sys
 import time
 from pathlib import Path
 
+from epuck_common.conversions import stamp_ns
 from epuck_common.ros_env import private_domain
 
 ANSWER_TIMEOUT = 2.0         # wall s to wait for the controllers' answer to one frame
@@ -111,7 +112,7 @@ class Player:
 
     def _on_cmd(self, msg) -> None:
         twist = msg.twist if self.stamped else msg
-        t = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec if self.stamped else None
+        t = stamp_ns(msg.header.stamp) if self.stamped else None
         self.answers += 1
         self.last = (t, (twist.linear.x, twist.angular.z))
 

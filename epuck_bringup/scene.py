@@ -22,7 +22,7 @@ import numpy as np
 from epuck_common import epuck, frames, tf_tree
 from epuck_sim_node.world import TARGET, WALL, World
 
-from .trajectory_figure import _polygon, grown
+from .trajectory_figure import shape_corners, grown
 
 TRAIL_STEP = 0.005           # m between two trail points
 TRAIL_POINTS = 20_000        # at most (100 m of trail)
@@ -82,7 +82,7 @@ class Scene:
     def _arena_entities(self) -> list[fm.SceneEntity]:
         cubes, reach = [], []
         for shape, surface in self.world.surfaces.items():
-            corners = _polygon(shape)                         # (4, 2) box corners in world
+            corners = shape_corners(shape)                         # (4, 2) box corners in world
             centre = corners.mean(axis=0)
             edge0, edge1 = corners[1] - corners[0], corners[2] - corners[1]
             yaw = math.atan2(edge0[1], edge0[0])

@@ -56,7 +56,7 @@ def shortest_path_length(world, robot: int = 0, resolution: float = RESOLUTION) 
 
     from epuck_sim_node.world import TARGET
 
-    from .trajectory_figure import _polygon
+    from .trajectory_figure import shape_corners
 
     c = world.config
     r = world.robots[robot]
@@ -69,7 +69,7 @@ def shortest_path_length(world, robot: int = 0, resolution: float = RESOLUTION) 
     clearance = np.full(X.shape, np.inf)
     goal_distance = None
     for shape, surface in world.surfaces.items():
-        d = polygon_distance(X, Y, _polygon(shape))
+        d = polygon_distance(X, Y, shape_corners(shape))
         clearance = np.minimum(clearance, d)
         if shape is r.target_shape and surface.kind == TARGET:
             goal_distance = d

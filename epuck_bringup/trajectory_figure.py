@@ -27,7 +27,7 @@ TIME_MARK_S = 10.0
 TRAILS = ((0.85, 0.2, 0.6), (0.1, 0.45, 0.85), (0.9, 0.5, 0.0), (0.45, 0.2, 0.75), (0.0, 0.6, 0.55), (0.6, 0.4, 0.2))
 
 
-def _polygon(shape) -> np.ndarray:
+def shape_corners(shape) -> np.ndarray:
     """(n, 2) world corners of a pymunk polygon."""
     return np.array([tuple(shape.body.local_to_world(v)) for v in shape.get_vertices()])
 
@@ -82,7 +82,7 @@ def draw(world: World, outcome, file: Path, names: list[str] | None = None) -> P
     for shape, surface in world.surfaces.items():
         if surface.kind not in (WALL, BLOCK, TARGET):
             continue
-        corners = _polygon(shape)
+        corners = shape_corners(shape)
         ax.add_patch(Polygon(corners, fc=surface.color, ec="black" if surface.kind == TARGET else "none",
                              lw=1.0, zorder=2))
         if surface.kind == TARGET:

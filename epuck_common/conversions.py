@@ -32,3 +32,8 @@ def set_yaw(q: Quaternion, yaw: float) -> None:
 def quaternion_yaw(q: Quaternion) -> float:
     """The yaw of a rotation about z (the inverse of yaw_quaternion)."""
     return 2.0 * math.atan2(q.z, q.w)
+
+
+def planar_pose(pose) -> tuple[float, float, float]:
+    """(x, y, yaw) of a geometry_msgs/Pose (an Odometry's pose.pose)."""
+    return pose.position.x, pose.position.y, quaternion_yaw(pose.orientation)

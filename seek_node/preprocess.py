@@ -56,6 +56,16 @@ def color_weights(target: np.ndarray) -> np.ndarray:
     return t / t.sum() - (1 - t) / (1 - t).sum()
 
 
+def image_rgb(msg, warn) -> np.ndarray | None:
+    """A sensor_msgs/Image as (height, width, 3) uint8 RGB, or None after warn(why) for a
+    malformed one (the camera nodes' shared first step)."""
+    try:
+        return to_rgb(msg.data, msg.width, msg.height, msg.step, msg.encoding)
+    except ImageError as err:
+        warn(str(err))
+        return None
+
+
 def to_rgb(data: bytes, width: int, height: int, step: int, encoding: str) -> np.ndarray:
     """Image message fields -> (height, width, 3) uint8 RGB; ImageError when they disagree."""
     if encoding not in ENCODINGS:

@@ -13,7 +13,7 @@ from epuck_common.node_main import run_node
 from epuck_common.params import Params
 
 from .layer import SeekLayer
-from .preprocess import DEFAULT_THRESHOLD, ImageError, color_problem, to_rgb
+from .preprocess import DEFAULT_THRESHOLD, color_problem, image_rgb
 
 
 class SeekNode(Node):
@@ -35,11 +35,12 @@ class SeekNode(Node):
         self.get_logger().info(f"network {path}; seeking {color} "
                                f"(V = rgb . {self.layer.weights.round(3).tolist()} > {threshold:g})")
 
+    def _warn(self, text: str) -> None:
+        self.get_logger().warn(f"ignoring an image on {topics.CAMERA_IMAGE}: {text}", throttle_duration_sec=2.0)
+
     def _on_image(self, msg: Image) -> None:
-        try:
-            rgb = to_rgb(msg.data, msg.width, msg.height, msg.step, msg.encoding)
-        except ImageError as err:
-            self.get_logger().warn(f"ignoring an image on {topics.CAMERA_IMAGE}: {err}", throttle_duration_sec=2.0)
+        rgb = image_rgb(msg, self._warn)
+        if rgb is None:
             return
         try:
             left, right, inhibition = self.layer.suggest_all(rgb)

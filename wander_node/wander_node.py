@@ -13,7 +13,7 @@ from epuck_common.conversions import stamp_ns
 from epuck_common.networks import packaged
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
-from seek_node.preprocess import DEFAULT_THRESHOLD, ImageError, color_problem, to_rgb
+from seek_node.preprocess import DEFAULT_THRESHOLD, color_problem, image_rgb
 
 from .layer import WanderLayer, WanderTiming
 
@@ -42,11 +42,12 @@ class WanderNode(Node):
         self.get_logger().info(f"network {path}; with {color} out of view, looks around for {look:g} s "
                                f"every {look + explore:g} s")
 
+    def _warn(self, text: str) -> None:
+        self.get_logger().warn(f"ignoring an image on {topics.CAMERA_IMAGE}: {text}", throttle_duration_sec=2.0)
+
     def _on_image(self, msg: Image) -> None:
-        try:
-            rgb = to_rgb(msg.data, msg.width, msg.height, msg.step, msg.encoding)
-        except ImageError as err:
-            self.get_logger().warn(f"ignoring an image on {topics.CAMERA_IMAGE}: {err}", throttle_duration_sec=2.0)
+        rgb = image_rgb(msg, self._warn)
+        if rgb is None:
             return
         try:
             left, right = self.layer.suggest(stamp_ns(msg.header.stamp), rgb)

@@ -2,6 +2,13 @@
 
 A thin adapter over `Arbiter` (pairing, staleness, resynchronisation, watchdog: see
 arbiter.py) and `Fusion` (the report's rule: see fusion.py).
+
+Each frame is answered once, with one exception that only a node can see: a command that
+went out before some subscriber of `cmd_vel` had matched (the simulator, a recorder that
+joined while the system started up) reached fewer readers than there are now.  When that
+frame comes again (the simulator resends a frame it has no answer for), its command is
+sent again; otherwise the first command of a run could be lost for good, and a lockstep
+simulator would wait for it until its timeout.
 """
 from __future__ import annotations
 
@@ -58,6 +65,8 @@ class ArbiterNode(Node):
                                  "publish geometry_msgs/TwistStamped (the Webots e-puck driver on Jazzy)")
         p.done()
         self.arbiter = Arbiter(config, log=self._log)
+        # the last frame's command: (stamp ns, message, how many subscribers had matched)
+        self._answer: tuple[int, object, int] | None = None
         self.pub = self.create_publisher(TwistStamped if self.stamped else Twist, topics.CMD_VEL, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
         self.create_subscription(JointState, topics.AVOID_SUGGESTION, self._on_avoid, qos.RELIABLE)
@@ -88,7 +97,10 @@ class ArbiterNode(Node):
         values = self._read(msg, topics.AVOID_SUGGESTION)
         if values is not None:
             t = stamp_ns(msg.header.stamp)
-            self._send(t, self.arbiter.avoid(t, values, self.get_clock().now().nanoseconds))
+            command = self.arbiter.avoid(t, values, self.get_clock().now().nanoseconds)
+            if command is None and self._answer is not None and self._answer[0] == t:
+                self._send_again()
+            self._send(t, command)
 
     def _on_seek(self, msg: JointState) -> None:
         values = self._read(msg, topics.SEEK_SUGGESTION)
@@ -106,9 +118,19 @@ class ArbiterNode(Node):
     def _watchdog(self) -> None:
         now = self.get_clock().now().nanoseconds
         if self.arbiter.watchdog(now):
-            self._send(now, (0.0, 0.0))
+            self._send(now, (0.0, 0.0), frame=False)
 
-    def _send(self, t: int, command: tuple[float, float] | None) -> None:
+    def _send_again(self) -> None:
+        """The last frame came again: resend its command if a reader has matched since."""
+        t, msg, readers = self._answer
+        now = self.pub.get_subscription_count()
+        if now > readers:
+            self.get_logger().info(f"cmd_vel has {now} reader(s), {readers} when the command for the frame at "
+                                   f"t = {t * 1e-9:.3f} s went out: sending it again")
+            self.pub.publish(msg)
+        self._answer = (t, msg, max(now, readers))
+
+    def _send(self, t: int, command: tuple[float, float] | None, frame: bool = True) -> None:
         if command is None:
             return
         if self.stamped:
@@ -119,6 +141,8 @@ class ArbiterNode(Node):
             msg = twist = Twist()
         twist.linear.x, twist.angular.z = float(command[0]), float(command[1])
         self.pub.publish(msg)
+        if frame:
+            self._answer = (t, msg, self.pub.get_subscription_count())
 
 
 def main(args=None) -> int:

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import json
 import os
 import shutil
 import subprocess
@@ -20,7 +21,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from epuck_common.ros_env import private_domain
+from epuck_common.ros_env import fresh_domain
 
 SUBNET = "10.63.0"
 def _controllers() -> str:
@@ -82,7 +83,6 @@ def link_bytes(netns: str) -> int:
     """Bytes sent on a namespace's veth so far."""
     out = subprocess.run(["ip", "-n", netns, "-j", "-s", "link", "show", "type", "veth"], check=True,
                          capture_output=True, text=True).stdout
-    import json
     return sum(dev["stats64"]["tx"]["bytes"] for dev in json.loads(out))
 
 
@@ -109,23 +109,42 @@ def run_one_host(run_args: list[str], report: Path, domain: str, timeout: float 
     return p.returncode, out
 
 
+def first_difference(one: dict, two: dict) -> str:
+    """Where two trajectory.json documents part (their rows: t, x, y, yaw)."""
+    a, b = one.get("rows", []), two.get("rows", [])
+    for i, (ra, rb) in enumerate(zip(a, b)):
+        if ra != rb:
+            return f"first at row {i}: {ra} and {rb}"
+    if len(a) != len(b):
+        return f"{len(a)} and {len(b)} rows, equal as far as both go"
+    return "the rows are equal, other fields differ"
+
+
+def warnings(log: str) -> str:
+    """The lines of a launcher's output that say something went off the normal path."""
+    keep = [line for line in log.splitlines()
+            if any(w in line for w in ("WARN", "ERROR", "lockstep", "again", "restart"))]
+    return "\n".join(keep[-20:]) or "(no warnings)"
+
+
 def compare(run_args: list[str], folder: Path) -> tuple[bool, str]:
     """Run both ways; (equal, a line saying how it went)."""
-    domain = private_domain()
-    code, log = run_one_host(run_args, folder / "one_host", domain)
+    domain = fresh_domain()                 # nothing else on this machine is in it
+    code, log_one = run_one_host(run_args, folder / "one_host", domain)
     if code != 0:
-        return False, "the one-host run failed:\n" + log[-3000:]
-    code, log, sent = run_split(run_args, folder / "two_hosts", str(os.getpid() % 10000), domain)
+        return False, "the one-host run failed:\n" + log_one[-3000:]
+    code, log_two, sent = run_split(run_args, folder / "two_hosts", str(os.getpid() % 10000), domain)
     if code != 0:
-        return False, "the two-host run failed:\n" + log[-3000:]
+        return False, "the two-host run failed:\n" + log_two[-3000:]
     if sent < 1_000_000:
         return False, f"only {sent} bytes crossed the link: the data did not go between the hosts"
     one = (folder / "one_host" / "trajectory.json").read_bytes()
     two = (folder / "two_hosts" / "trajectory.json").read_bytes()
-    import json
     frames = len(json.loads(one)["rows"])
     if one != two:
-        return False, f"the trajectories differ ({len(one)} and {len(two)} bytes)"
+        return False, (f"the trajectories differ ({len(one)} and {len(two)} bytes): "
+                       f"{first_difference(json.loads(one), json.loads(two))}\n"
+                       f"one host:\n{warnings(log_one)}\ntwo hosts:\n{warnings(log_two)}")
     return True, (f"the two-host run is the one-host run, byte for byte ({frames} frames; "
                   f"{sent / 1e6:.1f} MB sent from the simulator's host over the link)")
 

@@ -17,6 +17,18 @@ def private_domain() -> str:
     return str(100 + os.getpid() % 100)
 
 
+_fresh = 0
+
+
+def fresh_domain() -> str:
+    """A ROS_DOMAIN_ID that neither this process's own (`private_domain`) nor any earlier
+    call has given (99 of them, then they repeat): one per system a test starts, so that
+    nothing an earlier system left behind can reach it."""
+    global _fresh
+    _fresh = _fresh % 99 + 1
+    return str(100 + (os.getpid() + _fresh) % 100)
+
+
 def keep_dds_local(domain: str | None = None) -> None:
     """Keep DDS discovery on this machine unless the user chose otherwise, and use `domain`
     unless ROS_DOMAIN_ID is already set.

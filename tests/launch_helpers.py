@@ -11,12 +11,16 @@ import time
 
 
 class Launched:
-    def __init__(self, *args: str) -> None:
+    def __init__(self, *args: str, domain: str | None = None) -> None:
+        """`domain`: a ROS_DOMAIN_ID of the run's own (a run whose result is compared bit for
+        bit: nothing left over from another test can reach it); default the tests' domain,
+        where the test's own nodes can join it."""
         self.lines: list[str] = []
         self._cond = threading.Condition()
+        env = dict(os.environ) if domain is None else dict(os.environ, ROS_DOMAIN_ID=domain)
         self.proc = subprocess.Popen([sys.executable, "-m", "epuck_bringup", *args], stdout=subprocess.PIPE,
                                      stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, text=True, bufsize=1,
-                                     env=dict(os.environ))
+                                     env=env)
         self._reader = threading.Thread(target=self._read, daemon=True)
         self._reader.start()
 

@@ -213,6 +213,40 @@ def test_arbiter_drives_on_avoidance_alone_when_seek_is_stale(add_node, wait_unt
     assert (got[0].twist.linear.x, got[0].twist.angular.z) == pytest.approx(Fusion().twist((1.0, 0.7), (0.0, 0.0)))
 
 
+def test_a_command_sent_before_its_reader_matched_goes_again_when_the_frame_comes_again(
+        add_node, wait_until, executor, capfd):
+    arbiter(add_node, cmd_vel_stamped=True)
+    probe = add_node("probe")
+    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.RELIABLE)
+    seek = probe.create_publisher(JointState, "seek/wheels", qos.RELIABLE)
+    wait_until(lambda: avoid.get_subscription_count() and seek.get_subscription_count(), timeout=10.0)
+    t = Time(sec=2, nanosec=128_000_000)
+
+    def frame():
+        seek.publish(suggestion.make(t, 1.0, 0.3))
+        avoid.publish(suggestion.make(t, 0.0, 0.0))
+
+    def spin(n=40, resend=False):
+        for i in range(n):
+            if resend and i % 4 == 0:
+                frame()
+            executor.spin_once(timeout_sec=0.01)
+
+    frame()
+    spin()                                             # answered, to nobody
+    got = []
+    probe.create_subscription(TwistStamped, "cmd_vel", got.append, qos.RELIABLE)
+    ticks = itertools.count()
+    # the simulator resends the frame it has no answer for: once the new reader has matched,
+    # the command goes again
+    wait_until(lambda: got, timeout=10.0, action=lambda: next(ticks) % 4 or frame())
+    v, omega = Fusion().twist((0.0, 0.0), (1.0, 0.3))
+    assert got[0].header.stamp == t and (got[0].twist.linear.x, got[0].twist.angular.z) == pytest.approx((v, omega))
+    spin(resend=True)                                  # every reader has it now: nothing more
+    assert len(got) == 1
+    assert "1 reader(s), 0 when the command for the frame at t = 2.128 s went out" in capfd.readouterr().err
+
+
 def test_watchdog_stops_the_robot_and_resumes(add_node, wait_until, capfd):
     arbiter(add_node)
     probe = add_node("probe")

@@ -16,6 +16,7 @@ from epuck_bringup.evaluate import episode_seed, write_worlds
 from epuck_bringup.inprocess import run_ros
 from epuck_common.conversions import quaternion_yaw, yaw_quaternion
 
+from epuck_common.ros_env import fresh_domain
 from launch_helpers import Launched, alive
 
 WORLDS = Path(__file__).resolve().parents[1] / "epuck_sim_node" / "worlds"
@@ -49,19 +50,37 @@ def as_sent(rows):
     return [(t, x, y, quaternion_yaw(yaw_quaternion(yaw))) for t, x, y, yaw in rows]
 
 
+@pytest.fixture
+def own_domain():
+    """A context and executor on a ROS domain of their own: nothing another test left
+    behind reaches a run that is compared bit for bit."""
+    import rclpy
+    from rclpy.context import Context
+
+    from epuck_common.node_main import make_executor
+    ctx = Context()
+    rclpy.init(context=ctx, domain_id=int(fresh_domain()))
+    ex = make_executor(ctx)
+    try:
+        yield ctx, ex
+    finally:
+        ex.shutdown()
+        rclpy.try_shutdown(context=ctx)
+
+
 @pytest.mark.parametrize("lockstep", [["--lockstep"], []], ids=["--lockstep", "full speed alone"])
-def test_one_process_and_four_processes_give_the_same_trajectory(ros_context, executor, tmp_path, lockstep):
+def test_one_process_and_four_processes_give_the_same_trajectory(own_domain, tmp_path, lockstep):
     """Full speed means lockstep, asked for or not: a run over four processes is the run of one."""
     duration = 20.0
-    # The four processes first, the one process after: neither run's endpoints are in the
-    # domain while the other runs.
-    run = Launched(*lockstep, "--rtf", "0", "--seed", "5", "--duration", str(duration), "--report", str(tmp_path))
+    run = Launched(*lockstep, "--rtf", "0", "--seed", "5", "--duration", str(duration), "--report", str(tmp_path),
+                   domain=fresh_domain())
     try:
         run.wait_for(r"wrote .*metrics.json", timeout=120)
         assert run.wait_exit() == 0
     finally:
         run.kill()
-    one = run_ros(None, seed=5, budget_s=duration, until_target=False, context=ros_context, executor=executor)
+    context, executor = own_domain
+    one = run_ros(None, seed=5, budget_s=duration, until_target=False, context=context, executor=executor)
     rows = [tuple(r) for r in json.loads((tmp_path / "trajectory.json").read_text())["rows"]]
     four = [r for r in rows if r[0] <= duration + 1e-9]
     assert len(four) == len(one.trajectory) == round(duration / 0.064) + 1
@@ -194,7 +213,8 @@ def test_two_identical_lockstep_runs_give_byte_identical_trajectories(tmp_path):
     """The run ends at its duration, not at whatever frame was in flight when it stopped."""
     files = []
     for k in range(2):
-        run = Launched("--rtf", "0", "--seed", "3", "--duration", "5", "--report", str(tmp_path / str(k)))
+        run = Launched("--rtf", "0", "--seed", "3", "--duration", "5", "--report", str(tmp_path / str(k)),
+                       domain=fresh_domain())
         assert run.wait_exit(timeout=120) == 0, "\n".join(run.lines[-20:])
         files.append((tmp_path / str(k) / "trajectory.json").read_bytes())
     assert files[0] == files[1]

@@ -17,6 +17,7 @@ from epuck_common import epuck, qos
 from epuck_sim_node.simulation import Simulation
 from epuck_sim_node.world import World
 from epuck_sim_node.world_config import ROBOT_TARGETS, load_world, parse_world
+from epuck_common.ros_env import fresh_domain
 from launch_helpers import Launched
 from safeio.errors import InputError
 from safeio.yamlfile import parse_yaml
@@ -173,7 +174,8 @@ def test_four_robots_in_one_world_each_get_their_topics(add_node, wait_until, tm
 
 
 def test_the_launcher_runs_two_robots_each_to_its_own_target(tmp_path):
-    run = Launched("--robots", "2", "--rtf", "0", "--until-target", "--duration", "120", "--report", str(tmp_path))
+    run = Launched("--robots", "2", "--rtf", "0", "--until-target", "--duration", "120", "--report", str(tmp_path),
+                   domain=fresh_domain())
     assert run.wait_exit(timeout=240) == 0, "\n".join(run.lines[-30:])
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     assert [r["name"] for r in metrics["robots"]] == ["epuck1", "epuck2"]
@@ -214,7 +216,7 @@ def test_evaluate_with_two_robots_reports_each_robot(tmp_path, capsys):
 def test_a_recording_of_two_robots_has_each_robots_transform_tree(tmp_path):
     from epuck_bringup import bag
     folder = tmp_path / "bag"
-    run = Launched("--robots", "2", "--rtf", "0", "--duration", "3", "--record", str(folder))
+    run = Launched("--robots", "2", "--rtf", "0", "--duration", "3", "--record", str(folder), domain=fresh_domain())
     assert run.wait_exit(timeout=120) == 0, "\n".join(run.lines[-30:])
     store = bag.typestore()
     static = [store.deserialize_cdr(m.raw, m.msgtype) for m in bag.read_bag(folder, ["/tf_static"])]

@@ -16,6 +16,7 @@ import yaml
 
 from epuck_bringup import bag, playback, replay
 from epuck_common import epuck, frames, tf_tree
+from epuck_common.ros_env import fresh_domain
 from launch_helpers import Launched
 
 DURATION = 6.0                  # s of sim time in the recorded run
@@ -59,7 +60,7 @@ def test_world_to_odom_makes_world_to_base_link_the_ground_truth():
 def recorded(tmp_path_factory) -> Path:
     """A lockstep run at full speed recorded by the launcher (--record)."""
     folder = tmp_path_factory.mktemp("rec") / "run"
-    run = Launched("--rtf", "0", "--duration", str(DURATION), "--record", str(folder))
+    run = Launched("--rtf", "0", "--duration", str(DURATION), "--record", str(folder), domain=fresh_domain())
     assert run.wait_exit(timeout=120) == 0, "\n".join(run.lines[-30:])
     assert any(re.search(rf"recorded \d+ messages on \d+ topics into {re.escape(str(folder))}", line)
                for line in run.lines)

@@ -10,6 +10,13 @@ def test_environment_keeps_dds_local():
     assert 0 < int(os.environ["ROS_DOMAIN_ID"]) <= 232
 
 
+def test_each_fresh_domain_is_new_and_not_the_tests_own():
+    from epuck_common.ros_env import fresh_domain, private_domain
+    domains = [fresh_domain() for _ in range(99)]
+    assert len(set(domains)) == 99 and private_domain() not in domains
+    assert all(0 < int(d) <= 232 for d in domains)
+
+
 def test_publish_and_receive_in_process(add_node, spin_until):
     talker = add_node("talker")
     listener = add_node("listener")

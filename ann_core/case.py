@@ -8,6 +8,14 @@
         error_threshold: 0.01     a testing task without one uses the last training task's
         input:  ['0 0', '0 1']    rows of numbers as strings, '#' starts a comment
         output: ['0', '1']        needed for backpropagation and testing
+      - mode: training-evolution  learning from reward (ann_core/evolution.py)
+        fitness: rows             a fitness provider's name (ann_core/fitness.py)
+        options: {...}            the provider's options
+        generations: 20
+        population: 10
+        episodes: 1               per candidate
+        sigma: 0.3
+        seed: 0
 
 The error of a task (printed, and compared with its threshold) is the *total squared
 error* over the task's rows: E = sum_rows sum_outputs (target - actual)^2.
@@ -29,7 +37,23 @@ from safeio.errors import InputError
 from .script import ScriptSpec, parse_script, run_cost, with_input_size
 from safeio.yamlfile import Source, read_yaml
 
-MODES = ("training-backpropagation", "training-hebbian", "testing")
+MODES = ("training-backpropagation", "training-hebbian", "training-evolution", "testing")
+EVOLUTION_KEYS = ("fitness", "options", "generations", "population", "episodes", "sigma", "seed")
+# Bounds of one evolution task: candidates' episodes in all, and each count
+MAX_EPISODES = 10_000_000
+MAX_GENERATIONS, MAX_POPULATION, MAX_EPISODES_PER_CANDIDATE = 100_000, 10_000, 10_000
+
+
+@dataclass(frozen=True)
+class Evolution:
+    """A training-evolution task's search: CMA-ES over the plastic weights."""
+    fitness: str                        # the provider's name
+    options: dict                       # its options, defaults filled in
+    generations: int
+    population: int
+    episodes: int                       # per candidate
+    sigma: float
+    seed: int
 
 
 @dataclass(frozen=True)
@@ -41,6 +65,7 @@ class Task:
     inputs: np.ndarray                 # (rows, input width)
     outputs: np.ndarray | None         # (rows, output width) or None
     labels: tuple[str, ...]            # each row's '#' comment, '' if none
+    evolution: Evolution | None = None # training-evolution only
 
     @property
     def training(self) -> bool:
@@ -178,6 +203,14 @@ def parse_case(src: Source, script: ScriptSpec | None = None) -> Case:
         if "mode" not in body:
             raise src.error(f"{path}.mode", f"missing 'mode' (one of {', '.join(MODES)})")
         mode = F.choice(src, f"{path}.mode", body["mode"], MODES, "mode")
+        if mode != "training-evolution":
+            for key in EVOLUTION_KEYS:
+                if key in body:
+                    raise src.error(f"{path}.{key}", f"'{key}' belongs to mode training-evolution only")
+        else:
+            task, script = _evolution_task(src, path, body, i, script, d)
+            tasks.append(task)
+            continue
         epochs = F.positive_int(src, f"{path}.epochs", body.get("epochs", d["epochs"]))
         if "error_threshold" in body:
             threshold = F.number(src, f"{path}.error_threshold", body["error_threshold"])
@@ -212,6 +245,87 @@ def parse_case(src: Source, script: ScriptSpec | None = None) -> Case:
                           inputs=inputs, outputs=outputs, labels=labels))
     return Case(file=src.file, cls=cls, script_name=script_name, script=script,
                 tasks=tuple(tasks), names=_names(src, top.get("names"), script))
+
+
+def _evolution_task(src: Source, path: str, body: Any, index: int, script: ScriptSpec,
+                    d: dict) -> tuple[Task, ScriptSpec]:
+    from . import fitness as registry
+    for key in ("epochs", "error_threshold"):
+        if key in body:
+            raise src.error(f"{path}.{key}", f"mode training-evolution has no '{key}' (generations, "
+                                             f"population and episodes say how long it runs)")
+    if body.get("fitness") is None:
+        raise src.error(f"{path}.fitness", f"missing 'fitness' (one of {', '.join(registry.names())})")
+    name = F.text(src, f"{path}.fitness", body["fitness"])
+    try:
+        provider = registry.resolve(name)
+    except KeyError:
+        raise src.error(f"{path}.fitness", f"no fitness provider '{name}' (registered: "
+                                           f"{', '.join(registry.names())})") from None
+    counts = {}
+    for key, top in (("generations", MAX_GENERATIONS), ("population", MAX_POPULATION),
+                     ("episodes", MAX_EPISODES_PER_CANDIDATE)):
+        counts[key] = F.positive_int(src, f"{path}.{key}", body.get(key, d[key]), maximum=top)
+    if counts["population"] < 2:
+        raise src.error(f"{path}.population", "CMA-ES needs at least 2 candidates per generation")
+    total = counts["generations"] * counts["population"] * counts["episodes"]
+    if total > MAX_EPISODES:
+        raise src.error(f"{path}.generations", f"generations x population x episodes is {total:,} episodes, "
+                                               f"more than {MAX_EPISODES:,}")
+    sigma = F.number(src, f"{path}.sigma", body.get("sigma", d["sigma"]), 1e3)
+    if sigma <= 0:
+        raise src.error(f"{path}.sigma", "must be positive")
+    seed = F.positive_int(src, f"{path}.seed", body.get("seed", d["seed"]), minimum=0, maximum=2**31 - 1)
+    options = _provider_options(src, f"{path}.options", body.get("options"), provider)
+    width = script.layers[script.input_layer].size
+    inputs = np.zeros((0, width or 0))
+    outputs = None
+    if "input" in body:
+        inputs, _ = _rows(src, f"{path}.input", body["input"], None, "input")
+        script = with_input_size(script, src, inputs.shape[1], f"{path}.input.0")
+    if body.get("output") is not None:
+        outputs, _ = _rows(src, f"{path}.output", body["output"], script.layers[script.output_layer].size, "output")
+        if len(outputs) != len(inputs):
+            raise src.error(f"{path}.output", f"{len(outputs)} output rows for {len(inputs)} input rows")
+    if name == "rows":
+        if outputs is None:
+            raise src.error(f"{path}.output", "fitness 'rows' scores the task's input and output rows: give both")
+        options = {"input": inputs.tolist(), "output": outputs.tolist()}
+    evo = Evolution(fitness=name, options=options, sigma=sigma, seed=seed, **counts)
+    return Task(index=index, mode="training-evolution", epochs=counts["generations"], error_threshold=0.0,
+                inputs=inputs, outputs=outputs, labels=("",) * len(inputs), evolution=evo), script
+
+
+def _provider_options(src: Source, path: str, raw: Any, provider) -> dict:
+    """The case's options for a provider, checked against the provider's defaults: the
+    same keys, and values of the default's kind (a number, a text, a flag, a list of texts)."""
+    defaults = provider.options
+    given = {} if raw is None else F.mapping(src, path, raw)
+    F.check_keys(src, path, given, defaults)
+    out = dict(defaults)
+    for key, value in given.items():
+        default, where = defaults[key], f"{path}.{key}"
+        if isinstance(default, bool):
+            out[key] = F.boolean(src, where, value)
+        elif isinstance(default, int) and not isinstance(default, bool):
+            out[key] = F.positive_int(src, where, value, minimum=0, maximum=10**9)
+        elif isinstance(default, float):
+            out[key] = F.number(src, where, value, 1e9)
+        elif isinstance(default, str):
+            out[key] = F.text(src, where, value)
+        elif isinstance(default, (list, tuple)):
+            if isinstance(value, str):
+                value = [value]
+            if not isinstance(value, list) or not value or len(value) > 1000:
+                raise src.error(where, "expected a non-empty list of names (at most 1000)")
+            out[key] = [F.text(src, f"{where}.{j}", v) for j, v in enumerate(value)]
+        else:
+            out[key] = value
+    problem = getattr(provider, "check", lambda options: None)(out)
+    if problem:
+        key, _, text = problem.partition(": ")
+        raise src.error(f"{path}.{key}", text)
+    return out
 
 
 def _names(src: Source, raw: Any, script: ScriptSpec) -> dict[str, tuple[str, ...]]:

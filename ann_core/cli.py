@@ -57,23 +57,105 @@ def _report(results: list[TaskResult]) -> int:
     return 0 if ok else 1
 
 
-def _run(net: Ann, case: Case, testing_only: bool, quiet: bool) -> list[TaskResult]:
+def _run(net: Ann, case: Case, testing_only: bool, quiet: bool, evolution=None) -> list[TaskResult]:
     if quiet:
-        return run_case(net, case, None, testing_only)
+        return run_case(net, case, None, testing_only, evolution)
     progress, close = _progress_bar()
     try:
-        return run_case(net, case, progress, testing_only)
+        return run_case(net, case, progress, testing_only, evolution)
     finally:
         close()
 
 
-def _train_with_restarts(case: Case, seed: int, restarts: int, quiet: bool) -> tuple[Ann, list[TaskResult]]:
+class Evolution:
+    """How `train` runs a case's training-evolution tasks: on the chosen backend, with a
+    progress bar per generation, the best network saved (and the curve drawn) after every
+    generation, and the run resumable from what was saved."""
+
+    def __init__(self, args: argparse.Namespace, case: Case, out: Path, meta: dict,
+                 resume=None) -> None:
+        self.args, self.case, self.out, self.meta, self.resume = args, case, out, meta, resume
+        self.backend = None
+
+    def __call__(self, net: Ann, task) -> TaskResult:
+        from . import backends
+        from .evolution import evolve
+        from .training import TaskResult
+        if self.backend is None:
+            try:
+                self.backend = backends.make(self.args.backend, self.args.workers, self.args.address)
+            except ValueError as err:
+                raise InputError(str(err), file="command line", path="--address") from None
+            if not self.args.quiet:
+                print(f"evolving on {self.backend.describe()}")
+        evo = task.evolution
+        bar = None
+
+        def start(g: int):
+            nonlocal bar
+            if self.args.quiet:
+                return lambda: None
+            from tqdm import tqdm
+            bar = tqdm(total=evo.population * evo.episodes, desc=f"generation {g}/{evo.generations}",
+                       unit="episode", leave=False, file=sys.stderr, mininterval=0.2)
+            return lambda: bar.update(1)
+
+        def saved(net: Ann, state) -> None:
+            nonlocal bar
+            g = state.generations[-1]
+            if bar is not None:
+                bar.close()
+                bar = None
+            serialize.save(net, self.out, meta={**self.meta, "evolution": state.to_meta(task)})
+            if self.args.plot:
+                from .draw import fitness_curve
+                fitness_curve(state, task, self.case, self.args.plot)
+            if not self.args.quiet:
+                print(f"generation {g.index}/{evo.generations}: best {g.best:.4f}  mean {g.mean:.4f}  "
+                      f"best so far {g.best_so_far:.4f}", flush=True)
+
+        resume, self.resume = self.resume, None
+        try:
+            state = evolve(net, task, self.backend, resume=resume, on_generation=saved, start_generation=start)
+        finally:
+            if bar is not None:
+                bar.close()
+        return TaskResult(task=task, error=float("nan"), epochs=len(state.fitness), passed=True, evolution=state)
+
+    def close(self) -> None:
+        if self.backend is not None:
+            self.backend.close()
+
+
+def _resume_state(case: Case, out: Path):
+    """The saved network and evolution state to go on from (--resume)."""
+    from .evolution import EvolutionState
+    training = [t for t in case.tasks if t.training]
+    if len(training) != 1 or training[0].mode != "training-evolution":
+        raise InputError("--resume continues an evolution: the case must have one training task, of mode "
+                         "training-evolution", file=case.file, path="tasks")
+    if not out.is_file():
+        return None, None
+    net = serialize.load(out)
+    saved = net.meta.get("evolution")
+    if not isinstance(saved, dict):
+        raise InputError("not the output of an evolution run (no evolution record)", file=str(out),
+                         path="meta.evolution")
+    try:
+        state = EvolutionState.from_meta(saved, training[0])
+    except (ValueError, KeyError, TypeError, IndexError) as err:
+        raise InputError(f"cannot resume from it: {err}", file=str(out), path="meta.evolution") from None
+    return net, state
+
+
+def _train_with_restarts(case: Case, seed: int, restarts: int, quiet: bool,
+                         evolution=None) -> tuple[Ann, list[TaskResult]]:
     """Train a fresh network from `seed`; while a training task ends above its threshold
     (backprop's local minima: XOR has them), start again from the next seed, at most
     `restarts` times, and say so."""
     for attempt in range(restarts + 1):
         net = generate(case.script, seed=seed + attempt)
-        results = _run(net, case, testing_only=False, quiet=quiet)
+        results = _run(net, case, testing_only=False, quiet=quiet, evolution=evolution)
         stuck = [r for r in results if r.task.training and not r.passed]
         if not stuck or attempt == restarts:
             return net, results
@@ -95,21 +177,42 @@ def cmd_train(args: argparse.Namespace) -> int:
         atomic.check_target(args.output, "-o")
     if args.plot is not None:
         atomic.check_target(args.plot, "--plot", suffix=".png")
-    if args.net:
-        net = serialize.load(args.net)
-        case = load_case(args.case, script=net.spec)
-        out = Path(args.output) if args.output else Path("networks") / f"{case.name}.net.yml"
-        atomic.check_target(out, "-o")
-        results = _run(net, case, testing_only=False, quiet=args.quiet)
-    else:
-        case = load_case(args.case)
-        out = Path(args.output) if args.output else Path("networks") / f"{case.name}.net.yml"
-        atomic.check_target(out, "-o")
-        net, results = _train_with_restarts(case, args.seed, args.restarts, args.quiet)
-    epochs = sum(r.epochs for r in results) + int(net.meta.get("trained_epochs", 0))
+    if args.workers is not None and args.workers < 1:
+        raise InputError(f"must be 1 or more, got {args.workers}", file="command line", path="--workers")
+    start = serialize.load(args.net) if args.net else None
+    case = load_case(args.case, script=start.spec if start else None)
+    out = Path(args.output) if args.output else Path("networks") / f"{case.name}.net.yml"
+    atomic.check_target(out, "-o")
+    resumed, state = _resume_state(case, out) if args.resume else (None, None)
+    if resumed is not None:
+        start = resumed
+        print(f"resuming from {out}: {len(state.fitness)} generation(s) done, best fitness {state.best:.6g}")
     meta = {"case": str(args.case), "script": case.script_name,
-            "seed": net.seed if not args.net else net.meta.get("seed", 0), "trained_epochs": epochs}
+            "seed": start.meta.get("seed", 0) if start else args.seed}
+    if start is not None and resumed is None:
+        meta["started_from"] = str(args.net)
+    elif resumed is not None and "started_from" in resumed.meta:
+        meta["started_from"] = resumed.meta["started_from"]
     meta.update({f"{end}_names": list(names) for end, names in case.names.items()})
+    evolution = Evolution(args, case, out, meta, state)
+    try:
+        if start is not None:
+            net = start
+            results = _run(net, case, testing_only=False, quiet=args.quiet, evolution=evolution)
+        else:
+            net, results = _train_with_restarts(case, args.seed, args.restarts, args.quiet, evolution)
+    except KeyboardInterrupt:
+        if out.is_file() and any(t.mode == "training-evolution" for t in case.tasks):
+            print(f"interrupted; the best network so far is in {out} (go on with --resume)", file=sys.stderr)
+            return 130
+        raise
+    finally:
+        evolution.close()
+    epochs = sum(r.epochs for r in results if r.evolution is None) + int(net.meta.get("trained_epochs", 0))
+    meta["trained_epochs"] = epochs
+    for r in results:
+        if r.evolution is not None:
+            meta["evolution"] = r.evolution.to_meta(r.task)
     curves = {f"task {r.task.index + 1}": [[e, float(f"{err:.6g}")] for e, err in r.history]
               for r in results if r.history}
     if curves:
@@ -118,8 +221,13 @@ def cmd_train(args: argparse.Namespace) -> int:
     code = _report(results)
     print(f"saved {out}")
     if args.plot:
-        from .draw import error_curve
-        print(f"error curve: {error_curve(results, case, args.plot)}")
+        evolved = [r for r in results if r.evolution is not None]
+        if evolved:
+            from .draw import fitness_curve
+            print(f"learning curve: {fitness_curve(evolved[-1].evolution, evolved[-1].task, case, args.plot)}")
+        else:
+            from .draw import error_curve
+            print(f"error curve: {error_curve(results, case, args.plot)}")
     return code
 
 
@@ -185,6 +293,17 @@ def cmd_show(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_fitnesses(args: argparse.Namespace) -> int:
+    from . import fitness
+    for name in fitness.names():
+        provider = fitness.resolve(name)
+        doc = (type(provider).__doc__ or getattr(provider, "__doc__", "") or "").strip().splitlines()
+        print(f"{name}: {doc[0] if doc else ''}")
+        for key, value in provider.options.items():
+            print(f"    {key}: {value!r}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m ann_core",
                                 description="Generic ANN framework: networks from script files, "
@@ -199,8 +318,19 @@ def build_parser() -> argparse.ArgumentParser:
                         f"seed, at most this many times (default {DEFAULT_RESTARTS}; 0: never)")
     t.add_argument("--net", help="start from this saved network instead of a fresh one")
     t.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
-    t.add_argument("--plot", help="draw the training error curve to this PNG file")
+    t.add_argument("--plot", help="draw the training error curve (an evolution: its learning curve, "
+                                  "after every generation) to this PNG file")
+    e = t.add_argument_group("training-evolution tasks")
+    e.add_argument("--backend", choices=("local", "ray"), default="local",
+                   help="where the episodes run: local worker processes (default) or Ray")
+    e.add_argument("--workers", type=int, help="local worker processes, or a local Ray's CPUs "
+                                               "(default: the cores; 1: in this process)")
+    e.add_argument("--address", help="a running Ray cluster (host:port) instead of a local Ray on 127.0.0.1")
+    e.add_argument("--resume", action="store_true", help="go on from the network file -o names, "
+                                                          "where an interrupted run left it")
     t.set_defaults(func=cmd_train)
+    f = sub.add_parser("fitnesses", help="list the registered fitness providers and their options")
+    f.set_defaults(func=cmd_fitnesses)
     s = sub.add_parser("test", help="run CASE's testing tasks on a saved network")
     s.add_argument("case")
     s.add_argument("--net", required=True)

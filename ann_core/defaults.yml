@@ -22,8 +22,16 @@ link:
   weights: [-0.5, 0.5]          # a number, a random range [low, high], or a matrix (post x pre[+bias])
   display: true                 # show this link's weights in `ann_core show`
 task:
-  mode: testing                 # training-backpropagation, training-hebbian, testing
+  mode: testing                 # training-backpropagation, training-hebbian, training-evolution, testing
   epochs: 1000
   error_threshold: 0.01         # a testing task without one uses the last training task's
   input: null
   output: null
+  # training-evolution only (CMA-ES over the plastic weights; see ann_core/evolution.py)
+  fitness: null                 # the fitness provider's name: `python -m ann_core fitnesses` lists them
+  options: null                 # the provider's options (its defaults otherwise)
+  generations: 20
+  population: 10                # candidates per generation
+  episodes: 1                   # episodes per candidate (the same ones for every candidate)
+  sigma: 0.3                    # CMA-ES's initial step size, in weight units
+  seed: 0                       # of the search (the network's own seed is train's --seed)

@@ -151,3 +151,28 @@ def error_curve(results, case, path: str | Path) -> Path:
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
     plt.close(fig)
     return atomic.write_bytes(path, buf.getvalue())
+
+
+def fitness_curve(state, task, case, path: str | Path) -> Path:
+    """An evolution's learning curve: each generation's best and mean fitness and the best
+    so far, against generations (and the environment steps they took)."""
+    from safeio import atomic
+    import io
+    gens = state.generations
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    if gens:
+        g = [x.index for x in gens]
+        ax.plot(g, [x.mean for x in gens], lw=1.2, color="tab:gray", label="generation mean")
+        ax.plot(g, [x.best for x in gens], lw=1.2, color="tab:blue", alpha=0.7, label="generation best")
+        ax.plot(g, [x.best_so_far for x in gens], lw=2.0, color="tab:green", label="best so far (saved)")
+    evo = task.evolution
+    ax.set_xlabel(f"generation ({evo.population} candidates x {evo.episodes} episodes; "
+                  f"{state.env_steps:,} environment steps in all)")
+    ax.set_ylabel(f"fitness ({evo.fitness})")
+    ax.set_title(f"evolving {Path(case.file).name} (script {case.script_name}), CMA-ES seed {evo.seed}", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return atomic.write_bytes(path, buf.getvalue())

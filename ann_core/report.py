@@ -31,6 +31,11 @@ def testing_table(result: TaskResult) -> str:
 
 def training_line(result: TaskResult) -> str:
     t = result.task
+    if result.evolution is not None:
+        st = result.evolution
+        return (f"training task {t.index + 1} ({t.mode}): best fitness {st.best:.6g} after {result.epochs} "
+                f"generations of {t.evolution.population} ({t.evolution.episodes} episode"
+                f"{'s' if t.evolution.episodes != 1 else ''} each, {st.env_steps:,} environment steps)")
     if np.isnan(result.error):
         return f"training task {t.index + 1} ({t.mode}): {result.epochs} epochs"
     state = (f"reached the threshold {t.error_threshold:g} after {result.epochs} epochs"

@@ -7,13 +7,14 @@ PY     := $(VENV)/bin/python
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_DOMAIN_ID ?= 42
 
-.PHONY: help demo networks evaluate test bench docs multihost clean
+.PHONY: help demo networks evaluate evolve test bench docs multihost clean
 
 help:
 	@echo "make demo      run the robot in the default world until it reaches the green block (out/demo/)"
 	@echo "make test      run the whole test suite"
 	@echo "make networks  train and test the shipped networks from the report's cases (out/networks/)"
 	@echo "make evaluate  the controller, its ablations and the Braitenberg baseline on 9 world families (out/evaluate/)"
+	@echo "make evolve    evolve the avoidance and seek networks in the simulator, compare them with the report's (out/evolve/)"
 	@echo "make bench     the benchmarks (out/bench/*.json)"
 	@echo "make docs      redraw the README's pictures from the current code (docs/*.png)"
 	@echo "make multihost the system over two network namespaces (root), checked against one host"
@@ -41,6 +42,12 @@ networks: $(VENV)/.installed
 evaluate: $(VENV)/.installed
 	MPLBACKEND=Agg $(PY) -m epuck_bringup.evaluate --family all --episodes 10 --seeds 5 --seed 0 \
 		--controller ann no-wander no-seek avoid-only braitenberg --json out/evaluate/families.json --plot out/evaluate/families.png
+
+# CMA-ES on the report's avoidance, then seek network, inside the full controller, on
+# generated training worlds; then both against the report's networks on held-out worlds.
+# EVOLVE_ARGS='--backend ray' runs the episodes on a local Ray (127.0.0.1).
+evolve: $(VENV)/.installed
+	MPLBACKEND=Agg $(PY) -m epuck_gym.evolve out/evolve $(EVOLVE_ARGS)
 
 test: $(VENV)/.installed
 	$(PY) -m pytest -q

@@ -159,16 +159,17 @@ def resolve_script(name: str, case_file: str) -> Path | None:
     return None
 
 
-def load_case(path: str | Path, script: ScriptSpec | None = None) -> Case:
+def load_case(path: str | Path, script: ScriptSpec | None = None, options: dict | None = None) -> Case:
     """Read and validate a case file and its script.
 
     `script` replaces the case's own script (used when the network comes from a saved file);
-    the case's rows are then checked against it.
+    the case's rows are then checked against it.  `options` override the fitness options
+    of its training-evolution tasks (train's --option KEY=VALUE).
     """
-    return parse_case(read_yaml(path), script)
+    return parse_case(read_yaml(path), script, options)
 
 
-def parse_case(src: Source, script: ScriptSpec | None = None) -> Case:
+def parse_case(src: Source, script: ScriptSpec | None = None, options: dict | None = None) -> Case:
     if src.data is None:
         raise src.error("", "the file is empty")
     top = F.mapping(src, "", src.data)
@@ -208,7 +209,7 @@ def parse_case(src: Source, script: ScriptSpec | None = None) -> Case:
                 if key in body:
                     raise src.error(f"{path}.{key}", f"'{key}' belongs to mode training-evolution only")
         else:
-            task, script = _evolution_task(src, path, body, i, script, d)
+            task, script = _evolution_task(src, path, body, i, script, d, options or {})
             tasks.append(task)
             continue
         epochs = F.positive_int(src, f"{path}.epochs", body.get("epochs", d["epochs"]))
@@ -248,7 +249,7 @@ def parse_case(src: Source, script: ScriptSpec | None = None) -> Case:
 
 
 def _evolution_task(src: Source, path: str, body: Any, index: int, script: ScriptSpec,
-                    d: dict) -> tuple[Task, ScriptSpec]:
+                    d: dict, overrides: dict) -> tuple[Task, ScriptSpec]:
     from . import fitness as registry
     for key in ("epochs", "error_threshold"):
         if key in body:
@@ -276,7 +277,14 @@ def _evolution_task(src: Source, path: str, body: Any, index: int, script: Scrip
     if sigma <= 0:
         raise src.error(f"{path}.sigma", "must be positive")
     seed = F.positive_int(src, f"{path}.seed", body.get("seed", d["seed"]), minimum=0, maximum=2**31 - 1)
-    options = _provider_options(src, f"{path}.options", body.get("options"), provider)
+    for key in overrides:
+        if key not in provider.options:
+            raise InputError(f"fitness '{name}' has no option '{key}' (it has {', '.join(provider.options)})",
+                             file="command line", path=f"--option {key}")
+    given = body.get("options")
+    if overrides:
+        given = {**(F.mapping(src, f"{path}.options", given) if given is not None else {}), **overrides}
+    options = _provider_options(src, f"{path}.options", given, provider)
     width = script.layers[script.input_layer].size
     inputs = np.zeros((0, width or 0))
     outputs = None

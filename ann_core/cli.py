@@ -96,7 +96,8 @@ class Evolution:
             if self.args.quiet:
                 return lambda: None
             from tqdm import tqdm
-            bar = tqdm(total=evo.population * evo.episodes, desc=f"generation {g}/{evo.generations}",
+            bar = tqdm(total=(evo.population if g else 1) * evo.episodes,
+                       desc=f"generation {g}/{evo.generations}" if g else "the starting network",
                        unit="episode", leave=False, file=sys.stderr, mininterval=0.2)
             return lambda: bar.update(1)
 
@@ -170,6 +171,21 @@ def _check_count(value: int, option: str) -> None:
         raise InputError(f"must be 0 or more, got {value}", file="command line", path=option)
 
 
+def _options(pairs: list[str] | None) -> dict:
+    """--option KEY=VALUE ..., each VALUE read as YAML (a number, a text, a list)."""
+    import yaml
+    out = {}
+    for pair in pairs or []:
+        key, eq, value = pair.partition("=")
+        if not eq or not key.strip():
+            raise InputError(f"expected KEY=VALUE, got '{pair}'", file="command line", path="--option")
+        try:
+            out[key.strip()] = yaml.safe_load(value) if value.strip() else ""
+        except yaml.YAMLError:
+            raise InputError(f"'{value}' is not a value", file="command line", path=f"--option {key}") from None
+    return out
+
+
 def cmd_train(args: argparse.Namespace) -> int:
     _check_count(args.seed, "--seed")
     _check_count(args.restarts, "--restarts")
@@ -180,7 +196,7 @@ def cmd_train(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         raise InputError(f"must be 1 or more, got {args.workers}", file="command line", path="--workers")
     start = serialize.load(args.net) if args.net else None
-    case = load_case(args.case, script=start.spec if start else None)
+    case = load_case(args.case, script=start.spec if start else None, options=_options(args.option))
     out = Path(args.output) if args.output else Path("networks") / f"{case.name}.net.yml"
     atomic.check_target(out, "-o")
     resumed, state = _resume_state(case, out) if args.resume else (None, None)
@@ -297,8 +313,8 @@ def cmd_fitnesses(args: argparse.Namespace) -> int:
     from . import fitness
     for name in fitness.names():
         provider = fitness.resolve(name)
-        doc = (type(provider).__doc__ or getattr(provider, "__doc__", "") or "").strip().splitlines()
-        print(f"{name}: {doc[0] if doc else ''}")
+        summary = getattr(provider, "summary", None) or (type(provider).__doc__ or "").strip().split("\n\n")[0]
+        print(f"{name}: {' '.join(summary.split())}")
         for key, value in provider.options.items():
             print(f"    {key}: {value!r}")
     return 0
@@ -326,6 +342,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--workers", type=int, help="local worker processes, or a local Ray's CPUs "
                                                "(default: the cores; 1: in this process)")
     e.add_argument("--address", help="a running Ray cluster (host:port) instead of a local Ray on 127.0.0.1")
+    e.add_argument("--option", action="append", metavar="KEY=VALUE",
+                   help="set one of the fitness provider's options (repeatable; `fitnesses` lists them)")
     e.add_argument("--resume", action="store_true", help="go on from the network file -o names, "
                                                           "where an interrupted run left it")
     t.set_defaults(func=cmd_train)

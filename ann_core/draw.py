@@ -162,16 +162,22 @@ def fitness_curve(state, task, case, path: str | Path) -> Path:
     fig, ax = plt.subplots(figsize=(6.4, 3.8))
     if gens:
         g = [x.index for x in gens]
-        ax.plot(g, [x.mean for x in gens], lw=1.2, color="tab:gray", label="generation mean")
-        ax.plot(g, [x.best for x in gens], lw=1.2, color="tab:blue", alpha=0.7, label="generation best")
-        ax.plot(g, [x.best_so_far for x in gens], lw=2.0, color="tab:green", label="best so far (saved)")
+        ax.plot(g, [x.mean for x in gens], lw=1.2, color="tab:gray", marker=".", label="generation mean")
+        ax.plot(g, [x.best for x in gens], lw=1.0, color="tab:blue", marker=".", label="generation best")
+        start = [] if state.start is None else [(0, state.start)]
+        ax.step([0] * len(start) + g, [s for _, s in start] + [x.best_so_far for x in gens], where="post",
+                lw=2.2, color="tab:green", alpha=0.8, label="best so far (the saved network)")
+    if state.start is not None:
+        ax.axhline(state.start, color="tab:red", ls="--", lw=1, label="the starting network (generation 0)")
+    from matplotlib.ticker import MaxNLocator
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     evo = task.evolution
     ax.set_xlabel(f"generation ({evo.population} candidates x {evo.episodes} episodes; "
                   f"{state.env_steps:,} environment steps in all)")
     ax.set_ylabel(f"fitness ({evo.fitness})")
     ax.set_title(f"evolving {Path(case.file).name} (script {case.script_name}), CMA-ES seed {evo.seed}", fontsize=10)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc="best")
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
     plt.close(fig)

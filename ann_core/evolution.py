@@ -74,6 +74,7 @@ class Generation:
 class EvolutionState:
     """What a run has done: enough to save it, draw it and resume it."""
     x0: list[float]
+    start: float | None = None          # the starting network's fitness (generation 0)
     fitness: list[list[float]] = field(default_factory=list)    # per generation, per candidate
     generations: list[Generation] = field(default_factory=list)
     best: float = -math.inf
@@ -85,6 +86,7 @@ class EvolutionState:
                 "population": evo.population, "episodes": evo.episodes, "sigma": evo.sigma,
                 "generations_done": len(self.fitness), "generations": evo.generations,
                 "best_fitness": self.best, "env_steps": self.env_steps, "x0": list(self.x0),
+                "start_fitness": self.start,
                 "fitness": self.fitness,
                 "curve": [[g.index, g.best, g.mean, g.best_so_far, g.env_steps] for g in self.generations]}
 
@@ -99,7 +101,9 @@ class EvolutionState:
         fitness = meta.get("fitness") or []
         if any(len(f) != evo.population for f in fitness):
             raise ValueError("its fitness log does not have one value per candidate")
+        start = meta.get("start_fitness")
         state = cls(x0=[float(v) for v in meta["x0"]], fitness=[[float(v) for v in f] for f in fitness],
+                    start=None if start is None else float(start),
                     best=float(meta.get("best_fitness", -math.inf)), env_steps=int(meta.get("env_steps", 0)))
         state.generations = [Generation(int(c[0]), c[1], c[2], c[3], int(c[4])) for c in meta.get("curve", [])]
         return state
@@ -117,10 +121,17 @@ def evolve(net: Ann, task: Task, backend, resume: EvolutionState | None = None,
     import cma
     evo = task.evolution
     state = resume or EvolutionState(x0=genome(net).tolist())
+    if state.start is None:
+        # Generation 0: the starting network on the same episodes, so that the network kept
+        # is never worse than the one the run started from (CMA-ES samples around it only)
+        jobs = [(evo.fitness, evo.options, net.spec, list(state.x0), e) for e in range(evo.episodes)]
+        results = backend.map(run_episode, jobs, start_generation(0))
+        state.start = state.best = float(np.mean([s for s, _ in results]))
+        state.env_steps += sum(n for _, n in results)
     # cma draws from numpy's global generator, seeded here: seed 0 would mean "random"
     es = cma.CMAEvolutionStrategy(np.array(state.x0), evo.sigma,
                                   {"seed": evo.seed + 1, "popsize": evo.population, "verbose": -9})
-    best_x, best_seen = None, -math.inf
+    best_x, best_seen = None, state.start
     for fitness in state.fitness:                 # a resumed run: replay what was done
         X = es.ask()
         es.tell(X, [-f for f in fitness])

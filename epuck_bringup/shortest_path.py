@@ -49,63 +49,107 @@ def shifted(a: np.ndarray, dx: int, dy: int, fill=False) -> np.ndarray:
     return out
 
 
+class _Grid:
+    """The occupancy grid of a robot's world: free cells, goal cells, the 16-connected graph."""
+
+    def __init__(self, world, robot: int = 0, resolution: float = RESOLUTION) -> None:
+        from scipy.sparse import coo_matrix
+
+        from epuck_sim_node.world import TARGET
+
+        from .trajectory_figure import shape_corners
+
+        c = self.config = world.config
+        r = world.robots[robot]
+        self.resolution = resolution
+        self.nx, self.ny = nx, ny = int(round(c.arena_width / resolution)), int(round(c.arena_height / resolution))
+        self.xs = xs = -c.arena_width / 2 + (np.arange(nx) + 0.5) * resolution
+        self.ys = ys = -c.arena_height / 2 + (np.arange(ny) + 0.5) * resolution
+        X, Y = np.meshgrid(xs, ys, indexing="ij")                           # (nx, ny)
+        clearance = np.full(X.shape, np.inf)
+        goal_distance = None
+        for shape, surface in world.surfaces.items():
+            d = polygon_distance(X, Y, shape_corners(shape))
+            clearance = np.minimum(clearance, d)
+            if shape is r.target_shape and surface.kind == TARGET:
+                goal_distance = d
+        self.free = free = clearance > epuck.BODY_RADIUS
+        self.goal = free & (goal_distance <= epuck.BODY_RADIUS + c.reach_distance) if goal_distance is not None \
+            else np.zeros_like(free)
+        self.index = index = -np.ones(X.shape, dtype=np.int64)
+        index[free] = np.arange(int(free.sum()))
+        rows, cols, cost = [], [], []
+        for dx, dy in STEPS:
+            ok = free & shifted(free, dx, dy)
+            if abs(dx * dy) == 2:
+                # a knight's move crosses two cells besides its ends: both must be free too
+                ux, uy = int(np.sign(dx)), int(np.sign(dy))
+                if abs(dx) == 2:
+                    ok &= shifted(free, ux, 0) & shifted(free, ux, dy)
+                else:
+                    ok &= shifted(free, 0, uy) & shifted(free, dx, uy)
+            rows.append(index[ok])
+            cols.append(shifted(index, dx, dy, fill=-1)[ok])
+            cost.append(np.full(int(ok.sum()), math.hypot(dx, dy) * resolution))
+        n = int(free.sum())
+        self.graph = coo_matrix((np.concatenate(cost), (np.concatenate(rows), np.concatenate(cols))),
+                                shape=(n, n)).tocsr()
+
+    def cell(self, x: float, y: float) -> tuple[int, int]:
+        c = self.config
+        i = min(max(int((x + c.arena_width / 2) / self.resolution), 0), self.nx - 1)
+        j = min(max(int((y + c.arena_height / 2) / self.resolution), 0), self.ny - 1)
+        return i, j
+
+    def nearest_free(self, i: int, j: int) -> tuple[int, int]:
+        """The cell itself when free, else the nearest free one (a centre too near something
+        at this resolution)."""
+        if self.free[i, j]:
+            return i, j
+        fi, fj = np.nonzero(self.free)
+        k = int(np.argmin((fi - i) ** 2 + (fj - j) ** 2))
+        return int(fi[k]), int(fj[k])
+
+
 def shortest_path_length(world, robot: int = 0, resolution: float = RESOLUTION) -> float:
     """L for a robot of a World (m); inf when no collision-free path reaches the target."""
-    from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import dijkstra
 
-    from epuck_sim_node.world import TARGET
-
-    from .trajectory_figure import shape_corners
-
-    c = world.config
-    r = world.robots[robot]
-    if r.target_shape is None:
+    if world.robots[robot].target_shape is None:
         return math.inf
-    nx, ny = int(round(c.arena_width / resolution)), int(round(c.arena_height / resolution))
-    xs = -c.arena_width / 2 + (np.arange(nx) + 0.5) * resolution
-    ys = -c.arena_height / 2 + (np.arange(ny) + 0.5) * resolution
-    X, Y = np.meshgrid(xs, ys, indexing="ij")                           # (nx, ny)
-    clearance = np.full(X.shape, np.inf)
-    goal_distance = None
-    for shape, surface in world.surfaces.items():
-        d = polygon_distance(X, Y, shape_corners(shape))
-        clearance = np.minimum(clearance, d)
-        if shape is r.target_shape and surface.kind == TARGET:
-            goal_distance = d
-    free = clearance > epuck.BODY_RADIUS
-    goal = free & (goal_distance <= epuck.BODY_RADIUS + c.reach_distance)
-    if not goal.any():
+    g = _Grid(world, robot, resolution)
+    if not g.goal.any():
         return math.inf
-    index = -np.ones(X.shape, dtype=np.int64)
-    index[free] = np.arange(int(free.sum()))
-    rows, cols, cost = [], [], []
-    for dx, dy in STEPS:
-        ok = free & shifted(free, dx, dy)
-        if abs(dx * dy) == 2:
-            # a knight's move crosses two cells besides its ends: both must be free too
-            ux, uy = int(np.sign(dx)), int(np.sign(dy))
-            if abs(dx) == 2:
-                ok &= shifted(free, ux, 0) & shifted(free, ux, dy)
-            else:
-                ok &= shifted(free, 0, uy) & shifted(free, dx, uy)
-        rows.append(index[ok])
-        cols.append(shifted(index, dx, dy, fill=-1)[ok])
-        cost.append(np.full(int(ok.sum()), math.hypot(dx, dy) * resolution))
-    n = int(free.sum())
-    graph = coo_matrix((np.concatenate(cost), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)).tocsr()
-    sx, sy, _ = r.spec.pose
-    i = min(max(int((sx + c.arena_width / 2) / resolution), 0), nx - 1)
-    j = min(max(int((sy + c.arena_height / 2) / resolution), 0), ny - 1)
-    if not free[i, j]:                    # the start cell is too near something at this resolution: the nearest free one
-        fi, fj = np.nonzero(free)
-        k = int(np.argmin((fi - i) ** 2 + (fj - j) ** 2))
-        i, j = int(fi[k]), int(fj[k])
-    start_offset = math.hypot(xs[i] - sx, ys[j] - sy)
-    dist = dijkstra(graph, indices=int(index[i, j]))
-    best = float(dist[index[goal]].min())
+    sx, sy, _ = world.robots[robot].spec.pose
+    i, j = g.nearest_free(*g.cell(sx, sy))
+    start_offset = math.hypot(g.xs[i] - sx, g.ys[j] - sy)
+    dist = dijkstra(g.graph, indices=int(g.index[i, j]))
+    best = float(dist[g.index[g.goal]].min())
     if not math.isfinite(best):
         return math.inf
-    if goal[i, j]:
+    if g.goal[i, j]:
         return 0.0
     return best + start_offset
+
+
+class DistanceField:
+    """The length of the shortest collision-free path from any point to a robot's target
+    (m; the same grid and moves as L): progress along it is progress toward the target,
+    round walls too.  One Dijkstra from every goal cell at once."""
+
+    def __init__(self, world, robot: int = 0, resolution: float = RESOLUTION) -> None:
+        from scipy.sparse.csgraph import dijkstra
+
+        self.grid = g = _Grid(world, robot, resolution)
+        self.field = np.full(g.free.shape, np.inf)
+        if world.robots[robot].target_shape is not None and g.goal.any():
+            dist = dijkstra(g.graph, indices=g.index[g.goal], min_only=True)
+            self.field[g.free] = dist[g.index[g.free]]
+
+    def __call__(self, x: float, y: float) -> float:
+        g = self.grid
+        i, j = g.nearest_free(*g.cell(x, y))
+        d = float(self.field[i, j])
+        if d == 0.0 or not math.isfinite(d):
+            return d
+        return d + math.hypot(g.xs[i] - x, g.ys[j] - y)

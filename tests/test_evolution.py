@@ -77,7 +77,7 @@ def run(case_path: Path, backend, generations=None):
 def test_a_few_generations_on_a_fixed_seed_improve_the_fitness(tmp_path):
     net, state = run(xor_case(tmp_path), LocalBackend(1))
     first, last = state.generations[0], state.generations[-1]
-    assert len(state.generations) == 12 and state.env_steps == 12 * 8 * 4     # 4 rows per episode
+    assert len(state.generations) == 12 and state.env_steps == (12 * 8 + 1) * 4   # 4 rows per episode, the start
     assert last.best_so_far > first.best and last.mean > first.mean      # fitness is -error: up is better
     # the network kept is the best candidate: its error is minus the best fitness
     err = sum((t - net.run(x)[0]) ** 2 for x, t in [((0, 0), 0), ((0, 1), 1), ((1, 0), 1), ((1, 1), 0)])

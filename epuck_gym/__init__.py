@@ -1,0 +1,7 @@
+"""Gymnasium environments of the e-puck simulator: importing this package registers
+`EpuckSeek-v0` (env.py), and the fitness providers that evolve the controller's networks
+live here too (fitness.py)."""
+from gymnasium.envs.registration import register, registry
+
+if "EpuckSeek-v0" not in registry:
+    register(id="EpuckSeek-v0", entry_point="epuck_gym.env:EpuckSeekEnv")

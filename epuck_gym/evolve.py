@@ -1,0 +1,122 @@
+"""`python -m epuck_gym.evolve OUT` (`make evolve`): evolve the controller's avoidance and
+seek networks in the simulator, then measure them against the report's networks.
+
+1. layer 1: ann_core/networks/evolved/evolve_avoidance.yml, from the report's trained
+   avoidance network, inside the full controller (fitness epuck-avoid);
+2. layer 2: evolve_seek.yml, from the report's seek network, with the network of step 1
+   as layer 1 (fitness epuck-seek);
+3. `evaluate` on held-out family worlds (`--family all`, seed 0: the training worlds come
+   from seed 1000) of the full controller with the report's networks and with the evolved
+   ones: OUT/comparison.json and a table.
+
+Each step is `python -m ann_core train ...` as a user would type it (printed first), so
+`--backend ray [--address ...]`, `--workers` and `--resume` go straight to it.  OUT gets the
+networks, their learning curves (PNG) and evolve.json (wall time, environment steps,
+fitness at the start and at the end).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from importlib import resources
+from pathlib import Path
+
+
+def _packaged(*parts: str) -> str:
+    return str(resources.files("ann_core").joinpath(*parts))
+
+
+def train(case: str, start: str, out: Path, name: str, extra: list[str]) -> list[str]:
+    return ["train", case, "--net", start, "-o", str(out / f"{name}.net.yml"), "--plot", str(out / f"{name}.png"),
+            *extra]
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m epuck_gym.evolve", description=__doc__.splitlines()[0])
+    p.add_argument("out", nargs="?", default="out/evolve", help="folder for the results (default out/evolve)")
+    p.add_argument("--backend", choices=("local", "ray"), default="local")
+    p.add_argument("--address", help="a running Ray cluster (host:port)")
+    p.add_argument("--workers", type=int, help="worker processes (default: the cores)")
+    p.add_argument("--resume", action="store_true", help="go on from the networks in OUT")
+    p.add_argument("--generations", type=int, help="fewer (or more) generations than the cases say (a quick look)")
+    p.add_argument("--no-compare", action="store_true", help="skip the evaluation against the report's networks")
+    p.add_argument("--episodes", type=int, default=10, help="held-out worlds per family in the comparison (10)")
+    p.add_argument("--seeds", type=int, default=3, help="noise seeds per held-out world (3)")
+    args = p.parse_args(argv)
+    from ann_core.cli import main as ann_core_main
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    extra = ["--backend", args.backend] + (["--address", args.address] if args.address else [])
+    extra += (["--workers", str(args.workers)] if args.workers else []) + (["--resume"] if args.resume else [])
+    cases = {"avoidance": _packaged("networks", "evolved", "evolve_avoidance.yml"),
+             "seek": _packaged("networks", "evolved", "evolve_seek.yml")}
+    if args.generations:
+        cases = {name: _with_generations(path, args.generations, out) for name, path in cases.items()}
+    steps = [
+        train(cases["avoidance"], _packaged("networks", "avoidance.net.yml"), out, "avoidance", extra),
+        train(cases["seek"], _packaged("networks", "seek.net.yml"), out, "seek",
+              extra + ["--option", f"avoid_network={out / 'avoidance.net.yml'}"]),
+    ]
+    t0 = time.perf_counter()
+    for step in steps:
+        print("$ python -m ann_core " + " ".join(step), flush=True)
+        code = ann_core_main(step)
+        if code not in (0, 1):
+            return code
+    wall = time.perf_counter() - t0
+    from ann_core import serialize
+    summary = {"wall_time_s": round(wall, 1), "backend": args.backend, "networks": {}}
+    for name in ("avoidance", "seek"):
+        evo = serialize.load(out / f"{name}.net.yml").meta["evolution"]
+        summary["networks"][name] = {"file": str(out / f"{name}.net.yml"), "start_fitness": evo["start_fitness"],
+                                     "best_fitness": evo["best_fitness"], "generations": evo["generations_done"],
+                                     "env_steps": evo["env_steps"]}
+    summary["env_steps"] = sum(n["env_steps"] for n in summary["networks"].values())
+    (out / "evolve.json").write_text(json.dumps(summary, indent=2) + "\n")
+    print(f"evolved both networks in {wall / 60:.1f} min ({summary['env_steps']:,} environment steps); "
+          f"{out / 'evolve.json'}")
+    if args.no_compare:
+        return 0
+    return compare(out, args.episodes, args.seeds, args.workers)
+
+
+def _with_generations(case: str, generations: int, out: Path) -> str:
+    """A copy of a case with another generation count (beside the networks it makes)."""
+    import re
+    text = Path(case).read_text()
+    copy = out / Path(case).name
+    copy.write_text(re.sub(r"generations: \d+", f"generations: {generations}", text))
+    return str(copy)
+
+
+def compare(out: Path, episodes: int, seeds: int, workers: int | None) -> int:
+    """The full controller with the report's networks and with the evolved ones, on the
+    same held-out worlds."""
+    from epuck_bringup.evaluate import main as evaluate_main
+    common = ["--family", "all", "--episodes", str(episodes), "--seeds", str(seeds), "--seed", "0",
+              "--controller", "ann"] + (["--workers", str(workers)] if workers else [])
+    rows = {}
+    for label, nets in (("report", []), ("evolved", ["--avoid-network", str(out / "avoidance.net.yml"),
+                                                     "--seek-network", str(out / "seek.net.yml")])):
+        path = out / f"evaluate_{label}.json"
+        print(f"$ python -m epuck_bringup.evaluate {' '.join(common + nets)} --json {path}", flush=True)
+        code = evaluate_main(common + nets + ["--json", str(path)])
+        if code != 0:
+            return code
+        rows[label] = json.loads(path.read_text())
+    keys = ("success_rate", "spl", "collisions_per_episode", "mean_time_with_failures_s")
+    table = {label: {k: r[k] for k in keys} | {"episodes": r["episodes"]} for label, r in rows.items()}
+    (out / "comparison.json").write_text(json.dumps(table, indent=2) + "\n")
+    print(f"\n{'networks':<10} {'episodes':>8} {'success':>8} {'SPL':>6} {'coll/ep':>8} {'time (fail=budget)':>19}")
+    for label, r in table.items():
+        print(f"{label:<10} {r['episodes']:>8} {r['success_rate']:>8.1%} {r['spl']:>6.3f} "
+              f"{r['collisions_per_episode']:>8.3f} {r['mean_time_with_failures_s']:>17.1f} s")
+    print(f"{out / 'comparison.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,83 @@
+"""The worlds an environment or an evolution draws its episodes from (no ROS here).
+
+Either generated families (epuck_bringup.families: `families`, `count` worlds of each, from
+`seed`) or world files (files, folders, globs).  World k is family k mod F, its
+(k // F)-th world, so any count of episodes takes the families in turn.  Worlds are built
+once per process and kept, with their shortest-path distance fields (the progress reward
+and SPL's L).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+from epuck_sim_node.world import World
+from epuck_sim_node.world_config import WorldConfig, load_world, parse_world
+
+# The families an evolution trains on by default: every family but the 2 m arena (its long
+# episodes cost the most and teach nothing the 1 m ones do not)
+TRAINING_FAMILIES = ("open-2", "open-6", "open-10", "colors", "behind", "facing-wall", "corridor", "movable")
+# Seeds of generated training worlds start here, far from evaluate's default (0, 1, ...):
+# the worlds an evolution learns on are never the ones it is measured on
+TRAINING_SEED = 1000
+
+
+@dataclass(frozen=True)
+class WorldSet:
+    families: tuple[str, ...] = TRAINING_FAMILIES
+    seed: int = TRAINING_SEED
+    files: tuple[str, ...] = ()          # world files instead of families
+
+    def __len__(self) -> int:
+        """How many different worlds there are before they repeat (files), or 0: unbounded."""
+        return len(self.files)
+
+    def config(self, k: int) -> WorldConfig:
+        return _config(self, k)
+
+    def label(self, k: int) -> str:
+        if self.files:
+            return self.files[k % len(self.files)]
+        return f"{self.families[k % len(self.families)]}_{self.seed}_{k // len(self.families):03d}"
+
+    def distance(self, k: int):
+        """World k's DistanceField (epuck_bringup.shortest_path)."""
+        return _distance(self, k)
+
+
+def check(families=(), files=()) -> str | None:
+    """What is wrong with a choice of worlds, or None."""
+    from epuck_bringup.families import FAMILIES
+    for name in families:
+        if name not in FAMILIES:
+            return f"unknown family '{name}' (one of {', '.join(FAMILIES)})"
+    if not families and not files:
+        return "no worlds: give families or world files"
+    return None
+
+
+def world_set(families=None, seed: int = TRAINING_SEED, files=None) -> WorldSet:
+    """A WorldSet from families or world files/folders/globs (InputError for bad files)."""
+    if files:
+        from epuck_bringup.evaluate import world_paths
+        paths = tuple(str(p) for p in world_paths(list(files)))
+        for p in paths:
+            load_world(p)                # refuse a bad file now, with its one-line error
+        return WorldSet(families=(), seed=seed, files=paths)
+    return WorldSet(families=tuple(families or TRAINING_FAMILIES), seed=seed)
+
+
+@lru_cache(maxsize=256)
+def _config(ws: WorldSet, k: int) -> WorldConfig:
+    if ws.files:
+        return load_world(ws.files[k % len(ws.files)])
+    from epuck_bringup.families import generate, to_yaml
+    from safeio.yamlfile import parse_yaml
+    family = ws.families[k % len(ws.families)]
+    return parse_world(parse_yaml(to_yaml(generate(family, ws.seed, k // len(ws.families))), ws.label(k) + ".yml"))
+
+
+@lru_cache(maxsize=256)
+def _distance(ws: WorldSet, k: int):
+    from epuck_bringup.shortest_path import DistanceField
+    return DistanceField(World(_config(ws, k), seed=0))

@@ -1,0 +1,193 @@
+"""epuck_gym: the EpuckSeek-v0 environment, the distance field its reward follows, and the
+fitness providers that evolve the controller's networks (no ROS)."""
+import subprocess
+import sys
+import textwrap
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import epuck_gym  # noqa: F401  (registers EpuckSeek-v0)
+from ann_core import serialize
+from ann_core.network import generate
+from epuck_bringup.controllers import AnnController
+from epuck_bringup.shortest_path import DistanceField, shortest_path_length
+from epuck_common import epuck
+from epuck_common.networks import packaged
+from epuck_gym.env import EpuckSeekEnv, Reward
+from epuck_gym.fitness import AVOID, OPTIONS
+from epuck_sim_node.world import World
+from epuck_sim_node.world_config import default_world_path
+from safeio.yamlfile import read_yaml
+
+
+@pytest.mark.parametrize("observation", ["sensors", "report"])
+def test_the_environment_passes_gymnasiums_checker(observation):
+    env = gym.make("EpuckSeek-v0", observation=observation, families=["open-6", "corridor"], world_count=4)
+    check_env(env.unwrapped, skip_render_check=True)
+    obs, info = env.reset(seed=1)
+    assert env.observation_space.contains(obs)
+    if observation == "report":
+        assert obs.shape == (11,) and set(np.unique(obs)) <= {0.0, 1.0}
+    else:
+        assert obs["camera"].shape == (epuck.CAMERA_HEIGHT, epuck.CAMERA_WIDTH, 3)
+        assert obs["ir"].max() <= epuck.IR_MAX_RANGE
+    assert env.action_space.high.tolist() == [pytest.approx(epuck.MAX_WHEEL_SPEED)] * 2
+
+
+def rollout(env, seed, actions):
+    obs, _ = env.reset(seed=seed)
+    out = [obs]
+    for a in actions:
+        obs, r, term, trunc, info = env.step(a)
+        out.append((obs, r, info["distance_m"]))
+        if term or trunc:
+            break
+    return out
+
+
+def test_reset_with_a_seed_repeats_the_episode_exactly():
+    env = EpuckSeekEnv(observation="report")
+    actions = np.random.default_rng(0).uniform(-6.28, 6.28, (120, 2))
+    a, b = rollout(env, 7, actions), rollout(env, 7, actions)
+    assert np.array_equal(a[0], b[0])
+    assert all(np.array_equal(x[0], y[0]) and x[1] == y[1] and x[2] == y[2] for x, y in zip(a[1:], b[1:]))
+    worlds = {EpuckSeekEnv().reset(seed=s)[1]["world"] for s in range(8)}
+    assert len(worlds) > 1                                  # the seed picks the world too
+
+
+def test_the_return_of_an_episode_that_reaches_the_target_is_what_the_reward_says():
+    """Progress telescopes: sum of 10 (d_prev - d) is 10 d_start when the episode ends at
+    the target, so the return is 10 d_start + 10 - 0.01 steps - collisions."""
+    env = EpuckSeekEnv(families=["open-2"], budget_s=60.0)
+    obs, info = env.reset(seed=2, options={"world": 0})
+    d_start = info["distance_m"]
+    controller = AnnController(target_color="green")
+    total, term, trunc = 0.0, False, False
+    while not (term or trunc):
+        f = env._frame                                      # the frame the observation came from
+        v, w = controller.command(f.time_ns, f.ir.range, f.image)
+        obs, r, term, trunc, info = env.step(np.array(epuck.wheels_from_twist(v, w), dtype=np.float32))
+        total += r
+    assert term and info["reached"] and info["distance_m"] == 0.0
+    expected = 10 * d_start + 10 - 0.01 * info["steps"] - info["collisions"]
+    assert total == pytest.approx(expected, abs=1e-9)
+    assert d_start > 0.1
+
+
+def test_an_episode_is_truncated_at_its_budget():
+    env = EpuckSeekEnv(budget_s=1.0)
+    env.reset(seed=0)
+    for k in range(1, 100):
+        _, _, term, trunc, info = env.step(np.zeros(2, dtype=np.float32))       # standing still
+        if term or trunc:
+            break
+    assert trunc and not term and info["steps"] == round(1.0 / 0.064)
+
+
+def test_world_files_can_replace_the_families(tmp_path):
+    env = EpuckSeekEnv(worlds=[str(default_world_path())], reward=Reward(step=0.0))
+    _, info = env.reset(seed=0)
+    assert info["world"] == str(default_world_path())
+    _, r, *_ = env.step(np.zeros(2, dtype=np.float32))
+    assert r == pytest.approx(0.0, abs=1e-12)              # standing still: no progress, no step cost
+    with pytest.raises(ValueError, match="unknown family 'nosuch'"):
+        EpuckSeekEnv(families=["nosuch"])
+
+
+def test_the_environment_vectorises_over_processes():
+    envs = gym.make_vec("EpuckSeek-v0", num_envs=2, vectorization_mode="async", observation="report")
+    try:
+        obs, _ = envs.reset(seed=[1, 2])
+        assert obs.shape == (2, 11)
+        obs, rewards, term, trunc, _ = envs.step(np.full((2, 2), 3.0, dtype=np.float32))
+        assert obs.shape == (2, 11) and rewards.shape == (2,) and np.all(np.isfinite(rewards))
+    finally:
+        envs.close()
+
+
+def test_the_distance_field_at_the_start_is_the_shortest_path_length():
+    from epuck_gym.worlds import world_set
+    ws = world_set(["behind", "corridor", "open-10"])
+    for k in range(3):
+        world = World(ws.config(k), seed=0)
+        x, y, _ = world.config.robots[0].pose
+        assert DistanceField(world)(x, y) == pytest.approx(shortest_path_length(world), rel=1e-9)
+
+
+def test_the_fitness_of_the_reports_network_beats_a_network_that_only_spins():
+    net = serialize.load(packaged("avoidance"))
+    blind = generate(net.spec)
+    for link in blind.links.values():
+        link.W[:] = 0.0
+    blind.links["hidden_output"].W[:, -1] = (1.0, -1.0)       # bias only: left wheel on, right back
+    options = dict(OPTIONS, families=["open-2"], budget_s=20.0)
+    good = [AVOID(net, k, options) for k in range(2)]
+    bad = [AVOID(blind, k, options) for k in range(2)]
+    assert all(steps > 0 for _, steps in good + bad)
+    assert sum(s for s, _ in good) > sum(s for s, _ in bad)
+
+
+def evolution_case(tmp_path, options="{families: [open-2, facing-wall], budget_s: 20.0}"):
+    case = tmp_path / "evolve.yml"
+    case.write_text(textwrap.dedent(f"""
+        script: avoidance
+        tasks:
+          - mode: training-evolution
+            fitness: epuck-avoid
+            options: {options}
+            generations: 3
+            population: 4
+            episodes: 2
+            sigma: 0.5
+            seed: 4
+        """))
+    return case
+
+
+def test_a_few_generations_in_the_simulator_improve_a_fresh_network(tmp_path):
+    out = tmp_path / "net.yml"
+    p = subprocess.run([sys.executable, "-m", "ann_core", "train", str(evolution_case(tmp_path)), "-o", str(out),
+                        "--seed", "3", "-q", "--workers", "2"], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    evo = serialize.load(out).meta["evolution"]
+    assert evo["generations_done"] == 3 and evo["env_steps"] > 0
+    assert evo["best_fitness"] > evo["start_fitness"]
+    assert "best fitness" in p.stdout
+
+
+@pytest.mark.parametrize("options, field, words", [
+    ("{families: [nosuch]}", "tasks.0.options.families", "unknown family 'nosuch'"),
+    ("{budget_s: -1.0}", "tasks.0.options.budget_s", "positive"),
+    ("{avoid_network: /nonexistent.yml}", "tasks.0.options.avoid_network", "nonexistent"),
+    ("{speed: 2}", "tasks.0.options", "speed"),
+])
+def test_bad_fitness_options_are_one_line_naming_the_field(tmp_path, options, field, words):
+    out = tmp_path / "never.yml"
+    p = subprocess.run([sys.executable, "-m", "ann_core", "train", str(evolution_case(tmp_path, options)),
+                        "-o", str(out)], capture_output=True, text=True)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert field in p.stderr and words in p.stderr and not out.exists()
+
+
+def test_an_option_on_the_command_line_overrides_the_case(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "ann_core", "train", str(evolution_case(tmp_path)), "-o",
+                        str(tmp_path / "x.yml"), "--option", "families=[nosuch]"], capture_output=True, text=True)
+    assert p.returncode == 2 and "unknown family 'nosuch'" in p.stderr
+    p = subprocess.run([sys.executable, "-m", "ann_core", "train", str(evolution_case(tmp_path)), "-o",
+                        str(tmp_path / "x.yml"), "--option", "speed=3"], capture_output=True, text=True)
+    assert p.returncode == 2 and "--option speed" in p.stderr and "has no option 'speed'" in p.stderr
+
+
+def test_the_shipped_evolved_networks_load_in_the_nodes_layers():
+    from importlib import resources
+    from avoid_node.layer import AvoidanceLayer
+    from seek_node.layer import SeekLayer
+    folder = resources.files("ann_core").joinpath("networks", "evolved")
+    AvoidanceLayer.from_file(str(folder.joinpath("avoidance.net.yml")))
+    SeekLayer.from_file(str(folder.joinpath("seek.net.yml")))
+    for case in ("evolve_avoidance.yml", "evolve_seek.yml"):
+        body = read_yaml(str(folder.joinpath(case))).data
+        assert body["tasks"][0]["mode"] == "training-evolution"

@@ -53,11 +53,12 @@ test: $(VENV)/.installed
 	$(PY) -m pytest -q
 
 bench: $(VENV)/.installed
-	$(PY) -m pip install --quiet torch==2.13.0 ir-sim
+	$(PY) -m pip install --quiet torch==2.13.0 ir-sim stable-baselines3==2.9.2
 	$(PY) bench/bench_ann_core.py
 	MPLBACKEND=Agg $(PY) bench/bench_sim.py
 	$(PY) bench/bench_controllers.py
 	MPLBACKEND=Agg $(PY) bench/bench_system.py
+	$(PY) bench/bench_ppo.py
 
 # The simulator and the controllers on two "hosts" (network namespaces joined by a veth
 # pair, made and removed by the run; needs root), compared with the one-host run.

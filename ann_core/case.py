@@ -14,6 +14,7 @@
         generations: 20
         population: 10
         episodes: 1               per candidate
+        validation: 0             episodes that choose the network kept (0: the training fitness does)
         sigma: 0.3
         seed: 0
 
@@ -38,7 +39,7 @@ from .script import ScriptSpec, parse_script, run_cost, with_input_size
 from safeio.yamlfile import Source, read_yaml
 
 MODES = ("training-backpropagation", "training-hebbian", "training-evolution", "testing")
-EVOLUTION_KEYS = ("fitness", "options", "generations", "population", "episodes", "sigma", "seed")
+EVOLUTION_KEYS = ("fitness", "options", "generations", "population", "episodes", "validation", "sigma", "seed")
 # Bounds of one evolution task: candidates' episodes in all, and each count
 MAX_EPISODES = 10_000_000
 MAX_GENERATIONS, MAX_POPULATION, MAX_EPISODES_PER_CANDIDATE = 100_000, 10_000, 10_000
@@ -54,6 +55,7 @@ class Evolution:
     episodes: int                       # per candidate
     sigma: float
     seed: int
+    validation: int = 0                 # episodes each generation's best is validated on (0: none)
 
 
 @dataclass(frozen=True)
@@ -273,6 +275,8 @@ def _evolution_task(src: Source, path: str, body: Any, index: int, script: Scrip
     if total > MAX_EPISODES:
         raise src.error(f"{path}.generations", f"generations x population x episodes is {total:,} episodes, "
                                                f"more than {MAX_EPISODES:,}")
+    validation = F.positive_int(src, f"{path}.validation", body.get("validation", d["validation"]), minimum=0,
+                                maximum=MAX_EPISODES_PER_CANDIDATE)
     sigma = F.number(src, f"{path}.sigma", body.get("sigma", d["sigma"]), 1e3)
     if sigma <= 0:
         raise src.error(f"{path}.sigma", "must be positive")
@@ -299,7 +303,7 @@ def _evolution_task(src: Source, path: str, body: Any, index: int, script: Scrip
         if outputs is None:
             raise src.error(f"{path}.output", "fitness 'rows' scores the task's input and output rows: give both")
         options = {"input": inputs.tolist(), "output": outputs.tolist()}
-    evo = Evolution(fitness=name, options=options, sigma=sigma, seed=seed, **counts)
+    evo = Evolution(fitness=name, options=options, sigma=sigma, seed=seed, validation=validation, **counts)
     return Task(index=index, mode="training-evolution", epochs=counts["generations"], error_threshold=0.0,
                 inputs=inputs, outputs=outputs, labels=("",) * len(inputs), evolution=evo), script
 

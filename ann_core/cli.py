@@ -96,7 +96,7 @@ class Evolution:
             if self.args.quiet:
                 return lambda: None
             from tqdm import tqdm
-            bar = tqdm(total=(evo.population if g else 1) * evo.episodes,
+            bar = tqdm(total=(evo.population if g else 1) * evo.episodes + evo.validation,
                        desc=f"generation {g}/{evo.generations}" if g else "the starting network",
                        unit="episode", leave=False, file=sys.stderr, mininterval=0.2)
             return lambda: bar.update(1)
@@ -112,8 +112,10 @@ class Evolution:
                 from .draw import fitness_curve
                 fitness_curve(state, task, self.case, self.args.plot)
             if not self.args.quiet:
+                validated = (f"  validated {g.validation:.4f} (kept: {g.validation_kept:.4f})"
+                             if g.validation is not None else "")
                 print(f"generation {g.index}/{evo.generations}: best {g.best:.4f}  mean {g.mean:.4f}  "
-                      f"best so far {g.best_so_far:.4f}", flush=True)
+                      f"best so far {g.best_so_far:.4f}{validated}", flush=True)
 
         resume, self.resume = self.resume, None
         try:

@@ -33,5 +33,6 @@ task:
   generations: 20
   population: 10                # candidates per generation
   episodes: 1                   # episodes per candidate (the same ones for every candidate)
+  validation: 0                 # other episodes that choose the network kept (0: the training fitness chooses)
   sigma: 0.3                    # CMA-ES's initial step size, in weight units
   seed: 0                       # of the search (the network's own seed is train's --seed)

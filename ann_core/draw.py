@@ -169,6 +169,12 @@ def fitness_curve(state, task, case, path: str | Path) -> Path:
                 lw=2.2, color="tab:green", alpha=0.8, label="best so far (the saved network)")
     if state.start is not None:
         ax.axhline(state.start, color="tab:red", ls="--", lw=1, label="the starting network (generation 0)")
+    if gens and gens[0].validation is not None:
+        g = [x.index for x in gens]
+        ax.plot(g, [x.validation for x in gens], color="tab:purple", lw=1, ls=":", marker="x", ms=4,
+                label="generation best, validation episodes")
+        ax.step([0] + g, [state.start_validation] + [x.validation_kept for x in gens], where="post",
+                color="tab:purple", lw=1.8, label="the network kept, validation episodes")
     from matplotlib.ticker import MaxNLocator
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     evo = task.evolution

@@ -7,6 +7,12 @@ task's fitness provider (ann_core/fitness.py) on `episodes` episodes, the same e
 for every candidate, and its fitness is their mean; CMA-ES then moves its mean and
 covariance toward the better ones.  The network kept is the best candidate seen so far.
 
+With `validation: V`, the network kept is chosen on other episodes than those it is trained
+on: each generation's best candidate is also scored on V validation episodes (numbered
+from VALIDATION, so a provider can draw them from elsewhere), and it replaces the kept one
+only when it scores better there; the starting network is scored there too.  That is
+early stopping against overfitting the training episodes.
+
 Resuming without pickles: CMA-ES is deterministic for its seed and the fitnesses it is told,
 so the saved network's meta keeps the starting genome and every generation's fitnesses, and
 a resumed run replays them (ask, tell) to the state it stopped in, without one episode.
@@ -45,6 +51,7 @@ def set_genome(net: Ann, x: np.ndarray) -> None:
 # ---- one episode, wherever it runs ---------------------------------------------------
 
 _PROVIDERS: dict[str, object] = {}
+VALIDATION = 1_000_000          # validation episode k is episode VALIDATION + k
 
 
 def run_episode(job: tuple) -> tuple[float, int]:
@@ -66,8 +73,10 @@ class Generation:
     index: int                  # 1-based
     best: float                 # this generation's best fitness
     mean: float
-    best_so_far: float
+    best_so_far: float          # training fitness of the network kept
     env_steps: int              # in this generation
+    validation: float | None = None        # this generation's best on the validation episodes
+    validation_kept: float | None = None   # the network kept, on the validation episodes
 
 
 @dataclass
@@ -75,9 +84,12 @@ class EvolutionState:
     """What a run has done: enough to save it, draw it and resume it."""
     x0: list[float]
     start: float | None = None          # the starting network's fitness (generation 0)
+    start_validation: float | None = None
     fitness: list[list[float]] = field(default_factory=list)    # per generation, per candidate
+    validation: list[float] = field(default_factory=list)       # per generation: its best, validated
     generations: list[Generation] = field(default_factory=list)
     best: float = -math.inf
+    best_validation: float | None = None
     env_steps: int = 0
 
     def to_meta(self, task: Task) -> dict:
@@ -86,26 +98,34 @@ class EvolutionState:
                 "population": evo.population, "episodes": evo.episodes, "sigma": evo.sigma,
                 "generations_done": len(self.fitness), "generations": evo.generations,
                 "best_fitness": self.best, "env_steps": self.env_steps, "x0": list(self.x0),
-                "start_fitness": self.start,
-                "fitness": self.fitness,
-                "curve": [[g.index, g.best, g.mean, g.best_so_far, g.env_steps] for g in self.generations]}
+                "start_fitness": self.start, "validation_episodes": evo.validation,
+                "start_validation": self.start_validation, "best_validation": self.best_validation,
+                "fitness": self.fitness, "validation": self.validation,
+                "curve": [[g.index, g.best, g.mean, g.best_so_far, g.env_steps, g.validation, g.validation_kept]
+                          for g in self.generations]}
 
     @classmethod
     def from_meta(cls, meta: dict, task: Task) -> "EvolutionState":
         """The state saved by to_meta, checked to be this task's run (ValueError otherwise)."""
         evo = task.evolution
         for key, want in (("fitness_provider", evo.fitness), ("seed", evo.seed), ("population", evo.population),
-                          ("episodes", evo.episodes), ("sigma", evo.sigma)):
+                          ("episodes", evo.episodes), ("sigma", evo.sigma),
+                          ("validation_episodes", evo.validation)):
             if meta.get(key) != want:
                 raise ValueError(f"it was made with {key} {meta.get(key)!r}, the case says {want!r}")
         fitness = meta.get("fitness") or []
         if any(len(f) != evo.population for f in fitness):
             raise ValueError("its fitness log does not have one value per candidate")
-        start = meta.get("start_fitness")
+        validation = meta.get("validation") or []
+        if evo.validation and len(validation) != len(fitness):
+            raise ValueError("its validation log does not have one value per generation")
+        opt = lambda v: None if v is None else float(v)                          # noqa: E731
         state = cls(x0=[float(v) for v in meta["x0"]], fitness=[[float(v) for v in f] for f in fitness],
-                    start=None if start is None else float(start),
-                    best=float(meta.get("best_fitness", -math.inf)), env_steps=int(meta.get("env_steps", 0)))
-        state.generations = [Generation(int(c[0]), c[1], c[2], c[3], int(c[4])) for c in meta.get("curve", [])]
+                    start=opt(meta.get("start_fitness")), start_validation=opt(meta.get("start_validation")),
+                    validation=[float(v) for v in validation], best=float(meta.get("best_fitness", -math.inf)),
+                    best_validation=opt(meta.get("best_validation")), env_steps=int(meta.get("env_steps", 0)))
+        state.generations = [Generation(int(c[0]), c[1], c[2], c[3], int(c[4]), *(list(c[5:7]) + [None, None])[:2])
+                             for c in meta.get("curve", [])]
         return state
 
 
@@ -121,41 +141,69 @@ def evolve(net: Ann, task: Task, backend, resume: EvolutionState | None = None,
     import cma
     evo = task.evolution
     state = resume or EvolutionState(x0=genome(net).tolist())
+    validate = evo.validation > 0
+
+    def score(x, episodes: range, tick) -> tuple[float, int]:
+        results = backend.map(run_episode, [(evo.fitness, evo.options, net.spec, list(x), e) for e in episodes], tick)
+        return float(np.mean([s for s, _ in results])), sum(n for _, n in results)
+
+    validation_episodes = range(VALIDATION, VALIDATION + evo.validation)
     if state.start is None:
         # Generation 0: the starting network on the same episodes, so that the network kept
         # is never worse than the one the run started from (CMA-ES samples around it only)
-        jobs = [(evo.fitness, evo.options, net.spec, list(state.x0), e) for e in range(evo.episodes)]
-        results = backend.map(run_episode, jobs, start_generation(0))
-        state.start = state.best = float(np.mean([s for s, _ in results]))
-        state.env_steps += sum(n for _, n in results)
+        tick = start_generation(0)
+        state.start, steps = score(state.x0, range(evo.episodes), tick)
+        state.best = state.start
+        state.env_steps += steps
+        if validate:
+            state.start_validation, steps = score(state.x0, validation_episodes, tick)
+            state.best_validation = state.start_validation
+            state.env_steps += steps
+
+    def better(fitness_k: float, validation_k: float | None) -> bool:
+        """Does this generation's best replace the network kept?"""
+        if validate:
+            return validation_k > state.best_validation
+        return fitness_k > state.best
+
     # cma draws from numpy's global generator, seeded here: seed 0 would mean "random"
     es = cma.CMAEvolutionStrategy(np.array(state.x0), evo.sigma,
                                   {"seed": evo.seed + 1, "popsize": evo.population, "verbose": -9})
-    best_x, best_seen = None, state.start
-    for fitness in state.fitness:                 # a resumed run: replay what was done
+    replayed = EvolutionState(x0=state.x0, start=state.start, start_validation=state.start_validation,
+                              best=state.start, best_validation=state.start_validation)
+    best_x = None
+    for g, fitness in enumerate(state.fitness):        # a resumed run: replay what was done
         X = es.ask()
         es.tell(X, [-f for f in fitness])
         k = int(np.argmax(fitness))
-        if fitness[k] > best_seen:
-            best_x, best_seen = X[k], fitness[k]
+        v = state.validation[g] if validate else None
+        if (v > replayed.best_validation) if validate else (fitness[k] > replayed.best):
+            best_x, replayed.best, replayed.best_validation = X[k], fitness[k], v
     if best_x is not None:
         if not np.allclose(genome(net), best_x, rtol=0, atol=1e-9):
             raise ValueError("replaying its fitness log does not lead to its weights")
         set_genome(net, best_x)
     for g in range(len(state.fitness) + 1, evo.generations + 1):
         X = es.ask()
+        tick = start_generation(g)
         jobs = [(evo.fitness, evo.options, net.spec, x.tolist(), e) for x in X for e in range(evo.episodes)]
-        results = backend.map(run_episode, jobs, start_generation(g))
+        results = backend.map(run_episode, jobs, tick)
         scores = np.array([s for s, _ in results]).reshape(evo.population, evo.episodes)
         fitness = scores.mean(axis=1).tolist()
         steps = sum(n for _, n in results)
         es.tell(X, [-f for f in fitness])
         k = int(np.argmax(fitness))
-        if fitness[k] > state.best:
-            state.best = fitness[k]
+        v = None
+        if validate:
+            v, n = score(X[k].tolist(), validation_episodes, tick)
+            steps += n
+            state.validation.append(v)
+        if better(fitness[k], v):
+            state.best, state.best_validation = fitness[k], v if validate else None
             set_genome(net, X[k])
         state.fitness.append(fitness)
         state.env_steps += steps
-        state.generations.append(Generation(g, fitness[k], float(np.mean(fitness)), state.best, steps))
+        state.generations.append(Generation(g, fitness[k], float(np.mean(fitness)), state.best, steps,
+                                            v, state.best_validation))
         on_generation(net, state)
     return state

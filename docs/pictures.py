@@ -4,6 +4,8 @@
   docs/avoidance-network.png `python -m ann_core show ... --png`
   docs/simulator.png         the default world from above after a few steps, and the camera image
   docs/live-view.png         what the Foxglove live view of a run sends, as a client receives it
+  docs/evolve.png            the shipped evolved networks: their learning curves, and the
+                             comparison with the report's networks on held-out worlds
 """
 from __future__ import annotations
 
@@ -156,6 +158,49 @@ def live_view_picture(file: Path) -> Path:
     return atomic.write_bytes(file, buf.getvalue())
 
 
+def evolve_picture(file: Path) -> Path:
+    """Learning curves of the shipped evolved networks (from their meta) and the held-out
+    comparison `make evolve` wrote beside them."""
+    import json
+
+    from ann_core import serialize
+    folder = ROOT / "ann_core" / "networks" / "evolved"
+    fig, axes = plt.subplots(1, 3, figsize=(13.5, 3.6), gridspec_kw={"width_ratios": [1, 1, 0.9]})
+    for ax, name, title in ((axes[0], "avoidance", "layer 1: avoidance (6-6-2)"), (axes[1], "seek", "layer 2: seek (5-5-2)")):
+        evo = serialize.load(folder / f"{name}.net.yml").meta["evolution"]
+        curve = evo["curve"]
+        g = [c[0] for c in curve]
+        ax.plot(g, [c[2] for c in curve], color="tab:gray", marker=".", lw=1, label="generation mean")
+        ax.plot(g, [c[1] for c in curve], color="tab:blue", marker=".", lw=1, label="generation best")
+        ax.step([0] + g, [evo["start_fitness"]] + [c[3] for c in curve], where="post", color="tab:green", lw=2.2,
+                label="best so far (shipped)")
+        ax.axhline(evo["start_fitness"], color="tab:red", ls="--", lw=1, label="the report's network")
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel(f"generation ({evo['population']} candidates x {evo['episodes']} episodes)")
+        ax.set_ylabel("fitness on the training worlds")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, loc="lower right")
+    table = json.loads((folder / "comparison.json").read_text())
+    ax = axes[2]
+    metrics = [("success_rate", "success"), ("spl", "SPL"), ("collisions_per_episode", "collisions / episode")]
+    width = 0.38
+    for k, (label, color) in enumerate((("report", "tab:red"), ("evolved", "tab:green"))):
+        values = [table[label][m] for m, _ in metrics]
+        bars = ax.bar([i + (k - 0.5) * width for i in range(len(metrics))], values, width, color=color,
+                      label=f"{label} networks")
+        for b, v in zip(bars, values):
+            ax.annotate(f"{v:.2f}", (b.get_x() + b.get_width() / 2, v), ha="center", va="bottom", fontsize=7)
+    ax.set_xticks(range(len(metrics)), [m for _, m in metrics], fontsize=8)
+    ax.set_title(f"full controller, {table['report']['episodes']} held-out episodes", fontsize=10)
+    ax.legend(fontsize=7)
+    ax.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    plt.close(fig)
+    return atomic.write_bytes(file, buf.getvalue())
+
+
 def main() -> int:
     demo = ROOT / "out" / "demo" / "trajectory.png"
     if not demo.is_file():
@@ -166,7 +211,8 @@ def main() -> int:
                     "--png", str(DOCS / "avoidance-network.png")], check=True, stdout=subprocess.DEVNULL)
     simulator_picture(DOCS / "simulator.png")
     live_view_picture(DOCS / "live-view.png")
-    for name in ("run.png", "avoidance-network.png", "simulator.png", "live-view.png"):
+    evolve_picture(DOCS / "evolve.png")
+    for name in ("run.png", "avoidance-network.png", "simulator.png", "live-view.png", "evolve.png"):
         print(f"drew docs/{name}")
     return 0
 

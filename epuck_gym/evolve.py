@@ -40,7 +40,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--address", help="a running Ray cluster (host:port)")
     p.add_argument("--workers", type=int, help="worker processes (default: the cores)")
     p.add_argument("--resume", action="store_true", help="go on from the networks in OUT")
-    p.add_argument("--generations", type=int, help="fewer (or more) generations than the cases say (a quick look)")
+    p.add_argument("--generations", type=int, help="another generation count than the cases' (a quick look)")
+    p.add_argument("--population", type=int, help="another population than the cases'")
+    p.add_argument("--candidate-episodes", type=int, help="another count of episodes per candidate than the cases'")
     p.add_argument("--no-compare", action="store_true", help="skip the evaluation against the report's networks")
     p.add_argument("--episodes", type=int, default=10, help="held-out worlds per family in the comparison (10)")
     p.add_argument("--seeds", type=int, default=3, help="noise seeds per held-out world (3)")
@@ -53,8 +55,10 @@ def main(argv: list[str] | None = None) -> int:
     extra += (["--workers", str(args.workers)] if args.workers else []) + (["--resume"] if args.resume else [])
     cases = {"avoidance": _packaged("networks", "evolved", "evolve_avoidance.yml"),
              "seek": _packaged("networks", "evolved", "evolve_seek.yml")}
-    if args.generations:
-        cases = {name: _with_generations(path, args.generations, out) for name, path in cases.items()}
+    changes = {k: v for k, v in (("generations", args.generations), ("population", args.population),
+                                 ("episodes", args.candidate_episodes)) if v is not None}
+    if changes:
+        cases = {name: _changed(path, changes, out) for name, path in cases.items()}
     steps = [
         train(cases["avoidance"], _packaged("networks", "avoidance.net.yml"), out, "avoidance", extra),
         train(cases["seek"], _packaged("networks", "seek.net.yml"), out, "seek",
@@ -83,12 +87,15 @@ def main(argv: list[str] | None = None) -> int:
     return compare(out, args.episodes, args.seeds, args.workers)
 
 
-def _with_generations(case: str, generations: int, out: Path) -> str:
-    """A copy of a case with another generation count (beside the networks it makes)."""
+def _changed(case: str, changes: dict, out: Path) -> str:
+    """A copy of a case with other counts (beside the networks it makes; the copy's first
+    line says so)."""
     import re
     text = Path(case).read_text()
+    for key, value in changes.items():
+        text = re.sub(rf"^(\s+){key}: \d+$", rf"\g<1>{key}: {value}", text, flags=re.M)
     copy = out / Path(case).name
-    copy.write_text(re.sub(r"generations: \d+", f"generations: {generations}", text))
+    copy.write_text(f"# {Path(case).name} with {', '.join(f'{k} {v}' for k, v in changes.items())}\n" + text)
     return str(copy)
 
 

@@ -5,7 +5,8 @@ driven through episodes of the ROS-free simulator.
 Registered (pyproject entry points, group ann_core.fitness) as `epuck-avoid` and
 `epuck-seek`.  Episode k runs world k of the world set (the families in turn, from
 `world_seed`: never the worlds `evaluate` measures on by default) with noise seed k, for
-at most `budget_s` s, and scores
+at most `budget_s` s; validation episode k (ann_core's episode VALIDATION + k) runs world
+k of `validation_families` from `world_seed + 1`.  Each scores
 
     spl_weight * SPL + success_weight * S - collision_penalty * collisions
         + progress_weight * (1 - d_end / d_start)
@@ -22,6 +23,10 @@ from functools import lru_cache
 
 OPTIONS = {
     "families": ["open-2", "open-6", "open-10", "colors", "behind", "facing-wall", "corridor", "movable"],
+    # where validation episodes (ann_core's `validation:`) come from: every family in turn,
+    # as `evaluate --family all` weighs them, other worlds than the training ones
+    "validation_families": ["open-2", "open-6", "open-10", "arena-2m", "colors", "behind", "facing-wall",
+                            "corridor", "movable"],
     "worlds": [],                 # world files, folders or globs instead of families
     "world_seed": 1000,
     "budget_s": 60.0,
@@ -64,6 +69,9 @@ class ControllerFitness:
         problem = check(tuple(options["families"]), tuple(options["worlds"]))
         if problem:
             return f"{'worlds' if options['worlds'] else 'families'}: {problem}"
+        problem = check(tuple(options["validation_families"]), ())
+        if problem:
+            return f"validation_families: {problem}"
         if options["budget_s"] <= 0:
             return "budget_s: must be positive"
         for key, what in (("avoid_network", "avoidance"), ("seek_network", "seek"), ("wander_network", "wander")):
@@ -89,7 +97,12 @@ class ControllerFitness:
         from seek_node.layer import SeekLayer
         from wander_node.layer import WanderLayer
 
-        worlds = _worlds(tuple(options["families"]), int(options["world_seed"]), tuple(options["worlds"]))
+        from ann_core.evolution import VALIDATION
+        if episode >= VALIDATION:
+            worlds = _worlds(tuple(options["validation_families"]), int(options["world_seed"]) + 1, ())
+            episode -= VALIDATION
+        else:
+            worlds = _worlds(tuple(options["families"]), int(options["world_seed"]), tuple(options["worlds"]))
         cfg = worlds.config(episode)
         color = target_color(cfg, cfg.robots[0]) or "green"
         controller = AnnController.__new__(AnnController)     # its layers from the cached networks

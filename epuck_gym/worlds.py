@@ -1,8 +1,9 @@
 """The worlds an environment or an evolution draws its episodes from (no ROS here).
 
-Either generated families (epuck_bringup.families: `families`, `count` worlds of each, from
-`seed`) or world files (files, folders, globs).  World k is family k mod F, its
-(k // F)-th world, so any count of episodes takes the families in turn.  Worlds are built
+Either generated families (epuck_bringup.families, from `seed`) or world files (files,
+folders, globs).  World k is of family `families[k mod F]`, so any count of episodes takes
+the families in turn; a family named twice in the list comes up twice as often, each
+time with a world of its own.  Worlds are built
 once per process and kept, with their shortest-path distance fields (the progress reward
 and SPL's L).
 """
@@ -35,10 +36,19 @@ class WorldSet:
     def config(self, k: int) -> WorldConfig:
         return _config(self, k)
 
+    def family_world(self, k: int) -> tuple[str, int]:
+        """World k as (family, index of the world in that family)."""
+        F = len(self.families)
+        family = self.families[k % F]
+        per_round = self.families.count(family)
+        before = self.families[:k % F].count(family)          # earlier places of the same family
+        return family, (k // F) * per_round + before
+
     def label(self, k: int) -> str:
         if self.files:
             return self.files[k % len(self.files)]
-        return f"{self.families[k % len(self.families)]}_{self.seed}_{k // len(self.families):03d}"
+        family, i = self.family_world(k)
+        return f"{family}_{self.seed}_{i:03d}"
 
     def distance(self, k: int):
         """World k's DistanceField (epuck_bringup.shortest_path)."""
@@ -73,8 +83,8 @@ def _config(ws: WorldSet, k: int) -> WorldConfig:
         return load_world(ws.files[k % len(ws.files)])
     from epuck_bringup.families import generate, to_yaml
     from safeio.yamlfile import parse_yaml
-    family = ws.families[k % len(ws.families)]
-    return parse_world(parse_yaml(to_yaml(generate(family, ws.seed, k // len(ws.families))), ws.label(k) + ".yml"))
+    family, i = ws.family_world(k)
+    return parse_world(parse_yaml(to_yaml(generate(family, ws.seed, i)), ws.label(k) + ".yml"))
 
 
 @lru_cache(maxsize=256)

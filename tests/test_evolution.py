@@ -189,3 +189,39 @@ def test_fitnesses_lists_the_registry():
     p = subprocess.run([sys.executable, "-m", "ann_core", "fitnesses"], capture_output=True, text=True)
     assert p.returncode == 0 and p.stdout.startswith("epuck-avoid") or "rows:" in p.stdout
     assert "rows:" in p.stdout
+
+
+class Toy:
+    """Training episodes reward weights near 2, validation episodes weights near 1."""
+    options: dict = {}
+
+    def __call__(self, net, episode, options):
+        from ann_core.evolution import VALIDATION
+        aim = 1.0 if episode >= VALIDATION else 2.0
+        return -float(np.sum((genome(net) - aim) ** 2)), 1
+
+
+def test_with_validation_the_network_kept_is_the_best_on_the_validation_episodes(tmp_path, monkeypatch):
+    import dataclasses
+
+    from ann_core import fitness
+    monkeypatch.setitem(fitness.BUILTIN, "toy", Toy())
+    case = tmp_path / "toy.yml"
+    case.write_text("script: learn_xor\ntasks:\n  - mode: training-evolution\n    fitness: toy\n"
+                    "    generations: 15\n    population: 6\n    episodes: 2\n    validation: 3\n    sigma: 0.3\n"
+                    "    input: ['0 0']\n")
+    c = load_case(case)
+    task = c.tasks[0]
+    net = generate(c.script, seed=0)
+    state = evolve(net, task, LocalBackend(1))
+    assert len(state.validation) == 15
+    assert state.best_validation == max([state.start_validation] + state.validation) > state.start_validation
+    assert Toy()(net, 10**6, {})[0] == pytest.approx(state.best_validation)      # the kept one, validated
+    assert max(max(f) for f in state.fitness) > state.best      # the training fitness would have kept another
+    # stopped after 7 generations (what the file holds then) and resumed: the same run
+    first7 = dataclasses.replace(task, evolution=dataclasses.replace(task.evolution, generations=7))
+    net7 = generate(c.script, seed=0)
+    state7 = evolve(net7, first7, LocalBackend(1))
+    resumed = evolve(net7, task, LocalBackend(1), resume=state7)
+    assert resumed.fitness == state.fitness and resumed.validation == state.validation
+    assert np.array_equal(genome(net7), genome(net))

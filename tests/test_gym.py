@@ -191,3 +191,31 @@ def test_the_shipped_evolved_networks_load_in_the_nodes_layers():
     for case in ("evolve_avoidance.yml", "evolve_seek.yml"):
         body = read_yaml(str(folder.joinpath(case))).data
         assert body["tasks"][0]["mode"] == "training-evolution"
+
+
+def test_make_evolves_driver_evolves_both_networks_and_compares_them(tmp_path):
+    out = tmp_path / "evolve"
+    p = subprocess.run([sys.executable, "-m", "epuck_gym.evolve", str(out), "--generations", "1", "--population", "2",
+                        "--candidate-episodes", "2", "--workers", "2", "--episodes", "1", "--seeds", "1"],
+                       capture_output=True, text=True, timeout=900, env=dict(__import__("os").environ, MPLBACKEND="Agg"))
+    assert p.returncode == 0, p.stderr[-2000:]
+    import json
+    summary = json.loads((out / "evolve.json").read_text())
+    assert set(summary["networks"]) == {"avoidance", "seek"} and summary["env_steps"] > 0
+    for name in ("avoidance", "seek"):
+        assert (out / f"{name}.png").read_bytes()[:4] == b"\x89PNG"
+        evo = serialize.load(out / f"{name}.net.yml").meta["evolution"]
+        assert evo["generations_done"] == 1 and evo["population"] == 2 and evo["episodes"] == 2
+    # the seek network was evolved with the evolved avoidance network in place
+    assert f"--option avoid_network={out / 'avoidance.net.yml'}" in p.stdout
+    table = json.loads((out / "comparison.json").read_text())
+    assert set(table) == {"report", "evolved"} and table["report"]["episodes"] == table["evolved"]["episodes"] == 9
+
+
+def test_a_family_named_twice_comes_up_twice_as_often_with_worlds_of_its_own():
+    from epuck_gym.worlds import world_set
+    ws = world_set(["open-10", "corridor", "open-10"])
+    labels = [ws.label(k) for k in range(9)]
+    assert len(set(labels)) == 9
+    assert sum(label.startswith("open-10") for label in labels) == 6
+    assert labels[:3] == ["open-10_1000_000", "corridor_1000_000", "open-10_1000_001"]

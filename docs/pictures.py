@@ -165,21 +165,26 @@ def evolve_picture(file: Path) -> Path:
 
     from ann_core import serialize
     folder = ROOT / "ann_core" / "networks" / "evolved"
-    fig, axes = plt.subplots(1, 3, figsize=(13.5, 3.6), gridspec_kw={"width_ratios": [1, 1, 0.9]})
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2), gridspec_kw={"width_ratios": [1, 1, 0.8]})
     for ax, name, title in ((axes[0], "avoidance", "layer 1: avoidance (6-6-2)"), (axes[1], "seek", "layer 2: seek (5-5-2)")):
         evo = serialize.load(folder / f"{name}.net.yml").meta["evolution"]
         curve = evo["curve"]
         g = [c[0] for c in curve]
-        ax.plot(g, [c[2] for c in curve], color="tab:gray", marker=".", lw=1, label="generation mean")
-        ax.plot(g, [c[1] for c in curve], color="tab:blue", marker=".", lw=1, label="generation best")
-        ax.step([0] + g, [evo["start_fitness"]] + [c[3] for c in curve], where="post", color="tab:green", lw=2.2,
-                label="best so far (shipped)")
-        ax.axhline(evo["start_fitness"], color="tab:red", ls="--", lw=1, label="the report's network")
+        ax.plot(g, [c[2] for c in curve], color="tab:gray", marker=".", lw=1, label="training worlds: generation mean")
+        ax.plot(g, [c[1] for c in curve], color="tab:blue", marker=".", lw=1, label="training worlds: generation best")
+        ax.axhline(evo["start_fitness"], color="tab:blue", ls=":", lw=1, label="training worlds: the report's network")
+        if evo.get("validation_episodes"):
+            ax.plot(g, [c[5] for c in curve], color="tab:purple", ls="none", marker="x", ms=5,
+                    label="validation worlds: generation best")
+            ax.step([0] + g, [evo["start_validation"]] + [c[6] for c in curve], where="post", color="tab:green",
+                    lw=2.2, label="validation worlds: the network kept (shipped)")
+            ax.axhline(evo["start_validation"], color="tab:red", ls="--", lw=1,
+                       label="validation worlds: the report's network")
         ax.set_title(title, fontsize=10)
         ax.set_xlabel(f"generation ({evo['population']} candidates x {evo['episodes']} episodes)")
-        ax.set_ylabel("fitness on the training worlds")
+        ax.set_ylabel("fitness (mean score per episode)")
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7, loc="lower right")
+        ax.legend(fontsize=6, loc="lower right")
     table = json.loads((folder / "comparison.json").read_text())
     ax = axes[2]
     metrics = [("success_rate", "success"), ("spl", "SPL"), ("collisions_per_episode", "collisions / episode")]

@@ -43,6 +43,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--generations", type=int, help="another generation count than the cases' (a quick look)")
     p.add_argument("--population", type=int, help="another population than the cases'")
     p.add_argument("--candidate-episodes", type=int, help="another count of episodes per candidate than the cases'")
+    p.add_argument("--validation", type=int, help="another count of validation episodes than the cases'")
     p.add_argument("--no-compare", action="store_true", help="skip the evaluation against the report's networks")
     p.add_argument("--episodes", type=int, default=10, help="held-out worlds per family in the comparison (10)")
     p.add_argument("--seeds", type=int, default=3, help="noise seeds per held-out world (3)")
@@ -56,7 +57,8 @@ def main(argv: list[str] | None = None) -> int:
     cases = {"avoidance": _packaged("networks", "evolved", "evolve_avoidance.yml"),
              "seek": _packaged("networks", "evolved", "evolve_seek.yml")}
     changes = {k: v for k, v in (("generations", args.generations), ("population", args.population),
-                                 ("episodes", args.candidate_episodes)) if v is not None}
+                                 ("episodes", args.candidate_episodes), ("validation", args.validation))
+               if v is not None}
     if changes:
         cases = {name: _changed(path, changes, out) for name, path in cases.items()}
     steps = [
@@ -71,14 +73,7 @@ def main(argv: list[str] | None = None) -> int:
         if code not in (0, 1):
             return code
     wall = time.perf_counter() - t0
-    from ann_core import serialize
-    summary = {"wall_time_s": round(wall, 1), "backend": args.backend, "networks": {}}
-    for name in ("avoidance", "seek"):
-        evo = serialize.load(out / f"{name}.net.yml").meta["evolution"]
-        summary["networks"][name] = {"file": str(out / f"{name}.net.yml"), "start_fitness": evo["start_fitness"],
-                                     "best_fitness": evo["best_fitness"], "generations": evo["generations_done"],
-                                     "env_steps": evo["env_steps"]}
-    summary["env_steps"] = sum(n["env_steps"] for n in summary["networks"].values())
+    summary = summarize(out, wall, args.backend)
     (out / "evolve.json").write_text(json.dumps(summary, indent=2) + "\n")
     print(f"evolved both networks in {wall / 60:.1f} min ({summary['env_steps']:,} environment steps); "
           f"{out / 'evolve.json'}")
@@ -87,13 +82,29 @@ def main(argv: list[str] | None = None) -> int:
     return compare(out, args.episodes, args.seeds, args.workers)
 
 
+def summarize(out: Path, wall: float, backend: str) -> dict:
+    """evolve.json: the run's wall time and steps, and each network's fitness at the start
+    and at the end, on its training and its validation episodes."""
+    from ann_core import serialize
+    summary = {"wall_time_s": round(wall, 1), "backend": backend, "networks": {}}
+    for name in ("avoidance", "seek"):
+        evo = serialize.load(out / f"{name}.net.yml").meta["evolution"]
+        summary["networks"][name] = {"file": str(out / f"{name}.net.yml"), "generations": evo["generations_done"],
+                                     "env_steps": evo["env_steps"], "start_fitness": evo["start_fitness"],
+                                     "kept_fitness": evo["best_fitness"],
+                                     "start_validation": evo.get("start_validation"),
+                                     "kept_validation": evo.get("best_validation")}
+    summary["env_steps"] = sum(n["env_steps"] for n in summary["networks"].values())
+    return summary
+
+
 def _changed(case: str, changes: dict, out: Path) -> str:
     """A copy of a case with other counts (beside the networks it makes; the copy's first
     line says so)."""
     import re
     text = Path(case).read_text()
     for key, value in changes.items():
-        text = re.sub(rf"^(\s+){key}: \d+$", rf"\g<1>{key}: {value}", text, flags=re.M)
+        text = re.sub(rf"^(\s+{key}: )\d+", rf"\g<1>{value}", text, flags=re.M)
     copy = out / Path(case).name
     copy.write_text(f"# {Path(case).name} with {', '.join(f'{k} {v}' for k, v in changes.items())}\n" + text)
     return str(copy)

@@ -196,7 +196,7 @@ def test_the_shipped_evolved_networks_load_in_the_nodes_layers():
 def test_make_evolves_driver_evolves_both_networks_and_compares_them(tmp_path):
     out = tmp_path / "evolve"
     p = subprocess.run([sys.executable, "-m", "epuck_gym.evolve", str(out), "--generations", "1", "--population", "2",
-                        "--candidate-episodes", "2", "--workers", "2", "--episodes", "1", "--seeds", "1"],
+                        "--candidate-episodes", "2", "--validation", "2", "--workers", "2", "--episodes", "1", "--seeds", "1"],
                        capture_output=True, text=True, timeout=900, env=dict(__import__("os").environ, MPLBACKEND="Agg"))
     assert p.returncode == 0, p.stderr[-2000:]
     import json
@@ -219,3 +219,21 @@ def test_a_family_named_twice_comes_up_twice_as_often_with_worlds_of_its_own():
     assert len(set(labels)) == 9
     assert sum(label.startswith("open-10") for label in labels) == 6
     assert labels[:3] == ["open-10_1000_000", "corridor_1000_000", "open-10_1000_001"]
+
+
+def test_make_evolve_on_ray_gives_the_networks_of_local_workers(tmp_path):
+    runs = {}
+    for backend in ("local", "ray"):
+        out = tmp_path / backend
+        p = subprocess.run([sys.executable, "-m", "epuck_gym.evolve", str(out), "--generations", "2", "--population", "3",
+                            "--candidate-episodes", "2", "--validation", "2", "--workers", "2", "--backend", backend,
+                            "--no-compare"],
+                           capture_output=True, text=True, timeout=900,
+                           env=dict(__import__("os").environ, MPLBACKEND="Agg"))
+        assert p.returncode == 0, p.stderr[-2000:]
+        runs[backend] = {name: serialize.load(out / f"{name}.net.yml") for name in ("avoidance", "seek")}
+    for name in ("avoidance", "seek"):
+        a, b = runs["local"][name], runs["ray"][name]
+        assert a.meta["evolution"]["fitness"] == b.meta["evolution"]["fitness"]
+        assert a.meta["evolution"]["validation"] == b.meta["evolution"]["validation"]
+        assert all(np.array_equal(a.links[k].W, b.links[k].W) for k in a.links)

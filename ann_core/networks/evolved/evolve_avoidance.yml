@@ -14,7 +14,7 @@ tasks:
       families: [open-10, behind, corridor, open-6, facing-wall, open-10, movable, colors, behind, open-2, open-10, corridor]
       world_seed: 1000
       budget_s: 60.0
-      collision_penalty: 0.5
+      collision_penalty: 1.0
     generations: 20
     population: 10
     episodes: 36

@@ -61,6 +61,23 @@ class PolicyController:
         return epuck.twist_from_wheels(float(left), float(right))
 
 
+def progress_lines(total: int, t0: float):
+    """A line at every tenth of the training (SB3's own bar needs the rich package)."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class Progress(BaseCallback):
+        def __init__(self) -> None:
+            super().__init__()
+            self.next = total // 10
+
+        def _on_step(self) -> bool:
+            if self.num_timesteps >= self.next:
+                print(f"  PPO {self.num_timesteps:,}/{total:,} steps, {time.perf_counter() - t0:.0f} s", flush=True)
+                self.next += total // 10
+            return True
+    return Progress()
+
+
 def make_env():
     import gymnasium as gym
     from gymnasium.wrappers import RescaleAction
@@ -105,7 +122,7 @@ def main() -> int:
     envs = make_vec_env(make_env, n_envs=args.envs, seed=0, vec_env_cls=SubprocVecEnv if args.envs > 1 else None)
     model = PPO("MlpPolicy", envs, seed=0, verbose=0, device="cpu")
     t0 = time.perf_counter()
-    model.learn(total_timesteps=steps, progress_bar=False)
+    model.learn(total_timesteps=steps, callback=progress_lines(steps, t0))
     train_s = time.perf_counter() - t0
     envs.close()
     with tempfile.TemporaryDirectory() as tmp:

@@ -160,25 +160,22 @@ def evolve(net: Ann, task: Task, backend, resume: EvolutionState | None = None,
             state.best_validation = state.start_validation
             state.env_steps += steps
 
-    def better(fitness_k: float, validation_k: float | None) -> bool:
-        """Does this generation's best replace the network kept?"""
-        if validate:
-            return validation_k > state.best_validation
-        return fitness_k > state.best
+    def better(fitness_k: float, validation_k: float | None, best: float, best_validation: float | None) -> bool:
+        """Does this generation's best replace the network kept (fitness `best`, validated
+        `best_validation`)?"""
+        return validation_k > best_validation if validate else fitness_k > best
 
     # cma draws from numpy's global generator, seeded here: seed 0 would mean "random"
     es = cma.CMAEvolutionStrategy(np.array(state.x0), evo.sigma,
                                   {"seed": evo.seed + 1, "popsize": evo.population, "verbose": -9})
-    replayed = EvolutionState(x0=state.x0, start=state.start, start_validation=state.start_validation,
-                              best=state.start, best_validation=state.start_validation)
-    best_x = None
+    best_x, best, best_validation = None, state.start, state.start_validation
     for g, fitness in enumerate(state.fitness):        # a resumed run: replay what was done
         X = es.ask()
         es.tell(X, [-f for f in fitness])
         k = int(np.argmax(fitness))
         v = state.validation[g] if validate else None
-        if (v > replayed.best_validation) if validate else (fitness[k] > replayed.best):
-            best_x, replayed.best, replayed.best_validation = X[k], fitness[k], v
+        if better(fitness[k], v, best, best_validation):
+            best_x, best, best_validation = X[k], fitness[k], v
     if best_x is not None:
         if not np.allclose(genome(net), best_x, rtol=0, atol=1e-9):
             raise ValueError("replaying its fitness log does not lead to its weights")
@@ -198,7 +195,7 @@ def evolve(net: Ann, task: Task, backend, resume: EvolutionState | None = None,
             v, n = score(X[k].tolist(), validation_episodes, tick)
             steps += n
             state.validation.append(v)
-        if better(fitness[k], v):
+        if better(fitness[k], v, state.best, state.best_validation):
             state.best, state.best_validation = fitness[k], v if validate else None
             set_genome(net, X[k])
         state.fitness.append(fitness)

@@ -17,6 +17,10 @@ frames that can no longer complete.)
 Safety beyond the report: when no avoidance suggestion has arrived for `avoid_timeout` s
 (by the clock, whatever the stamps say), the robot must not drive: `watchdog()` says
 stop, and the arbiter drives on as soon as the layer is back.
+
+The safety reflex (reflex.py, off unless `reflex.enabled`): the avoidance suggestion may
+carry a third value, the caution C (avoid_node/sweep.py); the fused command then loses
+forward speed as an obstacle comes into the robot's way, and turns one held way.
 """
 from __future__ import annotations
 
@@ -25,7 +29,10 @@ from typing import Callable
 
 from epuck_common.stamp_join import StampJoin
 
+from epuck_common import epuck
+
 from .fusion import Fusion
+from .reflex import Reflex, ReflexConfig
 
 NO_SEEK = (0.0, 0.0)
 NO_WANDER = (0.0, 0.0)
@@ -43,6 +50,7 @@ class ArbiterConfig:
     # reached within about a second of filling the view, so an inhibition that lasts is a
     # block of a look-alike colour the robot is pushing against
     inhibit_limit: float = 3.0
+    reflex: ReflexConfig = field(default_factory=ReflexConfig)
 
 
 class Arbiter:
@@ -52,6 +60,7 @@ class Arbiter:
         self.stopped = False               # the watchdog is holding the robot
         self._heard_ns: int | None = None  # clock time of the newest avoidance suggestion
         self._join = StampJoin(parts=3 if config.wander else 2)
+        self._reflex = Reflex(config.reflex)
         self._start_run()
 
     def _start_run(self) -> None:
@@ -60,9 +69,11 @@ class Arbiter:
         self._last_wander_ns: int | None = None  # stamp of the newest wander suggestion
         self._last_sent_ns: int | None = None    # stamp of the last frame answered
         self._inhibited_since: int | None = None # stamp since which the seek layer inhibits avoidance
+        self._reflex.restart()
 
     # ---- inputs: each returns the frame's (v, omega) when it is due, else None -------
-    def avoid(self, t: int, values: tuple[float, float], now: int) -> tuple[float, float] | None:
+    def avoid(self, t: int, values: tuple, now: int) -> tuple[float, float] | None:
+        """values: (A1, A2) or (A1, A2, C), C the caution (reflex.py)."""
         if self._last_sent_ns is not None and t < self._last_sent_ns:
             self.log("info", f"stamps went back from {self._last_sent_ns * 1e-9:.3f} s to {t * 1e-9:.3f} s: "
                      f"a new run, pairing starts over")
@@ -123,8 +134,14 @@ class Arbiter:
             return None                              # ... the wander layer's
         self._join.take(t)
         self._last_sent_ns = t
-        return self.config.fusion.twist(frame[AVOID], self._limited(t, frame.get(SEEK, NO_SEEK)),
-                                        frame.get(WANDER, NO_WANDER))
+        avoid, seek = frame[AVOID], self._limited(t, frame.get(SEEK, NO_SEEK))
+        fusion = self.config.fusion
+        wheels = fusion.unit_wheels(avoid, seek, frame.get(WANDER, NO_WANDER))
+        if self.config.reflex.enabled:
+            caution = float(avoid[2]) if len(avoid) > 2 else 0.0
+            inhibition = min(max(float(seek[2]), 0.0), 1.0) if len(seek) > 2 else 0.0
+            wheels = self._reflex(t, wheels, (1.0 - inhibition) * caution)
+        return epuck.twist_from_wheels(wheels[0] * fusion.max_wheel_speed, wheels[1] * fusion.max_wheel_speed)
 
     def _limited(self, t: int, seek: tuple) -> tuple:
         """The seek suggestion with its inhibition dropped once it has lasted inhibit_limit."""

@@ -22,6 +22,7 @@ from epuck_common.node_main import run_node
 from epuck_common.params import Params
 
 from .arbiter import Arbiter, ArbiterConfig
+from .reflex import ReflexConfig
 from .fusion import Fusion
 
 DEFAULTS = ArbiterConfig()
@@ -59,7 +60,17 @@ class ArbiterNode(Node):
                                      above=0.0, high=60.0),
             inhibit_limit=p.declare("inhibit_limit", DEFAULTS.inhibit_limit,
                                     "sim s the seek layer may hold avoidance back in one go (a look-alike "
-                                    "block is not the target)", above=0.0, high=60.0))
+                                    "block is not the target)", above=0.0, high=60.0),
+            reflex=ReflexConfig(
+                enabled=p.declare("reflex", DEFAULTS.reflex.enabled,
+                                  "safety reflex: take forward speed away as the avoidance layer's caution "
+                                  "rises, turning one held way (not in the report)"),
+                hold=p.declare("reflex_hold", DEFAULTS.reflex.hold,
+                               "sim s the reflex holds its turn direction after the way is clear",
+                               low=0.0, high=60.0),
+                turn=p.declare("reflex_turn", DEFAULTS.reflex.turn,
+                               "least turn of the reflex at full caution, a share of full wheel speed",
+                               low=0.0, high=1.0)))
         watchdog = p.declare("watchdog_period", 0.05, "sim s between watchdog checks", above=0.0, high=10.0)
         self.stamped = p.declare("cmd_vel_stamped", False,
                                  "publish geometry_msgs/TwistStamped (the Webots e-puck driver on Jazzy)")
@@ -77,7 +88,8 @@ class ArbiterNode(Node):
         self.get_logger().info(f"wheel = (1 - I) A + {fusion.seek_weight:g} S"
                                f"{f' + {fusion.wander_weight:g} W' if config.wander else ''} + {fusion.bias:g} "
                                f"(output 1 -> left wheel), stop after {config.avoid_timeout:g} s without "
-                               f"avoidance; cmd_vel as {'TwistStamped' if self.stamped else 'Twist'}")
+                               f"avoidance; cmd_vel as {'TwistStamped' if self.stamped else 'Twist'}"
+                               f"{'; safety reflex on' if config.reflex.enabled else ''}")
 
     def _log(self, level: str, text: str) -> None:
         # one call site per severity: rclpy refuses to change a call site's severity
@@ -96,6 +108,7 @@ class ArbiterNode(Node):
     def _on_avoid(self, msg: JointState) -> None:
         values = self._read(msg, topics.AVOID_SUGGESTION)
         if values is not None:
+            values = (*values, suggestion.read_share(msg, suggestion.CAUTION))
             t = stamp_ns(msg.header.stamp)
             command = self.arbiter.avoid(t, values, self.get_clock().now().nanoseconds)
             if command is None and self._answer is not None and self._answer[0] == t:

@@ -17,9 +17,11 @@ from epuck_common.networks import packaged
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
 from epuck_common.stamp_join import StampJoin
+from safeio.errors import InputError
 
 from .layer import INPUTS, AvoidanceLayer
 from .preprocess import DEFAULT_THRESHOLD
+from .sweep import Sweep
 
 
 class AvoidNode(Node):
@@ -30,8 +32,18 @@ class AvoidNode(Node):
                               "trained avoidance network (6 inputs, 2 outputs); default: the shipped one")
         threshold = params.declare("threshold", DEFAULT_THRESHOLD, "raw IR value above which a sensor counts "
                                    "as 1 (the report's 100, about 0.061 m)", above=0.0, high=4095.0)
+        d = Sweep()
+        sweep = Sweep(far=params.declare("caution_far", d.far, "m of free way ahead at which the caution "
+                                         "starts rising from 0 (the arbiter's safety reflex)", above=0.0, high=1.0),
+                      near=params.declare("caution_near", d.near, "m of free way ahead at which the caution "
+                                          "is 1 (below caution_far)", low=0.0, high=1.0),
+                      margin=params.declare("caution_margin", d.margin, "m added to the body radius: the "
+                                            "band that driving straight ahead sweeps", low=0.0, high=0.1))
         params.done()
-        self.layer = AvoidanceLayer.from_file(path, threshold)
+        problem = sweep.problem()
+        if problem:
+            raise InputError(problem, file=f"{self.get_name()} parameters", path="caution_near")
+        self.layer = AvoidanceLayer.from_file(path, threshold, sweep)
         self.join = StampJoin(parts=len(INPUTS))
         self.pub = self.create_publisher(JointState, topics.AVOID_SUGGESTION, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
@@ -50,11 +62,13 @@ class AvoidNode(Node):
             return
         frame = self.join.take(t)
         try:
-            left, right = self.layer.suggest(np.array([frame[i] for i in range(len(INPUTS))]))
+            ranges = np.array([frame[i] for i in range(len(INPUTS))])
+            left, right = self.layer.suggest(ranges)
+            caution = self.layer.caution(ranges)
         except ValueError as err:
             self.get_logger().warn(f"no suggestion for this frame: {err}", throttle_duration_sec=2.0)
             return
-        self.pub.publish(suggestion.make(msg.header.stamp, left, right))
+        self.pub.publish(suggestion.make(msg.header.stamp, left, right, caution=caution))
 
 
 def main(args=None) -> int:

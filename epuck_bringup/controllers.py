@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from arbiter_node.arbiter import Arbiter, ArbiterConfig
+from arbiter_node.reflex import ReflexConfig
 from avoid_node.layer import FRONT, AvoidanceLayer
 from epuck_common import epuck
 from seek_node.layer import SeekLayer
@@ -27,11 +28,12 @@ class AnnController:
 
     def __init__(self, avoid_network: str | None = None, seek_network: str | None = None,
                  target_color: str = "green", arbiter: ArbiterConfig | None = None,
-                 wander_network: str | None = None) -> None:
+                 wander_network: str | None = None, reflex: bool = False) -> None:
         self.avoid = AvoidanceLayer.from_file(avoid_network)
         self.seek = SeekLayer.from_file(seek_network, target_color)
         self.wander = WanderLayer.from_file(wander_network, target_color) if self.wander_layer else None
-        self.arbiter = Arbiter(arbiter or ArbiterConfig(wander=self.wander_layer))
+        self.arbiter = Arbiter(arbiter or ArbiterConfig(wander=self.wander_layer,
+                                                        reflex=ReflexConfig(enabled=reflex)))
 
     def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
         """The command answering the frame at `t` ns: every layer, then the arbiter."""
@@ -107,12 +109,14 @@ CONTROLLER_NAMES = tuple(CONTROLLERS)
 
 
 def make(name: str, target_color: str | None = None, avoid_network: str | None = None,
-         seek_network: str | None = None, wander_network: str | None = None):
+         seek_network: str | None = None, wander_network: str | None = None, reflex: bool = False):
     """A controller by name, seeking `target_color` (default: green), the ann ones with
-    these network files (default: the shipped ones)."""
+    these network files (default: the shipped ones) and, with `reflex`, the arbiter's
+    safety reflex."""
     if name not in CONTROLLERS:
         raise ValueError(f"unknown controller '{name}' ({' or '.join(CONTROLLERS)})")
     kwargs = {"target_color": target_color} if target_color else {}
     if issubclass(CONTROLLERS[name], AnnController):
-        kwargs.update(avoid_network=avoid_network, seek_network=seek_network, wander_network=wander_network)
+        kwargs.update(avoid_network=avoid_network, seek_network=seek_network, wander_network=wander_network,
+                      reflex=reflex)
     return CONTROLLERS[name](**kwargs)

@@ -144,10 +144,10 @@ def run_episode(task: dict) -> dict:
     L, color = shortest_for(task["world"], task["seed"])
     color = task.get("target_color") or color or "green"
     controller = make(task["controller"], color, task.get("avoid_network"), task.get("seek_network"),
-                      task.get("wander_network"))
+                      task.get("wander_network"), reflex=task.get("reflex", False))
     if task.get("ros"):
         from .inprocess import run_ros
-        out = run_ros(task["world"], task["seed"], task["budget"], target_color=color)
+        out = run_ros(task["world"], task["seed"], task["budget"], target_color=color, reflex=task.get("reflex", False))
     else:
         out = run_fast(task["world"], task["seed"], controller, task["budget"])
     return result_row(task, out, L, color)
@@ -264,6 +264,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", help="write the results to this file (a list of them for several controllers)")
     p.add_argument("--plot", metavar="PNG", help="draw success and SPL per family and controller")
     p.add_argument("--ros", action="store_true", help="run each episode through the real nodes in-process")
+    p.add_argument("--reflex", action="store_true",
+                   help="the ann controllers with the arbiter's safety reflex (not in the report)")
     p.add_argument("--robots", type=int, default=1, metavar="N",
                    help="N robots per episode in one arena, each seeking its own colour (default 1)")
     return p
@@ -336,7 +338,7 @@ def tasks_for(args, folder: Path) -> list[dict]:
                 tasks.append({"world": file, "label": label, "family": family, "seed": s, "controller": controller,
                               "budget": args.budget, "ros": args.ros, "target_color": args.target_color,
                               "avoid_network": args.avoid_network, "seek_network": args.seek_network,
-                              "wander_network": args.wander_network})
+                              "wander_network": args.wander_network, "reflex": args.reflex})
     return tasks
 
 
@@ -386,7 +388,7 @@ def main(argv: list[str] | None = None) -> int:
     summaries = []
     for controller in args.controller:
         mine = [r for r, t in zip(rows, tasks) if t["controller"] == controller]
-        summaries.append(summarize(mine, controller, args.budget))
+        summaries.append({**summarize(mine, controller, args.budget), "reflex": args.reflex})
     print(family_table(summaries, args.budget))
     if args.json:
         doc = summaries[0] if len(summaries) == 1 else summaries
@@ -404,7 +406,7 @@ def main_robots(args) -> int:
             for i, world in enumerate(write_worlds(Path(tmp), args.seed, args.episodes, robots=args.robots)):
                 seed = episode_seed(args.seed, i)
                 colors: list[str] = []
-                outs = run_fast_robots(world, seed, lambda color, c=controller: colors.append(color) or make(c, color),
+                outs = run_fast_robots(world, seed, lambda color, c=controller: colors.append(color) or make(c, color, reflex=args.reflex),
                                        args.budget)
                 for k, out in enumerate(outs):
                     row = result_row({"label": world.name, "family": "generated", "seed": seed}, out, math.inf,

@@ -13,9 +13,10 @@ from .system import SYSTEM, RunOptions
 
 def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_BUDGET,
             until_target: bool = True, context=None, executor=None, wall_limit_s: float = 600.0,
-            target_color: str | None = None) -> Outcome:
+            target_color: str | None = None, reflex: bool = False) -> Outcome:
     """Run the real nodes until the budget of sim time is spent (or the target is reached);
-    the seek node seeks `target_color`, by default the world's target block's colour."""
+    the seek node seeks `target_color`, by default the world's target block's colour;
+    `reflex`: the arbiter's safety reflex."""
     import rclpy
     from rclpy.context import Context
     from rclpy.parameter import Parameter
@@ -28,7 +29,7 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
         rclpy.init(context=context)
     ex = executor or make_executor(context)
     t0 = time.perf_counter()
-    run = RunOptions(world=str(world_file) if world_file else None, seed=seed, rtf=0.0, lockstep=True)
+    run = RunOptions(world=str(world_file) if world_file else None, seed=seed, rtf=0.0, lockstep=True, reflex=reflex)
     if target_color is None:
         from epuck_sim_node.world import World
         from epuck_sim_node.world_config import load_world

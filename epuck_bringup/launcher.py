@@ -100,7 +100,8 @@ def node_commands(args: argparse.Namespace, config) -> list[Child]:
     several robots, the controller rows once per robot, in its namespace."""
     from .system import target_color
     run = RunOptions(world=args.world, seed=args.seed, rtf=args.rtf, lockstep=args.lockstep,
-                     free_run=args.free_run, cmd_vel_stamped=args.cmd_vel_stamped, start_paused=True)
+                     free_run=args.free_run, cmd_vel_stamped=args.cmd_vel_stamped, reflex=args.reflex,
+                     start_paused=True)
     params = str(Path(args.params_file).resolve()) if args.params_file else None
     children = []
     for spec in SYSTEM:
@@ -262,6 +263,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="address the live view binds (default 127.0.0.1: this machine only)")
     p.add_argument("--cmd-vel-stamped", action="store_true",
                    help="geometry_msgs/TwistStamped on cmd_vel (as the Webots e-puck driver on Jazzy)")
+    p.add_argument("--reflex", action="store_true",
+                   help="the arbiter's safety reflex: slow down and turn as an obstacle comes into the way "
+                        "(arbiter parameter reflex; not in the report)")
     return p
 
 

@@ -20,6 +20,7 @@ class RunOptions:
     lockstep: bool = False
     free_run: bool = False            # at rtf 0: do not wait for commands
     cmd_vel_stamped: bool = False
+    reflex: bool = False              # the arbiter's safety reflex (arbiter_node/reflex.py)
     start_paused: bool = False        # the launcher starts the run once every node is up
     # Lockstep: wall s the simulator waits for a frame's answer.  Longer than the node's own
     # default (1 s): at start-up, discovery between freshly started processes can take 3 s
@@ -65,7 +66,8 @@ SYSTEM: tuple[NodeSpec, ...] = (
     NodeSpec("wander_node", "wander_node", "wander_node.wander_node:WanderNode", True, lambda run: {}, per_robot=True,
              robot_params=lambda color: {"target_color": color} if color else {}),
     NodeSpec("arbiter_node", "arbiter_node", "arbiter_node.arbiter_node:ArbiterNode", True,
-             lambda run: {"cmd_vel_stamped": run.cmd_vel_stamped}, per_robot=True),
+             lambda run: {"cmd_vel_stamped": run.cmd_vel_stamped, **({"reflex": True} if run.reflex else {})},
+             per_robot=True),
 )
 
 

@@ -9,6 +9,8 @@ speeds.  `ros2 topic echo avoid/wheels` shows them by name.
 The seek layer's suggestion carries a third named value, `avoidance_inhibition` (0..1):
 how much the avoidance layer is to be held back because what is near and ahead is the
 target itself (the arbiter's fusion rule).  A suggestion without it inhibits nothing.
+The avoidance layer's carries `caution` (0..1): how near the nearest obstacle in the
+robot's way is (avoid_node/sweep.py), for the arbiter's safety reflex.  Without it, 0.
 """
 from __future__ import annotations
 
@@ -18,21 +20,30 @@ from sensor_msgs.msg import JointState
 
 WHEEL_NAMES = ("left_wheel_joint", "right_wheel_joint")
 INHIBITION = "avoidance_inhibition"
+CAUTION = "caution"
 
 
-def make(stamp, left: float, right: float, inhibition: float | None = None) -> JointState:
+def make(stamp, left: float, right: float, inhibition: float | None = None,
+         caution: float | None = None) -> JointState:
     msg = JointState()
     msg.header.stamp = stamp
-    msg.name = list(WHEEL_NAMES) + ([INHIBITION] if inhibition is not None else [])
-    msg.velocity = [float(left), float(right)] + ([float(inhibition)] if inhibition is not None else [])
+    extra = [(n, x) for n, x in ((INHIBITION, inhibition), (CAUTION, caution)) if x is not None]
+    msg.name = list(WHEEL_NAMES) + [n for n, _ in extra]
+    msg.velocity = [float(left), float(right)] + [float(x) for _, x in extra]
     return msg
+
+
+def read_share(msg: JointState, name: str) -> float:
+    """A suggestion's named value in 0..1 (INHIBITION, CAUTION), clipped; 0 when absent or
+    not finite."""
+    values = dict(zip(msg.name, msg.velocity))
+    x = values.get(name, 0.0)
+    return min(max(x, 0.0), 1.0) if math.isfinite(x) else 0.0
 
 
 def read_inhibition(msg: JointState) -> float:
     """The seek suggestion's avoidance inhibition, clipped to 0..1 (0 when absent or not finite)."""
-    values = dict(zip(msg.name, msg.velocity))
-    x = values.get(INHIBITION, 0.0)
-    return min(max(x, 0.0), 1.0) if math.isfinite(x) else 0.0
+    return read_share(msg, INHIBITION)
 
 
 def read(msg: JointState) -> tuple[float, float]:

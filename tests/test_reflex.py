@@ -1,0 +1,175 @@
+"""The safety reflex: the caution of the avoidance layer's ranges (avoid_node/sweep.py) and
+the arbiter's use of it (arbiter_node/reflex.py), without ROS and through the nodes."""
+import math
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Twist
+from hypothesis import given, settings, strategies as st
+from sensor_msgs.msg import JointState, Range
+
+from arbiter_node.arbiter import Arbiter, ArbiterConfig
+from arbiter_node.reflex import Reflex, ReflexConfig
+from avoid_node.avoid_node import AvoidNode
+from avoid_node.layer import INPUTS
+from avoid_node.sweep import Caution, Sweep
+from epuck_common import epuck, qos, suggestion
+
+from test_controller_nodes import arbiter, first, ranges, repeat_until
+
+S = 1_000_000_000                       # ns per s
+ON = ReflexConfig(enabled=True)
+
+
+def brute_force_gap(px: float, py: float, band: float, step: float = 1e-5) -> float:
+    """The oracle: drive the disc's centre along +x in small steps until the point is
+    within `band` of it."""
+    if abs(py) >= band or px < 0:
+        return math.inf
+    s = 0.0
+    while math.hypot(px - s, py) > band:
+        s += step
+    return s
+
+
+def ray_point(name: str, r: float) -> tuple[float, float]:
+    sensor = next(s for s in epuck.IR_SENSORS if s.name == name)
+    return sensor.x + r * math.cos(sensor.heading), sensor.y + r * math.sin(sensor.heading)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.one_of(st.floats(0.0, epuck.IR_MAX_RANGE), st.just(math.inf)), min_size=6, max_size=6))
+def test_the_gap_of_each_ray_is_how_far_the_disc_drives_before_touching_its_point(rs):
+    caution = Caution(INPUTS)
+    band = epuck.BODY_RADIUS + Sweep().margin
+    gaps = caution.gaps(np.array(rs))
+    for name, r, gap in zip(INPUTS, rs, gaps):
+        expected = brute_force_gap(*ray_point(name, r), band) if math.isfinite(r) else math.inf
+        assert gap == pytest.approx(expected, abs=2e-5)
+
+
+def test_caution_is_0_with_the_way_free_and_1_at_near():
+    caution = Caution(INPUTS)
+    free = np.full(6, np.inf)
+    assert caution(free) == 0.0
+    ahead = free.copy()
+    ahead[INPUTS.index("ps0")] = ahead[INPUTS.index("ps7")] = 0.05       # a wall 5 cm ahead
+    assert caution(ahead) == 0.0                                        # more than 3 cm of way
+    # hand-computed: ps7 at (0.030, 0.010) looking 17.1 deg left; at 2.5 cm the point is
+    # (0.05389, 0.01735), inside the 4.2 cm band; way = 0.05389 - sqrt(0.042^2 - 0.01735^2)
+    # = 0.0156 m, so C = (0.03 - 0.0156) / 0.02 = 0.72
+    ahead[INPUTS.index("ps7")] = 0.025
+    way = 0.030 + 0.025 * math.cos(math.radians(17.1)) - math.sqrt(
+        0.042 ** 2 - (0.010 + 0.025 * math.sin(math.radians(17.1))) ** 2)
+    assert caution.gaps(ahead)[INPUTS.index("ps7")] == pytest.approx(way, abs=1e-4)
+    assert caution(ahead) == pytest.approx((0.03 - way) / 0.02, abs=5e-3)
+    ahead[INPUTS.index("ps0")] = -math.inf                               # too close to measure
+    assert caution(ahead) == 1.0
+
+
+def test_a_wall_alongside_is_not_in_the_way():
+    side = np.full(6, np.inf)
+    side[INPUTS.index("ps5")] = side[INPUTS.index("ps2")] = 0.02          # walls 1.4 cm off the body
+    assert Caution(INPUTS)(side) == 0.0
+    side[INPUTS.index("ps5")] = 0.01                                    # 4 mm: within the margin
+    assert Caution(INPUTS)(side) == 1.0
+
+
+def test_bad_sweeps_and_nan_ranges_are_refused():
+    with pytest.raises(ValueError, match="near"):
+        Caution(INPUTS, Sweep(far=0.01, near=0.02))
+    with pytest.raises(ValueError, match="NaN"):
+        Caution(INPUTS)(np.array([math.nan] + [math.inf] * 5))
+
+
+def test_off_the_reflex_changes_nothing():
+    reflex = Reflex(ReflexConfig(enabled=False))
+    assert reflex(0, (1.0, 0.3), 1.0) == (1.0, 0.3)
+
+
+def test_full_caution_turns_on_the_spot_and_half_caution_halves_the_forward_part():
+    reflex = Reflex(ON)
+    left, right = reflex(0, (1.0, 0.8), 1.0)               # f = 0.9, d = 0.1
+    assert left + right == pytest.approx(0.0)              # no forward part: nothing is swept
+    assert left == pytest.approx(0.5)                      # the least turn, the way d pointed
+    reflex.restart()
+    left, right = reflex(0, (1.0, 0.8), 0.5)
+    assert (left + right) / 2 == pytest.approx(0.45)       # f (1 - C)
+    assert (left - right) / 2 == pytest.approx(0.25)       # max(d, 0.5 C)
+
+
+def test_the_turn_direction_is_held_until_the_way_has_been_clear_for_hold_seconds():
+    reflex = Reflex(ON)
+    assert reflex(0, (1.0, 0.0), 1.0)[0] > 0               # latched: turning right (left wheel forward)
+    flipped = (0.0, 1.0)                                   # the binary inputs now say left
+    assert reflex(1 * S // 10, flipped, 1.0)[0] > 0        # still right
+    assert reflex(2 * S // 10, flipped, 0.0) == flipped    # clear: the fused command as it is
+    assert reflex(2 * S, flipped, 1.0)[0] > 0              # 1.8 s later: still held
+    assert reflex(3 * S, flipped, 0.0) == flipped          # clear again at 3 s ...
+    assert reflex(5 * S + 1, flipped, 0.0) == flipped      # ... for more than 2 s: released
+    assert reflex(5 * S + 2, flipped, 1.0)[0] < 0          # a new latch: left, as d says
+
+
+def test_the_reflex_never_speeds_up_a_robot_backing_up_and_stays_within_unit_wheels():
+    reflex = Reflex(ON)
+    left, right = reflex(0, (-0.9, -1.0), 1.0)
+    assert (left + right) / 2 < 0
+    rng = np.random.default_rng(0)
+    for _ in range(500):
+        l, r = rng.uniform(-1, 1, 2)
+        m = max(abs(l), abs(r))
+        out = reflex(0, (l / m, r / m), rng.uniform(0, 1))
+        assert max(abs(out[0]), abs(out[1])) <= 1.0 + 1e-12
+
+
+def test_the_arbiter_turns_on_the_spot_at_full_caution_unless_the_target_is_what_is_near():
+    arb = Arbiter(ArbiterConfig(wander=False, reflex=ON))
+    arb.seek(0, (0.0, 0.0, 0.0))
+    v, omega = arb.avoid(0, (1.0, 0.7, 1.0), now=0)
+    assert v == pytest.approx(0.0, abs=1e-12) and omega < 0
+    arb = Arbiter(ArbiterConfig(wander=False, reflex=ON))
+    arb.seek(0, (0.0, 0.0, 1.0))                           # the target fills the view ahead
+    v, omega = arb.avoid(0, (1.0, 0.7, 1.0), now=0)
+    assert v == pytest.approx(epuck.MAX_WHEEL_SPEED * epuck.WHEEL_RADIUS)   # straight on, to it
+    off = Arbiter(ArbiterConfig(wander=False))
+    off.seek(0, (0.0, 0.0, 0.0))
+    assert off.avoid(0, (1.0, 0.7, 1.0), now=0)[0] > 0     # off: the report's rule
+
+
+def test_avoid_node_sends_the_caution_and_the_arbiter_node_acts_on_it(add_node, spin_until):
+    add_node(AvoidNode)
+    arbiter(add_node, reflex=True)
+    probe = add_node("probe")
+    pubs = ranges(probe)
+    seek = probe.create_publisher(JointState, "seek/wheels", qos.RELIABLE)
+    t = Time(sec=3)
+    wheels = first(probe, JointState, "avoid/wheels")
+    cmd = first(probe, Twist, "cmd_vel")
+
+    def send():
+        for name in epuck.FRONT_SIX:
+            msg = Range()
+            msg.header.stamp = t
+            msg.radiation_type = Range.INFRARED
+            msg.range = 0.005 if name in ("ps7", "ps0") else float("inf")     # a wall 5 mm ahead
+            pubs[name].publish(msg)
+        seek.publish(suggestion.make(t, 0.0, 0.0, inhibition=0.0))
+    [msg] = spin_until(wheels, timeout=10.0, on_tick=repeat_until(wheels, send))
+    assert suggestion.read_share(msg, suggestion.CAUTION) == 1.0
+    [twist] = spin_until(cmd, timeout=10.0, on_tick=repeat_until(cmd, send))
+    assert twist.linear.x == pytest.approx(0.0, abs=1e-12) and twist.angular.z != 0.0
+
+
+def test_the_reflex_keeps_the_robot_off_blocks_the_report_controller_drives_into():
+    from epuck_bringup import controllers
+    from epuck_bringup.episode import run_fast
+    from epuck_bringup.families import write_family
+    with tempfile.TemporaryDirectory() as tmp:
+        worlds = [write_family(Path(tmp), "open-10", 3, 1)[0], write_family(Path(tmp), "open-6", 3, 5)[4]]
+        plain = [run_fast(str(w), 0, controllers.make("ann"), 15.0) for w in worlds]
+        safe = [run_fast(str(w), 0, controllers.make("ann", reflex=True), 15.0) for w in worlds]
+    assert all(out.collisions > 0 for out in plain)        # these worlds trip the report's rule ...
+    assert [out.collisions for out in safe] == [0, 0]       # ... and not the reflex

@@ -9,10 +9,11 @@ import math
 
 import numpy as np
 from rclpy.node import Node
+from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState, Range
 
 from epuck_common import qos, suggestion, topics
-from epuck_common.conversions import stamp_ns
+from epuck_common.conversions import planar_pose, stamp_ns
 from epuck_common.networks import packaged
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
@@ -22,6 +23,9 @@ from safeio.errors import InputError
 from .layer import INPUTS, AvoidanceLayer
 from .preprocess import DEFAULT_THRESHOLD
 from .sweep import Sweep
+
+
+ODOM = "odom"                 # the frame's odometry pose, a part of the join beside the six ranges
 
 
 class AvoidNode(Node):
@@ -38,37 +42,57 @@ class AvoidNode(Node):
                       near=params.declare("caution_near", d.near, "m of free way ahead at which the caution "
                                           "is 1 (below caution_far)", low=0.0, high=1.0),
                       margin=params.declare("caution_margin", d.margin, "m added to the body radius: the "
-                                            "band that driving straight ahead sweeps", low=0.0, high=0.1))
+                                            "band that driving straight ahead sweeps", low=0.0, high=0.1),
+                      memory=params.declare("caution_memory", d.memory, "s of frames whose ray points the "
+                                            "caution remembers, moved by the odom topic (0: none; then "
+                                            "odom is not read)", low=0.0, high=10.0))
         params.done()
         problem = sweep.problem()
         if problem:
             raise InputError(problem, file=f"{self.get_name()} parameters", path="caution_near")
         self.layer = AvoidanceLayer.from_file(path, threshold, sweep)
-        self.join = StampJoin(parts=len(INPUTS))
+        # a frame: the six ranges of one stamp, and with memory the odometry of that stamp
+        self.odom = sweep.memory > 0.0
+        self.join = StampJoin(parts=len(INPUTS) + self.odom)
         self.pub = self.create_publisher(JointState, topics.AVOID_SUGGESTION, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
         for i, name in enumerate(INPUTS):
             self.create_subscription(Range, topics.IR[name], lambda m, i=i: self._on_range(i, m),
                                      qos.SENSOR_SUBSCRIBE, event_callbacks=qos.no_event_handlers_sub())
-        self.get_logger().info(f"network {path}; inputs {' '.join(INPUTS)} (raw IR > {threshold:g} is 1)")
+        if self.odom:
+            self.create_subscription(Odometry, topics.ODOM, self._on_odom, qos.RELIABLE,
+                                     event_callbacks=qos.no_event_handlers_sub())
+        self.get_logger().info(f"network {path}; inputs {' '.join(INPUTS)} (raw IR > {threshold:g} is 1)"
+                               + (f"; the caution remembers {sweep.memory:g} s of ray points (odom)"
+                                  if self.odom else ""))
+
+    def _on_odom(self, msg: Odometry) -> None:
+        pose = planar_pose(msg.pose.pose)
+        if not all(math.isfinite(v) for v in pose):
+            self.get_logger().warn(f"non-finite pose on {topics.ODOM}; frame skipped", throttle_duration_sec=2.0)
+            return
+        self._offer(msg.header.stamp, ODOM, pose)
 
     def _on_range(self, index: int, msg: Range) -> None:
         if math.isnan(msg.range):
             self.get_logger().warn(f"NaN range on {topics.IR[INPUTS[index]]}; frame skipped",
                                    throttle_duration_sec=2.0)
             return
-        t = stamp_ns(msg.header.stamp)
-        if not self.join.complete(self.join.add(t, index, msg.range)):
+        self._offer(msg.header.stamp, index, msg.range)
+
+    def _offer(self, stamp, part, value) -> None:
+        t = stamp_ns(stamp)
+        if not self.join.complete(self.join.add(t, part, value)):
             return
         frame = self.join.take(t)
         try:
             ranges = np.array([frame[i] for i in range(len(INPUTS))])
             left, right = self.layer.suggest(ranges)
-            caution = self.layer.caution(ranges)
+            caution = self.layer.caution(ranges, t, frame.get(ODOM))
         except ValueError as err:
             self.get_logger().warn(f"no suggestion for this frame: {err}", throttle_duration_sec=2.0)
             return
-        self.pub.publish(suggestion.make(msg.header.stamp, left, right, caution=caution))
+        self.pub.publish(suggestion.make(stamp, left, right, caution=caution))
 
 
 def main(args=None) -> int:

@@ -38,8 +38,10 @@ class AvoidanceLayer:
         """(6,) ranges in m, in INPUTS order -> (left, right), the network's outputs."""
         return suggestion_of(self.net.run(binary_inputs(ranges, self.threshold)))
 
-    def suggest_all(self, ranges8: np.ndarray) -> tuple[float, float, float]:
+    def suggest_all(self, ranges8: np.ndarray, t: int | None = None,
+                    odom: tuple[float, float, float] | None = None) -> tuple[float, float, float]:
         """(left, right, caution) from all eight ranges in ps0..ps7 order: the avoidance
-        suggestion as the arbiter takes it."""
+        suggestion as the arbiter takes it (the caution with memory needs the frame's stamp
+        and odometry pose, sweep.py)."""
         front = np.asarray(ranges8)[FRONT]
-        return (*self.suggest(front), self.caution(front))
+        return (*self.suggest(front), self.caution(front, t, odom))

@@ -16,6 +16,7 @@ import numpy as np
 from arbiter_node.arbiter import Arbiter, ArbiterConfig
 from arbiter_node.reflex import ReflexConfig
 from avoid_node.layer import FRONT, AvoidanceLayer
+from avoid_node.sweep import REFLEX_MEMORY, Sweep
 from epuck_common import epuck
 from seek_node.layer import SeekLayer
 from wander_node.layer import WanderLayer
@@ -25,22 +26,26 @@ from seek_node.preprocess import DEFAULT_THRESHOLD as V_THRESHOLD, color_weights
 class AnnController:
     name = "ann"
     wander_layer = True
+    uses_odometry = True           # command() takes the frame's odometry pose (the caution's memory)
 
     def __init__(self, avoid_network: str | None = None, seek_network: str | None = None,
                  target_color: str = "green", arbiter: ArbiterConfig | None = None,
                  wander_network: str | None = None, reflex: bool = False) -> None:
-        self.avoid = AvoidanceLayer.from_file(avoid_network)
+        # the reflex as the launcher switches it on: the arbiter's reflex, and the caution
+        # remembering a second of ray points (avoid_node/sweep.py)
+        self.avoid = AvoidanceLayer.from_file(avoid_network, sweep=Sweep(memory=REFLEX_MEMORY if reflex else 0.0))
         self.seek = SeekLayer.from_file(seek_network, target_color)
         self.wander = WanderLayer.from_file(wander_network, target_color) if self.wander_layer else None
         self.arbiter = Arbiter(arbiter or ArbiterConfig(wander=self.wander_layer,
                                                         reflex=ReflexConfig(enabled=reflex)))
 
-    def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
+    def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray,
+                odom: tuple[float, float, float] | None = None) -> tuple[float, float]:
         """The command answering the frame at `t` ns: every layer, then the arbiter."""
         self.arbiter.seek(t, self.seek.suggest_all(rgb))
         if self.wander is not None:
             self.arbiter.wander(t, self.wander.suggest(t, rgb))
-        twist = self.arbiter.avoid(t, self.avoid.suggest_all(ranges), now=t)
+        twist = self.arbiter.avoid(t, self.avoid.suggest_all(ranges, t, odom), now=t)
         assert twist is not None, "a frame with every suggestion is always answered"
         return twist
 
@@ -87,8 +92,9 @@ class NoSeekController(AnnController):
     nothing, so it stays quiet)."""
     name = "no-seek"
 
-    def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
-        return super().command(t, ranges, np.zeros_like(rgb))
+    def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray,
+                odom: tuple[float, float, float] | None = None) -> tuple[float, float]:
+        return super().command(t, ranges, np.zeros_like(rgb), odom)
 
 
 class AvoidOnlyController(AnnController):
@@ -96,9 +102,10 @@ class AvoidOnlyController(AnnController):
     name = "avoid-only"
     wander_layer = False
 
-    def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
+    def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray,
+                odom: tuple[float, float, float] | None = None) -> tuple[float, float]:
         self.arbiter.seek(t, (0.0, 0.0))
-        twist = self.arbiter.avoid(t, self.avoid.suggest_all(ranges), now=t)
+        twist = self.arbiter.avoid(t, self.avoid.suggest_all(ranges, t, odom), now=t)
         assert twist is not None
         return twist
 

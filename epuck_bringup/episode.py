@@ -73,6 +73,14 @@ class Outcome:
         return self
 
 
+def command_of(controller, frame) -> tuple[float, float]:
+    """A controller's answer to a frame: (time, ranges, image), and the odometry pose for a
+    controller that uses it (`uses_odometry`)."""
+    if getattr(controller, "uses_odometry", False):
+        return controller.command(frame.time_ns, frame.ir.range, frame.image, frame.odom)
+    return controller.command(frame.time_ns, frame.ir.range, frame.image)
+
+
 def run_fast(world_file: str | Path | WorldConfig | None, seed: int, controller, budget_s: float = DEFAULT_BUDGET,
              until_target: bool = True) -> Outcome:
     """The simulator node's frame loop (`Simulation`) with the controller called directly
@@ -84,7 +92,7 @@ def run_fast(world_file: str | Path | WorldConfig | None, seed: int, controller,
     steps = round(budget_s / sim.settings.control_period)
     while not out.observe(sim.world, steps, until_target):
         frame = sim.frame()
-        sim.command(*controller.command(frame.time_ns, frame.ir.range, frame.image))
+        sim.command(*command_of(controller, frame))
         sim.step()
     return out.finish(sim.world, t0)
 
@@ -110,7 +118,7 @@ def run_fast_robots(world_file: str | Path | None, seed: int, make_controller, b
         if all(over):
             break
         for i, (controller, frame) in enumerate(zip(controllers, sim.frames())):
-            v, w = (0.0, 0.0) if over[i] else controller.command(frame.time_ns, frame.ir.range, frame.image)
+            v, w = (0.0, 0.0) if over[i] else command_of(controller, frame)
             sim.command(v, w, robot=i)
         sim.step()
     return [out.finish(sim.world, t0, robot=i) for i, out in enumerate(outs)]

@@ -412,7 +412,8 @@ def main_robots(args) -> int:
                     row = result_row({"label": world.name, "family": "generated", "seed": seed}, out, math.inf,
                                      colors[k])
                     rows.append({"robot": f"epuck{k + 1}", "controller": controller, **row})
-    summaries = [summarize([r for r in rows if r["controller"] == c], c, args.budget) for c in args.controller]
+    summaries = [{**summarize([r for r in rows if r["controller"] == c], c, args.budget), "reflex": args.reflex}
+                 for c in args.controller]
     for s in summaries:
         print(f"{s['controller']}: {s['episodes']} robot-episodes, success {s['success_rate']:.0%}, "
               f"collisions {s['collisions_per_episode']:.2f} per robot and episode")

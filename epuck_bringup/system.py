@@ -11,6 +11,9 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 
+from avoid_node.sweep import REFLEX_MEMORY
+
+
 @dataclass(frozen=True)
 class RunOptions:
     """What a run is asked for: the launcher's options, the in-process runner's arguments."""
@@ -60,7 +63,8 @@ def _sim(run: RunOptions) -> dict[str, Any]:
 
 SYSTEM: tuple[NodeSpec, ...] = (
     NodeSpec("epuck_sim", "epuck_sim_node", "epuck_sim_node.sim_node:EpuckSimNode", False, _sim),
-    NodeSpec("avoid_node", "avoid_node", "avoid_node.avoid_node:AvoidNode", True, lambda run: {}, per_robot=True),
+    NodeSpec("avoid_node", "avoid_node", "avoid_node.avoid_node:AvoidNode", True,
+             lambda run: {"caution_memory": REFLEX_MEMORY} if run.reflex else {}, per_robot=True),
     NodeSpec("seek_node", "seek_node", "seek_node.seek_node:SeekNode", True, lambda run: {}, per_robot=True,
              robot_params=lambda color: {"target_color": color} if color else {}),
     NodeSpec("wander_node", "wander_node", "wander_node.wander_node:WanderNode", True, lambda run: {}, per_robot=True,

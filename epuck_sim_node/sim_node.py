@@ -277,13 +277,10 @@ def camera_info(cam) -> CameraInfo:
 
 
 def odometry(msg: Odometry, robot, now) -> None:
-    # REP 105: the odom frame starts where the robot started.
-    x0, y0, th0 = robot.spec.pose
-    x, y, th = robot.odom
-    c, s = math.cos(-th0), math.sin(-th0)
+    # REP 105: the odom frame starts where the robot started (Robot.odometry_pose).
+    th0, th = robot.spec.pose[2], robot.odom[2]
     msg.header.stamp = now
-    msg.pose.pose.position.x = c * (x - x0) - s * (y - y0)
-    msg.pose.pose.position.y = s * (x - x0) + c * (y - y0)
+    msg.pose.pose.position.x, msg.pose.pose.position.y, _ = robot.odometry_pose()
     set_yaw(msg.pose.pose.orientation, th - th0)
     msg.twist.twist.linear.x, msg.twist.twist.angular.z = robot.odom_twist
 

@@ -31,6 +31,7 @@ class Frame:
     image: np.ndarray          # (39, 52, 3) uint8 RGB
     target_distance: float     # m, body edge to target block
     target_reached: bool
+    odom: tuple[float, float, float] = (0.0, 0.0, 0.0)   # wheel odometry x, y, yaw, as `odom` carries it
 
 
 class Simulation:
@@ -53,7 +54,7 @@ class Simulation:
         w = self.world
         distance = w.target_distance(robot)
         return Frame(w.time_ns, w.read_ir(robot), w.camera_image(robot), distance,
-                     distance <= w.config.reach_distance)
+                     distance <= w.config.reach_distance, w.robots[robot].odometry_pose())
 
     def frames(self) -> list[Frame]:
         """Every robot's frame, in robot order (the noise drawn in that order)."""

@@ -147,6 +147,16 @@ class Robot:
         m = epuck.MAX_WHEEL_SPEED
         self.wheels = np.clip(np.array([left, right], dtype=float), -m, m)
 
+    def odometry_pose(self) -> tuple[float, float, float]:
+        """(x, y, yaw) of the wheel odometry as the `odom` topic carries it: REP 105, the odom
+        frame starts where the robot started, yaw read back from its quaternion (so a
+        controller given this sees, to the bit, what one reading the message sees)."""
+        x0, y0, th0 = self.spec.pose
+        x, y, th = self.odom
+        c, s = math.cos(-th0), math.sin(-th0)
+        h = (th - th0) / 2
+        return c * (x - x0) - s * (y - y0), s * (x - x0) + c * (y - y0), 2.0 * math.atan2(math.sin(h), math.cos(h))
+
     def before_step(self) -> None:
         self._v, self._omega = epuck.twist_from_wheels(*self.wheels)
         self._touching_before = set(self.touching)

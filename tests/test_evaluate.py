@@ -13,7 +13,7 @@ from epuck_sim_node.world_config import parse_world
 from safeio.yamlfile import parse_yaml
 
 KEYS = {"controller", "episodes", "success_rate", "spl", "collisions_per_episode", "collisions_total",
-        "mean_time_to_target_s", "mean_time_with_failures_s", "time_stuck_s_per_episode", "results"}
+        "mean_time_to_target_s", "mean_time_with_failures_s", "time_stuck_s_per_episode", "reflex", "results"}
 ROW = {"world", "seed", "reached_target", "time_to_target_s", "collisions", "path_length_m", "shortest_path_m", "spl"}
 
 
@@ -132,6 +132,19 @@ def test_ros_path_gives_the_fast_paths_results(tmp_path, capsys):
     assert main(["--episodes", "1", "--seed", "2", "--budget", "25", "--json", str(fast)]) == 0
     assert main(["--episodes", "1", "--seed", "2", "--budget", "25", "--json", str(ros), "--ros"]) == 0
     assert json.loads(fast.read_text()) == json.loads(ros.read_text())
+
+
+def test_ros_path_gives_the_fast_paths_results_with_the_reflex_and_its_memory(tmp_path, capsys):
+    # a cluttered arena where the report's rule drives into a block within 15 s and the
+    # reflex turns away (its caution from remembered points, moved by the odom topic)
+    fast, ros, plain = tmp_path / "fast.json", tmp_path / "ros.json", tmp_path / "plain.json"
+    world = ["--family", "open-10", "--episodes", "1", "--seed", "3", "--budget", "15"]
+    assert main([*world, "--json", str(plain)]) == 0
+    assert main([*world, "--reflex", "--json", str(fast)]) == 0
+    assert main([*world, "--reflex", "--json", str(ros), "--ros"]) == 0
+    assert json.loads(fast.read_text()) == json.loads(ros.read_text())
+    assert json.loads(fast.read_text())["reflex"] is True
+    assert json.loads(plain.read_text())["collisions_total"] > 0 == json.loads(fast.read_text())["collisions_total"]
 
 
 @pytest.mark.parametrize("argv, words", [

@@ -173,3 +173,30 @@ def test_the_reflex_keeps_the_robot_off_blocks_the_report_controller_drives_into
         safe = [run_fast(str(w), 0, controllers.make("ann", reflex=True), 15.0) for w in worlds]
     assert all(out.collisions > 0 for out in plain)        # these worlds trip the report's rule ...
     assert [out.collisions for out in safe] == [0, 0]       # ... and not the reflex
+
+
+def test_the_memory_keeps_a_corner_that_the_rays_saw_before_the_robot_turned():
+    memory = Caution(INPUTS, Sweep(memory=1.0))
+    now_only = Caution(INPUTS)
+    seen = np.full(6, np.inf)
+    seen[INPUTS.index("ps5")] = 0.012                      # a block 1.2 cm off the left side (ps5, 90 deg)
+    px, py = ray_point("ps5", 0.012)
+    turn = math.atan2(py, px)                              # turning left by this puts it dead ahead
+    assert memory(seen, 0, (0.0, 0.0, 0.0)) == now_only(seen) == 0.0   # beside the band: no caution
+    blind = np.full(6, np.inf)                             # after the turn no ray hits it
+    assert now_only(blind) == 0.0
+    # dead ahead at 4.3 cm from the centre, 1 mm from the band: no way left
+    assert memory(blind, S // 2, (0.0, 0.0, turn)) == 1.0
+    assert memory(blind, S + S // 2, (0.0, 0.0, turn)) == 0.0   # 1.5 s after it was seen: forgotten
+
+
+def test_the_memory_moves_points_with_the_odometry_and_starts_afresh_when_time_goes_back():
+    memory = Caution(INPUTS, Sweep(memory=1.0))
+    ahead = np.full(6, np.inf)
+    ahead[INPUTS.index("ps7")] = ahead[INPUTS.index("ps0")] = 0.05    # a wall 5 cm ahead: way 4.3 cm
+    assert memory(ahead, 0, (0.0, 0.0, 0.0)) == 0.0
+    blind = np.full(6, np.inf)
+    # 3 cm further on by odometry, the remembered wall is 1.3 cm away
+    c = memory(blind, S // 10, (0.03, 0.0, 0.0))
+    assert 0.8 < c < 0.9
+    assert memory(blind, 0, (0.03, 0.0, 0.0)) == 0.0       # stamps went back: a new run, nothing kept

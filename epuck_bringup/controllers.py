@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from arbiter_node.arbiter import Arbiter, ArbiterConfig
+from arbiter_node.fusion import Fusion
 from arbiter_node.reflex import ReflexConfig
 from avoid_node.layer import FRONT, AvoidanceLayer
 from avoid_node.sweep import REFLEX_MEMORY, Sweep
@@ -30,14 +31,15 @@ class AnnController:
 
     def __init__(self, avoid_network: str | None = None, seek_network: str | None = None,
                  target_color: str = "green", arbiter: ArbiterConfig | None = None,
-                 wander_network: str | None = None, reflex: bool = False) -> None:
+                 wander_network: str | None = None, reflex: bool = False,
+                 seek_weight: float = Fusion().seek_weight) -> None:
         # the reflex as the launcher switches it on: the arbiter's reflex, and the caution
         # remembering a second of ray points (avoid_node/sweep.py)
         self.avoid = AvoidanceLayer.from_file(avoid_network, sweep=Sweep(memory=REFLEX_MEMORY if reflex else 0.0))
         self.seek = SeekLayer.from_file(seek_network, target_color)
         self.wander = WanderLayer.from_file(wander_network, target_color) if self.wander_layer else None
-        self.arbiter = Arbiter(arbiter or ArbiterConfig(wander=self.wander_layer,
-                                                        reflex=ReflexConfig(enabled=reflex)))
+        self.arbiter = Arbiter(arbiter or ArbiterConfig(fusion=Fusion(seek_weight=seek_weight),
+                                                        wander=self.wander_layer, reflex=ReflexConfig(enabled=reflex)))
 
     def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray,
                 odom: tuple[float, float, float] | None = None) -> tuple[float, float]:
@@ -116,14 +118,15 @@ CONTROLLER_NAMES = tuple(CONTROLLERS)
 
 
 def make(name: str, target_color: str | None = None, avoid_network: str | None = None,
-         seek_network: str | None = None, wander_network: str | None = None, reflex: bool = False):
+         seek_network: str | None = None, wander_network: str | None = None, reflex: bool = False,
+         seek_weight: float = Fusion().seek_weight):
     """A controller by name, seeking `target_color` (default: green), the ann ones with
-    these network files (default: the shipped ones) and, with `reflex`, the arbiter's
-    safety reflex."""
+    these network files (default: the shipped ones), with `reflex` the arbiter's safety
+    reflex, and `seek_weight` for the seek layer in the fusion."""
     if name not in CONTROLLERS:
         raise ValueError(f"unknown controller '{name}' ({' or '.join(CONTROLLERS)})")
     kwargs = {"target_color": target_color} if target_color else {}
     if issubclass(CONTROLLERS[name], AnnController):
         kwargs.update(avoid_network=avoid_network, seek_network=seek_network, wander_network=wander_network,
-                      reflex=reflex)
+                      reflex=reflex, seek_weight=seek_weight)
     return CONTROLLERS[name](**kwargs)

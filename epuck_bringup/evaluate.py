@@ -35,6 +35,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+from arbiter_node.fusion import Fusion
 from epuck_common.ros_env import keep_dds_local, private_domain
 from safeio import atomic
 
@@ -144,10 +145,12 @@ def run_episode(task: dict) -> dict:
     L, color = shortest_for(task["world"], task["seed"])
     color = task.get("target_color") or color or "green"
     controller = make(task["controller"], color, task.get("avoid_network"), task.get("seek_network"),
-                      task.get("wander_network"), reflex=task.get("reflex", False))
+                      task.get("wander_network"), reflex=task.get("reflex", False),
+                      seek_weight=task.get("seek_weight", Fusion().seek_weight))
     if task.get("ros"):
         from .inprocess import run_ros
-        out = run_ros(task["world"], task["seed"], task["budget"], target_color=color, reflex=task.get("reflex", False))
+        out = run_ros(task["world"], task["seed"], task["budget"], target_color=color, reflex=task.get("reflex", False),
+                      seek_weight=task.get("seek_weight", Fusion().seek_weight))
     else:
         out = run_fast(task["world"], task["seed"], controller, task["budget"])
     return result_row(task, out, L, color)
@@ -266,6 +269,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ros", action="store_true", help="run each episode through the real nodes in-process")
     p.add_argument("--reflex", action="store_true",
                    help="the ann controllers with the arbiter's safety reflex (not in the report)")
+    p.add_argument("--seek-weight", type=float, default=Fusion().seek_weight,
+                   help="the ann controllers' weight of the seek layer (the arbiter's seek_weight; "
+                        "default the report's 0.1)")
     p.add_argument("--robots", type=int, default=1, metavar="N",
                    help="N robots per episode in one arena, each seeking its own colour (default 1)")
     return p
@@ -285,6 +291,9 @@ def check(args) -> None:
         raise InputError(f"must be at least 1, got {args.seeds}", file="--seeds")
     if args.workers < 1:
         raise InputError(f"must be at least 1, got {args.workers}", file="--workers")
+    if not (math.isfinite(args.seek_weight) and 0.0 <= args.seek_weight <= 10.0):
+        raise InputError(f"must be a number in 0..10 (the arbiter's seek_weight), got {args.seek_weight}",
+                         file="--seek-weight")
     if not 1 <= args.robots <= len(ROBOT_TARGETS):
         raise InputError(f"must be in 1..{len(ROBOT_TARGETS)}, got {args.robots}", file="--robots")
     if args.robots > 1 and (args.ros or args.family or args.worlds):
@@ -338,7 +347,8 @@ def tasks_for(args, folder: Path) -> list[dict]:
                 tasks.append({"world": file, "label": label, "family": family, "seed": s, "controller": controller,
                               "budget": args.budget, "ros": args.ros, "target_color": args.target_color,
                               "avoid_network": args.avoid_network, "seek_network": args.seek_network,
-                              "wander_network": args.wander_network, "reflex": args.reflex})
+                              "wander_network": args.wander_network, "reflex": args.reflex,
+                              "seek_weight": args.seek_weight})
     return tasks
 
 
@@ -388,7 +398,8 @@ def main(argv: list[str] | None = None) -> int:
     summaries = []
     for controller in args.controller:
         mine = [r for r, t in zip(rows, tasks) if t["controller"] == controller]
-        summaries.append({**summarize(mine, controller, args.budget), "reflex": args.reflex})
+        summaries.append({**summarize(mine, controller, args.budget), "reflex": args.reflex,
+                          "seek_weight": args.seek_weight})
     print(family_table(summaries, args.budget))
     if args.json:
         doc = summaries[0] if len(summaries) == 1 else summaries
@@ -406,14 +417,15 @@ def main_robots(args) -> int:
             for i, world in enumerate(write_worlds(Path(tmp), args.seed, args.episodes, robots=args.robots)):
                 seed = episode_seed(args.seed, i)
                 colors: list[str] = []
-                outs = run_fast_robots(world, seed, lambda color, c=controller: colors.append(color) or make(c, color, reflex=args.reflex),
+                outs = run_fast_robots(world, seed, lambda color, c=controller: colors.append(color) or make(
+                                           c, color, reflex=args.reflex, seek_weight=args.seek_weight),
                                        args.budget)
                 for k, out in enumerate(outs):
                     row = result_row({"label": world.name, "family": "generated", "seed": seed}, out, math.inf,
                                      colors[k])
                     rows.append({"robot": f"epuck{k + 1}", "controller": controller, **row})
-    summaries = [{**summarize([r for r in rows if r["controller"] == c], c, args.budget), "reflex": args.reflex}
-                 for c in args.controller]
+    summaries = [{**summarize([r for r in rows if r["controller"] == c], c, args.budget), "reflex": args.reflex,
+                  "seek_weight": args.seek_weight} for c in args.controller]
     for s in summaries:
         print(f"{s['controller']}: {s['episodes']} robot-episodes, success {s['success_rate']:.0%}, "
               f"collisions {s['collisions_per_episode']:.2f} per robot and episode")

@@ -13,10 +13,10 @@ from .system import SYSTEM, RunOptions
 
 def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_BUDGET,
             until_target: bool = True, context=None, executor=None, wall_limit_s: float = 600.0,
-            target_color: str | None = None, reflex: bool = False) -> Outcome:
+            target_color: str | None = None, reflex: bool = False, seek_weight: float | None = None) -> Outcome:
     """Run the real nodes until the budget of sim time is spent (or the target is reached);
     the seek node seeks `target_color`, by default the world's target block's colour;
-    `reflex`: the arbiter's safety reflex."""
+    `reflex`: the arbiter's safety reflex; `seek_weight`: the arbiter's (default its own)."""
     import rclpy
     from rclpy.context import Context
     from rclpy.parameter import Parameter
@@ -41,6 +41,8 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
     try:
         for spec in SYSTEM:
             params = {**spec.parameters(run), **(spec.robot_params(target_color) if spec.per_robot else {})}
+            if spec.name == "arbiter_node" and seek_weight is not None:
+                params["seek_weight"] = float(seek_weight)
             overrides = [Parameter(k, value=v) for k, v in params.items()]
             nodes.append(spec.load()(context=context, parameter_overrides=overrides))
             ex.add_node(nodes[-1])

@@ -13,7 +13,8 @@ from epuck_sim_node.world_config import parse_world
 from safeio.yamlfile import parse_yaml
 
 KEYS = {"controller", "episodes", "success_rate", "spl", "collisions_per_episode", "collisions_total",
-        "mean_time_to_target_s", "mean_time_with_failures_s", "time_stuck_s_per_episode", "reflex", "results"}
+        "mean_time_to_target_s", "mean_time_with_failures_s", "time_stuck_s_per_episode", "reflex",
+        "seek_weight", "results"}
 ROW = {"world", "seed", "reached_target", "time_to_target_s", "collisions", "path_length_m", "shortest_path_m", "spl"}
 
 
@@ -147,6 +148,18 @@ def test_ros_path_gives_the_fast_paths_results_with_the_reflex_and_its_memory(tm
     assert json.loads(plain.read_text())["collisions_total"] > 0 == json.loads(fast.read_text())["collisions_total"]
 
 
+def test_the_seek_weight_reaches_the_arbiter_on_both_paths(tmp_path, capsys):
+    world = ["--family", "open-2", "--episodes", "1", "--seed", "3", "--budget", "20", "--reflex"]
+    runs = {}
+    for name, extra in (("report", []), ("fast", ["--seek-weight", "0.6"]), ("ros", ["--seek-weight", "0.6", "--ros"])):
+        assert main([*world, *extra, "--json", str(tmp_path / name)]) == 0
+        runs[name] = json.loads((tmp_path / name).read_text())
+    assert runs["fast"] == runs["ros"] and runs["fast"]["seek_weight"] == 0.6
+    assert runs["report"]["seek_weight"] == 0.1
+    # the target in view pulls harder: another path
+    assert runs["fast"]["results"][0]["path_length_m"] != runs["report"]["results"][0]["path_length_m"]
+
+
 @pytest.mark.parametrize("argv, words", [
     (["--episodes", "0"], "--episodes: must be at least 1"),
     (["--ros", "--controller", "braitenberg"], "--ros"),
@@ -155,6 +168,8 @@ def test_ros_path_gives_the_fast_paths_results_with_the_reflex_and_its_memory(tm
     (["--target-color", "white"], "--target-color"),
     (["--seeds", "0"], "--seeds"),
     (["--plot", "x.jpg"], "must end in .png"),
+    (["--seek-weight", "nan"], "--seek-weight: must be a number in 0..10"),
+    (["--seek-weight", "-1"], "--seek-weight"),
 ])
 def test_bad_arguments_are_one_line_and_exit_2(argv, words, capsys):
     assert main(argv) == 2

@@ -6,6 +6,8 @@
   docs/live-view.png         what the Foxglove live view of a run sends, as a client receives it
   docs/evolve.png            the shipped evolved networks: their learning curves, and the
                              comparison with the report's networks on held-out worlds
+  docs/reflex.png            one cluttered world driven by the report's rule, and with the
+                             safety reflex and a stronger seek layer
 """
 from __future__ import annotations
 
@@ -206,6 +208,47 @@ def evolve_picture(file: Path) -> Path:
     return atomic.write_bytes(file, buf.getvalue())
 
 
+def reflex_picture(file: Path) -> Path:
+    """The same world and noise seed (open-10, family seed 0, world 1, noise seed 2) driven
+    by the report's rule and by `--reflex --seek-weight 0.6`, each as the launcher's
+    trajectory picture, side by side."""
+    import tempfile
+
+    from epuck_bringup.controllers import make
+    from epuck_bringup.episode import Outcome, command_of
+    from epuck_bringup.families import write_family
+    from epuck_bringup.system import target_color
+    from epuck_bringup.trajectory_figure import draw
+    from epuck_sim_node.simulation import Simulation
+
+    with tempfile.TemporaryDirectory() as tmp:
+        world_file = str(write_family(Path(tmp), "open-10", 0, 2)[1])
+        panels = []
+        for k, (title, kwargs) in enumerate((("the report's rule", {}),
+                                             ("--reflex --seek-weight 0.6", {"reflex": True, "seek_weight": 0.6}))):
+            sim = Simulation(load_world(world_file), 2)
+            controller = make("ann", target_color(sim.world.config, sim.world.config.robots[0]), **kwargs)
+            out = Outcome(world=world_file, seed=2)
+            while not out.observe(sim.world, round(120.0 / sim.settings.control_period), True):
+                frame = sim.frame()
+                sim.command(*command_of(controller, frame))
+                sim.step()
+            out.finish(sim.world, 0.0)
+            png = Path(tmp) / f"{k}.png"
+            draw(sim.world, out, png)
+            panels.append((title, plt.imread(png)))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 6.4))
+    for ax, (title, img) in zip(axes, panels):
+        ax.imshow(img)
+        ax.set_title(title, fontsize=11)
+        ax.axis("off")
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100, bbox_inches="tight", pad_inches=0.2)
+    plt.close(fig)
+    return atomic.write_bytes(file, buf.getvalue())
+
+
 def main() -> int:
     demo = ROOT / "out" / "demo" / "trajectory.png"
     if not demo.is_file():
@@ -217,7 +260,8 @@ def main() -> int:
     simulator_picture(DOCS / "simulator.png")
     live_view_picture(DOCS / "live-view.png")
     evolve_picture(DOCS / "evolve.png")
-    for name in ("run.png", "avoidance-network.png", "simulator.png", "live-view.png", "evolve.png"):
+    reflex_picture(DOCS / "reflex.png")
+    for name in ("run.png", "avoidance-network.png", "simulator.png", "live-view.png", "evolve.png", "reflex.png"):
         print(f"drew docs/{name}")
     return 0
 

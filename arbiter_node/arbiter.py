@@ -27,9 +27,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable
 
-from epuck_common.stamp_join import StampJoin
-
 from epuck_common import epuck
+from epuck_common.stamp_join import StampJoin
 
 from .fusion import Fusion
 from .reflex import Reflex, ReflexConfig

@@ -58,7 +58,7 @@ bench: $(VENV)/.installed
 	MPLBACKEND=Agg $(PY) bench/bench_sim.py
 	$(PY) bench/bench_controllers.py
 	MPLBACKEND=Agg $(PY) bench/bench_system.py
-	$(PY) bench/bench_ppo.py
+	$(PY) bench/bench_ppo.py --episodes 10 --seeds 3
 
 # The simulator and the controllers on two "hosts" (network namespaces joined by a veth
 # pair, made and removed by the run; needs root), compared with the one-host run.

@@ -30,7 +30,7 @@ from typing import Callable
 from epuck_common import epuck
 from epuck_common.stamp_join import StampJoin
 
-from .fusion import Fusion
+from .fusion import Fusion, inhibition
 from .reflex import Reflex, ReflexConfig
 
 NO_SEEK = (0.0, 0.0)
@@ -138,8 +138,7 @@ class Arbiter:
         wheels = fusion.unit_wheels(avoid, seek, frame.get(WANDER, NO_WANDER))
         if self.config.reflex.enabled:
             caution = float(avoid[2]) if len(avoid) > 2 else 0.0
-            inhibition = min(max(float(seek[2]), 0.0), 1.0) if len(seek) > 2 else 0.0
-            wheels = self._reflex(t, wheels, (1.0 - inhibition) * caution)
+            wheels = self._reflex(t, wheels, (1.0 - inhibition(seek)) * caution)
         return epuck.twist_from_wheels(wheels[0] * fusion.max_wheel_speed, wheels[1] * fusion.max_wheel_speed)
 
     def _limited(self, t: int, seek: tuple) -> tuple:

@@ -22,8 +22,8 @@ from epuck_common.node_main import run_node
 from epuck_common.params import Params
 
 from .arbiter import Arbiter, ArbiterConfig
-from .reflex import ReflexConfig
 from .fusion import Fusion
+from .reflex import ReflexConfig
 
 DEFAULTS = ArbiterConfig()
 

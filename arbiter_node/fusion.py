@@ -54,6 +54,11 @@ from epuck_common import epuck
 MAX_SUGGESTION = 1e6
 
 
+def inhibition(seek: tuple) -> float:
+    """I of a seek suggestion (S1, S2) or (S1, S2, I), clipped to 0..1 (0 without it)."""
+    return min(max(float(seek[2]), 0.0), 1.0) if len(seek) > 2 else 0.0
+
+
 @dataclass(frozen=True)
 class Fusion:
     seek_weight: float = 0.1
@@ -72,7 +77,7 @@ class Fusion:
         """(left, right) scaled so that the larger magnitude is 1 (0, 0 if both are 0).
         `seek` is (S1, S2) or (S1, S2, I), I the avoidance inhibition; `wander` is (W1, W2)."""
         q = self._q
-        keep = 1.0 - (min(max(float(seek[2]), 0.0), 1.0) if len(seek) > 2 else 0.0)
+        keep = 1.0 - inhibition(seek)
         a1, a2 = keep * q(avoid[0]), keep * q(avoid[1])
         w = self.wander_weight if a1 == 0.0 and a2 == 0.0 else 0.0       # wander gives way to avoidance
         left = a1 + self.seek_weight * q(seek[0]) + w * q(wander[0]) + self.bias

@@ -92,14 +92,14 @@ class Caution:
         self._memory: list[tuple[int, np.ndarray]] = []
 
     def points(self, ranges: np.ndarray) -> np.ndarray:
-        """(k, 2) body-frame points (x ahead, y left) of the rays that hit something.
-        +inf ranges hit nothing; -inf (too close to measure, REP 117) is a point at the sensor."""
+        """(k, 2) body-frame points (x ahead, y left) of the rays that hit something, in ray
+        order.  +inf ranges hit nothing; -inf (too close to measure, REP 117) is a point at
+        the sensor."""
         r = np.asarray(ranges, dtype=float)
         if np.isnan(r).any():
             raise ValueError("NaN range")
         d = np.where(np.isneginf(r), 0.0, r)
-        hit = np.isfinite(d)
-        return np.stack([self._x + d * self._cos, self._y + d * self._sin], axis=1)[hit]
+        return np.stack([self._x + d * self._cos, self._y + d * self._sin], axis=1)[~np.isposinf(r)]
 
     def gaps_of(self, p: np.ndarray) -> np.ndarray:
         """(k,) m the robot can drive straight ahead before the body-frame points (k, 2)
@@ -113,8 +113,7 @@ class Caution:
         """(n,) the way ahead of each ray's point, +inf where it hit nothing in the band."""
         r = np.asarray(ranges, dtype=float)
         out = np.full(r.shape, np.inf)
-        hit = np.isfinite(np.where(np.isneginf(r), 0.0, r))
-        out[hit] = self.gaps_of(self.points(r))
+        out[~np.isposinf(r)] = self.gaps_of(self.points(r))
         return out
 
     def remembered(self, t: int, ranges: np.ndarray, pose: tuple[float, float, float]) -> np.ndarray:

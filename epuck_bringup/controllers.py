@@ -47,7 +47,7 @@ class AnnController:
         self.arbiter.seek(t, self.seek.suggest_all(rgb))
         if self.wander is not None:
             self.arbiter.wander(t, self.wander.suggest(t, rgb))
-        twist = self.arbiter.avoid(t, self.avoid.suggest_all(ranges, t, odom, caution=self.arbiter.config.reflex.enabled), now=t)
+        twist = self.arbiter.avoid(t, self.avoid.suggest_all(ranges, t, odom, with_caution=self.arbiter.config.reflex.enabled), now=t)
         assert twist is not None, "a frame with every suggestion is always answered"
         return twist
 
@@ -107,7 +107,7 @@ class AvoidOnlyController(AnnController):
     def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray,
                 odom: tuple[float, float, float] | None = None) -> tuple[float, float]:
         self.arbiter.seek(t, (0.0, 0.0))
-        twist = self.arbiter.avoid(t, self.avoid.suggest_all(ranges, t, odom, caution=self.arbiter.config.reflex.enabled), now=t)
+        twist = self.arbiter.avoid(t, self.avoid.suggest_all(ranges, t, odom, with_caution=self.arbiter.config.reflex.enabled), now=t)
         assert twist is not None
         return twist
 

@@ -144,14 +144,13 @@ def run_episode(task: dict) -> dict:
     """One episode: the task's world, noise seed and controller; its result row."""
     L, color = shortest_for(task["world"], task["seed"])
     color = task.get("target_color") or color or "green"
-    controller = make(task["controller"], color, task.get("avoid_network"), task.get("seek_network"),
-                      task.get("wander_network"), reflex=task.get("reflex", False),
-                      seek_weight=task.get("seek_weight", Fusion().seek_weight))
+    arbiter = {"reflex": task["reflex"], "seek_weight": task["seek_weight"]}
     if task.get("ros"):
         from .inprocess import run_ros
-        out = run_ros(task["world"], task["seed"], task["budget"], target_color=color, reflex=task.get("reflex", False),
-                      seek_weight=task.get("seek_weight", Fusion().seek_weight))
+        out = run_ros(task["world"], task["seed"], task["budget"], target_color=color, **arbiter)
     else:
+        controller = make(task["controller"], color, task.get("avoid_network"), task.get("seek_network"),
+                          task.get("wander_network"), **arbiter)
         out = run_fast(task["world"], task["seed"], controller, task["budget"])
     return result_row(task, out, L, color)
 

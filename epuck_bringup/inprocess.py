@@ -29,7 +29,8 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
         rclpy.init(context=context)
     ex = executor or make_executor(context)
     t0 = time.perf_counter()
-    run = RunOptions(world=str(world_file) if world_file else None, seed=seed, rtf=0.0, lockstep=True, reflex=reflex)
+    run = RunOptions(world=str(world_file) if world_file else None, seed=seed, rtf=0.0, lockstep=True, reflex=reflex,
+                     seek_weight=seek_weight)
     if target_color is None:
         from epuck_sim_node.world import World
         from epuck_sim_node.world_config import load_world
@@ -41,8 +42,6 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
     try:
         for spec in SYSTEM:
             params = {**spec.parameters(run), **(spec.robot_params(target_color) if spec.per_robot else {})}
-            if spec.name == "arbiter_node" and seek_weight is not None:
-                params["seek_weight"] = float(seek_weight)
             overrides = [Parameter(k, value=v) for k, v in params.items()]
             nodes.append(spec.load()(context=context, parameter_overrides=overrides))
             ex.add_node(nodes[-1])

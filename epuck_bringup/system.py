@@ -24,6 +24,7 @@ class RunOptions:
     free_run: bool = False            # at rtf 0: do not wait for commands
     cmd_vel_stamped: bool = False
     reflex: bool = False              # the arbiter's safety reflex (arbiter_node/reflex.py)
+    seek_weight: float | None = None  # the arbiter's seek_weight; None: its own default
     start_paused: bool = False        # the launcher starts the run once every node is up
     # Lockstep: wall s the simulator waits for a frame's answer.  Longer than the node's own
     # default (1 s): at start-up, discovery between freshly started processes can take 3 s
@@ -70,7 +71,8 @@ SYSTEM: tuple[NodeSpec, ...] = (
     NodeSpec("wander_node", "wander_node", "wander_node.wander_node:WanderNode", True, lambda run: {}, per_robot=True,
              robot_params=lambda color: {"target_color": color} if color else {}),
     NodeSpec("arbiter_node", "arbiter_node", "arbiter_node.arbiter_node:ArbiterNode", True,
-             lambda run: {"cmd_vel_stamped": run.cmd_vel_stamped, **({"reflex": True} if run.reflex else {})},
+             lambda run: {"cmd_vel_stamped": run.cmd_vel_stamped, **({"reflex": True} if run.reflex else {}),
+                          **({} if run.seek_weight is None else {"seek_weight": float(run.seek_weight)})},
              per_robot=True),
 )
 

@@ -31,7 +31,7 @@ class Frame:
     image: np.ndarray          # (39, 52, 3) uint8 RGB
     target_distance: float     # m, body edge to target block
     target_reached: bool
-    odom: tuple[float, float, float] = (0.0, 0.0, 0.0)   # wheel odometry x, y, yaw, as `odom` carries it
+    odom: tuple[float, float, float]   # wheel odometry x, y, yaw, as the `odom` topic carries it
 
 
 class Simulation:

@@ -1,6 +1,6 @@
 """avoid_node: six IR ranges in, the avoidance network's wheel suggestion out.
 
-A thin adapter: the ranges of one frame are joined by stamp (`StampJoin`), and the rule is
+A thin adapter: the ranges of one frame are joined by stamp (`RangeFrame`), and the rule is
 `AvoidanceLayer` (layer.py).
 """
 from __future__ import annotations
@@ -10,14 +10,14 @@ import math
 import numpy as np
 from rclpy.node import Node
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import JointState, Range
+from sensor_msgs.msg import JointState
 
 from epuck_common import qos, suggestion, topics
-from epuck_common.conversions import planar_pose, stamp_ns
+from epuck_common.conversions import planar_pose
 from epuck_common.networks import packaged
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
-from epuck_common.stamp_join import StampJoin
+from epuck_common.range_frame import RangeFrame
 from safeio.errors import InputError
 
 from .layer import INPUTS, AvoidanceLayer
@@ -53,12 +53,9 @@ class AvoidNode(Node):
         self.layer = AvoidanceLayer.from_file(path, threshold, sweep)
         # a frame: the six ranges of one stamp, and with memory the odometry of that stamp
         self.odom = sweep.memory > 0.0
-        self.join = StampJoin(parts=len(INPUTS) + self.odom)
+        self.frames = RangeFrame(self, INPUTS, (ODOM,) if self.odom else (), self._on_frame)
         self.pub = self.create_publisher(JointState, topics.AVOID_SUGGESTION, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
-        for i, name in enumerate(INPUTS):
-            self.create_subscription(Range, topics.IR[name], lambda m, i=i: self._on_range(i, m),
-                                     qos.SENSOR_SUBSCRIBE, event_callbacks=qos.no_event_handlers_sub())
         if self.odom:
             self.create_subscription(Odometry, topics.ODOM, self._on_odom, qos.RELIABLE,
                                      event_callbacks=qos.no_event_handlers_sub())
@@ -71,24 +68,12 @@ class AvoidNode(Node):
         if not all(math.isfinite(v) for v in pose):
             self.get_logger().warn(f"non-finite pose on {topics.ODOM}; frame skipped", throttle_duration_sec=2.0)
             return
-        self._offer(msg.header.stamp, ODOM, pose)
+        self.frames.offer(msg.header.stamp, ODOM, pose)
 
-    def _on_range(self, index: int, msg: Range) -> None:
-        if math.isnan(msg.range):
-            self.get_logger().warn(f"NaN range on {topics.IR[INPUTS[index]]}; frame skipped",
-                                   throttle_duration_sec=2.0)
-            return
-        self._offer(msg.header.stamp, index, msg.range)
-
-    def _offer(self, stamp, part, value) -> None:
-        t = stamp_ns(stamp)
-        if not self.join.complete(self.join.add(t, part, value)):
-            return
-        frame = self.join.take(t)
+    def _on_frame(self, stamp, t: int, ranges: np.ndarray, parts: dict) -> None:
         try:
-            ranges = np.array([frame[i] for i in range(len(INPUTS))])
             left, right = self.layer.suggest(ranges)
-            caution = self.layer.caution(ranges, t, frame.get(ODOM))
+            caution = self.layer.caution(ranges, t, parts.get(ODOM))
         except ValueError as err:
             self.get_logger().warn(f"no suggestion for this frame: {err}", throttle_duration_sec=2.0)
             return

@@ -6,8 +6,8 @@
   docs/live-view.png         what the Foxglove live view of a run sends, as a client receives it
   docs/evolve.png            the shipped evolved networks: their learning curves, and the
                              comparison with the report's networks on held-out worlds
-  docs/reflex.png            one cluttered world driven by the report's rule, and with the
-                             safety reflex and a stronger seek layer
+  docs/reflex.png            one cluttered world driven by the report's rule, and by the full
+                             controller (safety reflex, a stronger seek layer)
 """
 from __future__ import annotations
 
@@ -210,7 +210,7 @@ def evolve_picture(file: Path) -> Path:
 
 def reflex_picture(file: Path) -> Path:
     """The same world and noise seed (open-10, family seed 0, world 1, noise seed 2) driven
-    by the report's rule and by `--reflex --seek-weight 0.6`, each as the launcher's
+    by the report's rule and by the full controller (the reflex, seek weight 0.6), each as the launcher's
     trajectory picture, side by side."""
     import tempfile
 
@@ -224,8 +224,9 @@ def reflex_picture(file: Path) -> Path:
     with tempfile.TemporaryDirectory() as tmp:
         world_file = str(write_family(Path(tmp), "open-10", 0, 2)[1])
         panels = []
-        for k, (title, kwargs) in enumerate((("the report's rule", {}),
-                                             ("--reflex --seek-weight 0.6", {"reflex": True, "seek_weight": 0.6}))):
+        for k, (title, kwargs) in enumerate((("the report's rule (--no-reflex --seek-weight 0.1)",
+                                              {"reflex": False, "seek_weight": 0.1}),
+                                             ("the full controller (the reflex, seek weight 0.6)", {}))):
             sim = Simulation(load_world(world_file), 2)
             controller = make("ann", target_color(sim.world.config, sim.world.config.robots[0]), **kwargs)
             out = Outcome(world=world_file, seed=2)

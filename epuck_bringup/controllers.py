@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ann_core.network import Ann
 from arbiter_node.arbiter import Arbiter, ArbiterConfig
 from arbiter_node.fusion import Fusion
 from arbiter_node.reflex import ReflexConfig
@@ -21,7 +22,14 @@ from avoid_node.sweep import REFLEX_MEMORY, Sweep
 from epuck_common import epuck
 from seek_node.layer import SeekLayer
 from wander_node.layer import WanderLayer
+
+from .system import REFLEX, SEEK_WEIGHT
 from seek_node.preprocess import DEFAULT_THRESHOLD as V_THRESHOLD, color_weights, parse_color, sector_values
+
+
+def _layer(cls, network, *args, **kwargs):
+    """A layer of `network`: an Ann, or a file (None: the shipped one)."""
+    return cls(network, *args, **kwargs) if isinstance(network, Ann) else cls.from_file(network, *args, **kwargs)
 
 
 class AnnController:
@@ -29,15 +37,16 @@ class AnnController:
     wander_layer = True
     uses_odometry = True           # command() takes the frame's odometry pose (the caution's memory)
 
-    def __init__(self, avoid_network: str | None = None, seek_network: str | None = None,
+    def __init__(self, avoid_network: str | Ann | None = None, seek_network: str | Ann | None = None,
                  target_color: str = "green", arbiter: ArbiterConfig | None = None,
-                 wander_network: str | None = None, reflex: bool = False,
-                 seek_weight: float = Fusion().seek_weight) -> None:
-        # the reflex as the launcher switches it on: the arbiter's reflex, and the caution
-        # remembering a second of ray points (avoid_node/sweep.py)
-        self.avoid = AvoidanceLayer.from_file(avoid_network, sweep=Sweep(memory=REFLEX_MEMORY if reflex else 0.0))
-        self.seek = SeekLayer.from_file(seek_network, target_color)
-        self.wander = WanderLayer.from_file(wander_network, target_color) if self.wander_layer else None
+                 wander_network: str | Ann | None = None, reflex: bool = REFLEX,
+                 seek_weight: float = SEEK_WEIGHT) -> None:
+        # each network a file (None: the shipped one) or an Ann already loaded (the evolution's
+        # candidates).  The reflex as the launcher switches it on: the arbiter's reflex, and the
+        # caution remembering a second of ray points (avoid_node/sweep.py)
+        self.avoid = _layer(AvoidanceLayer, avoid_network, sweep=Sweep(memory=REFLEX_MEMORY if reflex else 0.0))
+        self.seek = _layer(SeekLayer, seek_network, target_color)
+        self.wander = _layer(WanderLayer, wander_network, target_color) if self.wander_layer else None
         self.arbiter = Arbiter(arbiter or ArbiterConfig(fusion=Fusion(seek_weight=seek_weight),
                                                         wander=self.wander_layer, reflex=ReflexConfig(enabled=reflex)))
 
@@ -46,7 +55,7 @@ class AnnController:
         """The command answering the frame at `t` ns: every layer, then the arbiter."""
         self.arbiter.seek(t, self.seek.suggest_all(rgb))
         if self.wander is not None:
-            self.arbiter.wander(t, self.wander.suggest(t, rgb))
+            self.arbiter.wander(t, self.wander.suggest(t, rgb, np.asarray(ranges)[FRONT]))
         twist = self.arbiter.avoid(t, self.avoid.suggest_all(ranges, t, odom, with_caution=self.arbiter.config.reflex.enabled), now=t)
         assert twist is not None, "a frame with every suggestion is always answered"
         return twist
@@ -118,8 +127,8 @@ CONTROLLER_NAMES = tuple(CONTROLLERS)
 
 
 def make(name: str, target_color: str | None = None, avoid_network: str | None = None,
-         seek_network: str | None = None, wander_network: str | None = None, reflex: bool = False,
-         seek_weight: float = Fusion().seek_weight):
+         seek_network: str | None = None, wander_network: str | None = None, reflex: bool = REFLEX,
+         seek_weight: float = SEEK_WEIGHT):
     """A controller by name, seeking `target_color` (default: green), the ann ones with
     these network files (default: the shipped ones), with `reflex` the arbiter's safety
     reflex, and `seek_weight` for the seek layer in the fusion."""

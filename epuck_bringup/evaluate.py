@@ -41,6 +41,7 @@ from safeio import atomic
 
 from .controllers import CONTROLLER_NAMES, make
 from .episode import DEFAULT_BUDGET, Outcome, run_fast, run_fast_robots
+from .system import REFLEX, SEEK_WEIGHT
 
 WORLD_TEMPLATE = """\
 # generated for episode {i} of an evaluation with seed {seed}
@@ -266,11 +267,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", help="write the results to this file (a list of them for several controllers)")
     p.add_argument("--plot", metavar="PNG", help="draw success and SPL per family and controller")
     p.add_argument("--ros", action="store_true", help="run each episode through the real nodes in-process")
-    p.add_argument("--reflex", action="store_true",
-                   help="the ann controllers with the arbiter's safety reflex (not in the report)")
-    p.add_argument("--seek-weight", type=float, default=Fusion().seek_weight,
-                   help="the ann controllers' weight of the seek layer (the arbiter's seek_weight; "
-                        "default the report's 0.1)")
+    p.add_argument("--reflex", action=argparse.BooleanOptionalAction, default=REFLEX,
+                   help="the ann controllers with the arbiter's safety reflex (default: on; not in the report)")
+    p.add_argument("--seek-weight", type=float, default=SEEK_WEIGHT,
+                   help=f"the ann controllers' weight of the seek layer (the arbiter's seek_weight; "
+                        f"default {SEEK_WEIGHT:g}, the report's {Fusion().seek_weight:g})")
     p.add_argument("--robots", type=int, default=1, metavar="N",
                    help="N robots per episode in one arena, each seeking its own colour (default 1)")
     return p

@@ -8,15 +8,15 @@ import time
 from pathlib import Path
 
 from .episode import DEFAULT_BUDGET, Outcome
-from .system import SYSTEM, RunOptions
+from .system import REFLEX, SEEK_WEIGHT, SYSTEM, RunOptions
 
 
 def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_BUDGET,
             until_target: bool = True, context=None, executor=None, wall_limit_s: float = 600.0,
-            target_color: str | None = None, reflex: bool = False, seek_weight: float | None = None) -> Outcome:
+            target_color: str | None = None, reflex: bool = REFLEX, seek_weight: float = SEEK_WEIGHT) -> Outcome:
     """Run the real nodes until the budget of sim time is spent (or the target is reached);
     the seek node seeks `target_color`, by default the world's target block's colour;
-    `reflex`: the arbiter's safety reflex; `seek_weight`: the arbiter's (default its own)."""
+    `reflex`: the arbiter's safety reflex; `seek_weight`: the arbiter's (defaults: the full controller's)."""
     import rclpy
     from rclpy.context import Context
     from rclpy.parameter import Parameter

@@ -27,7 +27,9 @@ from epuck_common.node_main import EXECUTOR_ENV, EXECUTORS, executor_kind
 from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
 from safeio import atomic
 
-from .system import SYSTEM, RunOptions, ros_args
+from arbiter_node.fusion import Fusion
+
+from .system import REFLEX, SEEK_WEIGHT, SYSTEM, RunOptions, ros_args
 
 RESPAWN_DELAY = 0.5          # wall s before a dead node is started again, doubled at each restart
 MAX_RESPAWNS = 5             # restarts of one node before the launcher gives up
@@ -101,7 +103,7 @@ def node_commands(args: argparse.Namespace, config) -> list[Child]:
     from .system import target_color
     run = RunOptions(world=args.world, seed=args.seed, rtf=args.rtf, lockstep=args.lockstep,
                      free_run=args.free_run, cmd_vel_stamped=args.cmd_vel_stamped, reflex=args.reflex,
-                     start_paused=True)
+                     seek_weight=args.seek_weight, start_paused=True)
     params = str(Path(args.params_file).resolve()) if args.params_file else None
     children = []
     for spec in SYSTEM:
@@ -263,14 +265,18 @@ def build_parser() -> argparse.ArgumentParser:
                    help="address the live view binds (default 127.0.0.1: this machine only)")
     p.add_argument("--cmd-vel-stamped", action="store_true",
                    help="geometry_msgs/TwistStamped on cmd_vel (as the Webots e-puck driver on Jazzy)")
-    p.add_argument("--reflex", action="store_true",
+    p.add_argument("--reflex", action=argparse.BooleanOptionalAction, default=REFLEX,
                    help="the arbiter's safety reflex: slow down and turn as an obstacle comes into the way "
-                        "(arbiter parameter reflex; not in the report)")
+                        "(arbiter parameter reflex; default: on; not in the report)")
+    p.add_argument("--seek-weight", type=float, default=SEEK_WEIGHT,
+                   help=f"the seek layer's weight in the fusion (arbiter parameter seek_weight; default "
+                        f"{SEEK_WEIGHT:g}, the report's {Fusion().seek_weight:g})")
     return p
 
 
 NAMESPACE = re.compile(r"(/[A-Za-z_][A-Za-z0-9_]*)*/?")
 MIN_RTF, MAX_RTF = 0.01, 1000.0
+MAX_SEEK_WEIGHT = 10.0             # as the arbiter's seek_weight parameter
 
 
 def check_args(args: argparse.Namespace) -> str | None:
@@ -280,6 +286,8 @@ def check_args(args: argparse.Namespace) -> str | None:
         return f"--rtf: must be 0 (as fast as possible) or in {MIN_RTF:g}..{MAX_RTF:g}, got {args.rtf}"
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         return f"--duration: must be a positive number of sim seconds, got {args.duration}"
+    if not (math.isfinite(args.seek_weight) and 0.0 <= args.seek_weight <= MAX_SEEK_WEIGHT):
+        return f"--seek-weight: must be a number in 0..{MAX_SEEK_WEIGHT:g}, got {args.seek_weight}"
     from epuck_sim_node.world import MAX_SEED
     if not 0 <= args.seed <= MAX_SEED:
         return f"--seed: must be in 0..{MAX_SEED}, got {args.seed}"

@@ -13,6 +13,12 @@ from typing import Any, Callable
 
 from avoid_node.sweep import REFLEX_MEMORY
 
+# The full controller as the launcher, the in-process runner and the evaluation run it (run
+# alone, each node keeps the report's rule): the arbiter's safety reflex, with a second of
+# the caution's memory, and the seek layer at weight 0.6 in the fusion (README, "The full
+# controller"); `--no-reflex --seek-weight 0.1` gives the report's fusion back.
+REFLEX = True
+SEEK_WEIGHT = 0.6
 
 @dataclass(frozen=True)
 class RunOptions:
@@ -23,8 +29,8 @@ class RunOptions:
     lockstep: bool = False
     free_run: bool = False            # at rtf 0: do not wait for commands
     cmd_vel_stamped: bool = False
-    reflex: bool = False              # the arbiter's safety reflex (arbiter_node/reflex.py)
-    seek_weight: float | None = None  # the arbiter's seek_weight; None: its own default
+    reflex: bool = REFLEX             # the arbiter's safety reflex (arbiter_node/reflex.py)
+    seek_weight: float = SEEK_WEIGHT  # the arbiter's seek_weight
     start_paused: bool = False        # the launcher starts the run once every node is up
     # Lockstep: wall s the simulator waits for a frame's answer.  Longer than the node's own
     # default (1 s): at start-up, discovery between freshly started processes can take 3 s
@@ -65,14 +71,14 @@ def _sim(run: RunOptions) -> dict[str, Any]:
 SYSTEM: tuple[NodeSpec, ...] = (
     NodeSpec("epuck_sim", "epuck_sim_node", "epuck_sim_node.sim_node:EpuckSimNode", False, _sim),
     NodeSpec("avoid_node", "avoid_node", "avoid_node.avoid_node:AvoidNode", True,
-             lambda run: {"caution_memory": REFLEX_MEMORY} if run.reflex else {}, per_robot=True),
+             lambda run: {"caution_memory": REFLEX_MEMORY if run.reflex else 0.0}, per_robot=True),
     NodeSpec("seek_node", "seek_node", "seek_node.seek_node:SeekNode", True, lambda run: {}, per_robot=True,
              robot_params=lambda color: {"target_color": color} if color else {}),
     NodeSpec("wander_node", "wander_node", "wander_node.wander_node:WanderNode", True, lambda run: {}, per_robot=True,
              robot_params=lambda color: {"target_color": color} if color else {}),
     NodeSpec("arbiter_node", "arbiter_node", "arbiter_node.arbiter_node:ArbiterNode", True,
-             lambda run: {"cmd_vel_stamped": run.cmd_vel_stamped, **({"reflex": True} if run.reflex else {}),
-                          **({} if run.seek_weight is None else {"seek_weight": float(run.seek_weight)})},
+             lambda run: {"cmd_vel_stamped": run.cmd_vel_stamped, "reflex": run.reflex,
+                          "seek_weight": float(run.seek_weight)},
              per_robot=True),
 )
 

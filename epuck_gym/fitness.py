@@ -49,7 +49,7 @@ def _worlds(families: tuple, seed: int, files: tuple):
 @lru_cache(maxsize=16)
 def _network(path: str, what: str):
     from epuck_common.networks import load_layer_network, packaged
-    sizes = {"avoidance": (6, 2), "seek": (5, 2), "wander": (2, 2)}[what]
+    sizes = {"avoidance": (6, 2), "seek": (5, 2), "wander": (4, 2)}[what]
     return load_layer_network(path or packaged(what), *sizes, what)
 
 
@@ -88,14 +88,10 @@ class ControllerFitness:
         return None
 
     def __call__(self, net, episode: int, options: dict) -> tuple[float, int]:
-        from arbiter_node.arbiter import Arbiter, ArbiterConfig
-        from avoid_node.layer import AvoidanceLayer
         from epuck_bringup.controllers import AnnController
         from epuck_bringup.episode import run_fast
         from epuck_bringup.evaluate import spl
         from epuck_bringup.system import target_color
-        from seek_node.layer import SeekLayer
-        from wander_node.layer import WanderLayer
 
         from ann_core.evolution import VALIDATION
         if episode >= VALIDATION:
@@ -105,11 +101,11 @@ class ControllerFitness:
             worlds = _worlds(tuple(options["families"]), int(options["world_seed"]), tuple(options["worlds"]))
         cfg = worlds.config(episode)
         color = target_color(cfg, cfg.robots[0]) or "green"
-        controller = AnnController.__new__(AnnController)     # its layers from the cached networks
-        controller.avoid = AvoidanceLayer(net if self.slot == "avoidance" else _network(options["avoid_network"], "avoidance"))
-        controller.seek = SeekLayer(net if self.slot == "seek" else _network(options["seek_network"], "seek"), color)
-        controller.wander = WanderLayer(_network(options["wander_network"], "wander"), color)
-        controller.arbiter = Arbiter(ArbiterConfig(wander=True))
+        # the full controller as the launcher runs it, its networks the cached ones but the candidate's
+        controller = AnnController(
+            net if self.slot == "avoidance" else _network(options["avoid_network"], "avoidance"),
+            net if self.slot == "seek" else _network(options["seek_network"], "seek"), color,
+            wander_network=_network(options["wander_network"], "wander"))
         out = run_fast(cfg, episode, controller, float(options["budget_s"]))
         distance = worlds.distance(episode)
         d_start = distance(*cfg.robots[0].pose[:2])

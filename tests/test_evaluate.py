@@ -140,8 +140,8 @@ def test_ros_path_gives_the_fast_paths_results_with_the_reflex_and_its_memory(tm
     # reflex turns away (its caution from remembered points, moved by the odom topic)
     fast, ros, plain = tmp_path / "fast.json", tmp_path / "ros.json", tmp_path / "plain.json"
     world = ["--family", "open-10", "--episodes", "1", "--seed", "3", "--budget", "15"]
-    assert main([*world, "--json", str(plain)]) == 0
-    assert main([*world, "--reflex", "--json", str(fast)]) == 0
+    assert main([*world, "--no-reflex", "--seek-weight", "0.1", "--json", str(plain)]) == 0
+    assert main([*world, "--json", str(fast)]) == 0                    # the reflex is on by default
     assert main([*world, "--reflex", "--json", str(ros), "--ros"]) == 0
     assert json.loads(fast.read_text()) == json.loads(ros.read_text())
     assert json.loads(fast.read_text())["reflex"] is True
@@ -149,13 +149,13 @@ def test_ros_path_gives_the_fast_paths_results_with_the_reflex_and_its_memory(tm
 
 
 def test_the_seek_weight_reaches_the_arbiter_on_both_paths(tmp_path, capsys):
-    world = ["--family", "open-2", "--episodes", "1", "--seed", "3", "--budget", "20", "--reflex"]
+    world = ["--family", "open-2", "--episodes", "1", "--seed", "3", "--budget", "20"]
     runs = {}
-    for name, extra in (("report", []), ("fast", ["--seek-weight", "0.6"]), ("ros", ["--seek-weight", "0.6", "--ros"])):
+    for name, extra in (("report", ["--seek-weight", "0.1"]), ("fast", []), ("ros", ["--ros"])):
         assert main([*world, *extra, "--json", str(tmp_path / name)]) == 0
         runs[name] = json.loads((tmp_path / name).read_text())
-    assert runs["fast"] == runs["ros"] and runs["fast"]["seek_weight"] == 0.6
-    assert runs["report"]["seek_weight"] == 0.1
+    assert runs["fast"] == runs["ros"] and runs["fast"]["seek_weight"] == 0.6       # the default
+    assert runs["report"]["seek_weight"] == 0.1 and runs["report"]["reflex"] is True
     # the target in view pulls harder: another path
     assert runs["fast"]["results"][0]["path_length_m"] != runs["report"]["results"][0]["path_length_m"]
 

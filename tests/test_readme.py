@@ -171,7 +171,7 @@ def test_the_launcher_option_table_is_the_parser():
     from epuck_bringup.launcher import build_parser
     parser = build_parser()
     options = {o for a in parser._actions for o in a.option_strings} - {"-h", "--help"}
-    documented = {ticks(r[0])[0].split()[0] for r in table("| option | meaning |")}
+    documented = {t.split()[0] for r in table("| option | meaning |") for t in ticks(r[0])}   # `--x`, `--no-x`
     assert documented == options
     assert "trajectory.json" in next(a.help for a in parser._actions if "--report" in a.option_strings)
 

@@ -168,8 +168,8 @@ def test_the_reflex_keeps_the_robot_off_blocks_the_report_controller_drives_into
     from epuck_bringup.episode import run_fast
     from epuck_bringup.families import write_family
     with tempfile.TemporaryDirectory() as tmp:
-        worlds = [write_family(Path(tmp), "open-10", 3, 1)[0], write_family(Path(tmp), "open-6", 3, 5)[4]]
-        plain = [run_fast(str(w), 0, controllers.make("ann"), 15.0) for w in worlds]
+        worlds = [write_family(Path(tmp), "open-10", 3, 1)[0], write_family(Path(tmp), "open-6", 4, 1)[0]]
+        plain = [run_fast(str(w), 0, controllers.make("ann", reflex=False, seek_weight=0.1), 15.0) for w in worlds]
         safe = [run_fast(str(w), 0, controllers.make("ann", reflex=True), 15.0) for w in worlds]
     assert all(out.collisions > 0 for out in plain)        # these worlds trip the report's rule ...
     assert [out.collisions for out in safe] == [0, 0]       # ... and not the reflex

@@ -5,12 +5,14 @@ import textwrap
 
 import numpy as np
 import pytest
-from sensor_msgs.msg import Image, JointState
+from sensor_msgs.msg import Image, JointState, Range
 
 from arbiter_node.arbiter import Arbiter, ArbiterConfig
 from arbiter_node.fusion import Fusion
 from epuck_common import qos, topics
-from wander_node.layer import WanderLayer, WanderTiming
+from avoid_node.layer import INPUTS
+from epuck_common import epuck
+from wander_node.layer import FULL_TURN, WanderLayer, WanderTiming
 
 S = 1_000_000_000
 BLANK = np.zeros((39, 52, 3), dtype=np.uint8)
@@ -18,22 +20,69 @@ GREEN = BLANK.copy()
 GREEN[15:25, 30:36] = (25, 204, 25)                  # the target, small, right of centre
 
 
+FREE = np.full(6, np.inf)                            # ps5 ps6 ps7 ps0 ps1 ps2: nothing within range
+
+
+def ranges(**near: float) -> np.ndarray:
+    """(6,) front ranges, left to right, with the named sensors at these distances (m)."""
+    r = FREE.copy()
+    for name, d in near.items():
+        r[INPUTS.index(name)] = d
+    return r
+
+
 def test_it_looks_around_at_the_start_and_again_after_exploring_and_stops_when_the_target_is_in_view():
     w = WanderLayer.from_file(timing=WanderTiming(look=1.5, explore=5.0))
-    looks = [w.inputs(int(t * S), BLANK)[1] for t in (0.0, 1.4, 1.6, 6.4, 6.6, 7.9, 8.1)]
+    looks = [w.inputs(int(t * S), BLANK, FREE)[1] for t in (0.0, 1.4, 1.6, 6.4, 6.6, 7.9, 8.1)]
     assert looks == [1, 1, 0, 0, 1, 1, 0]
-    assert list(w.inputs(9 * S, GREEN)) == [1.0, 0.0]            # in view: nothing to look for
-    assert list(w.inputs(10 * S, BLANK)) == [0.0, 1.0]           # lost again: look at once
-    assert list(w.inputs(0, BLANK)) == [0.0, 1.0]                # time went back: a new run
+    assert list(w.inputs(9 * S, GREEN, FREE)) == [1, 0, 0, 0]      # in view: nothing to look for
+    assert list(w.inputs(10 * S, BLANK, FREE)) == [0, 1, 0, 0]     # lost again: look at once
+    assert list(w.inputs(0, BLANK, FREE)) == [0, 1, 0, 0]          # time went back: a new run
 
 
-def test_the_trained_network_turns_on_the_spot_while_looking_and_is_quiet_otherwise():
+def test_the_default_look_is_one_whole_turn_at_full_speed():
+    # the fused look (-1, 1) + bias, scaled so the larger is 1: wheels -0.98, 1 of the max speed
+    left, right = Fusion().wheel_speeds((0.0, 0.0), (0.0, 0.0), (-1.0, 1.0))
+    omega = (right - left) * epuck.WHEEL_RADIUS / epuck.AXLE_LENGTH      # rad/s, on the spot
+    assert WanderTiming().look == pytest.approx(FULL_TURN, abs=0.01)
+    assert omega * FULL_TURN == pytest.approx(2 * np.pi, rel=0.02)
+
+
+def test_a_wall_stays_on_its_side_for_the_follow_time_and_the_newest_wall_wins():
+    w = WanderLayer.from_file(timing=WanderTiming(look=1.0, explore=100.0, follow=3.0))
+    side = lambda t, r: list(w.inputs(int(t * S), BLANK, r)[2:])       # noqa: E731
+    assert side(0.0, FREE) == [0, 0]                                    # nothing seen yet
+    assert side(1.0, ranges(ps5=0.03)) == [1, 0]                        # a wall on the left
+    assert side(3.9, FREE) == [1, 0]                                    # still followed ...
+    assert side(4.1, FREE) == [0, 0]                                    # ... 3 s after it was last seen
+    assert side(5.0, ranges(ps1=0.02, ps2=0.02)) == [0, 1]              # now on the right
+    assert side(5.5, ranges(ps7=0.03, ps0=0.03)) == [1, 0]              # dead ahead: a tie counts as left
+    assert side(6.0, ranges(ps6=0.065)) == [1, 0]                       # 6.5 cm: out of the report's range ...
+    assert side(9.0, ranges(ps6=0.065)) == [0, 0]                       # ... (raw 100 is at 6.1 cm)
+    assert side(9.5, ranges(ps2=-np.inf)) == [0, 1]                     # too close to measure: near
+    assert list(w.inputs(int(10 * S), GREEN, FREE)) == [1, 0, 0, 1]     # the wall is kept with the target in view
+
+
+def test_the_trained_network_looks_follows_and_is_quiet_as_its_case_says():
     w = WanderLayer.from_file()
-    left, right = w.suggest(0, BLANK)                           # t = 0: look
+    left, right = w.suggest(0, BLANK, FREE)                             # t = 0: look
     assert left == pytest.approx(-1.0, abs=0.05) and right == pytest.approx(1.0, abs=0.05)
     quiet = Fusion().quiet
-    assert all(abs(v) < quiet for v in w.suggest(2 * S, BLANK))   # exploring
-    assert all(abs(v) < quiet for v in w.suggest(3 * S, GREEN))   # the target in view
+    assert all(abs(v) < quiet for v in w.suggest(2 * S, BLANK, FREE))   # exploring in the open
+    follow_left = w.suggest(3 * S, BLANK, ranges(ps6=0.03))              # a wall on the left
+    assert follow_left == pytest.approx((0.15, 0.3), abs=0.01)          # curve back towards it
+    w.restart()
+    w.suggest(0, BLANK, FREE)                                           # a new run: looks first
+    follow_right = w.suggest(2 * S, BLANK, ranges(ps1=0.03))
+    assert follow_right == pytest.approx((0.3, 0.15), abs=0.01)
+    assert all(abs(v) < quiet for v in w.suggest(3 * S, GREEN, ranges(ps1=0.03)))  # the target in view
+
+
+def test_following_curves_the_robot_back_to_the_wall_but_gives_way_to_avoidance():
+    f = Fusion()
+    left, right = f.unit_wheels((0.0, 0.0), (0.0, 0.0), (0.15, 0.3))
+    assert right == 1.0 and left == pytest.approx(0.16 / 0.31)          # a left curve, about 8 cm radius
+    assert f.unit_wheels((1.0, 0.7), (0.0, 0.0), (0.15, 0.3)) == f.unit_wheels((1.0, 0.7), (0.0, 0.0))
 
 
 def test_wander_turns_the_robot_on_the_spot_but_gives_way_to_avoidance():
@@ -63,20 +112,36 @@ def test_without_a_wander_layer_the_arbiter_drives_on_after_its_timeout():
         assert (out is None) == (t <= 0.5 * S)
 
 
-def test_the_node_answers_an_image_with_its_stamp(add_node, spin_until):
+def test_the_node_joins_image_and_ranges_by_stamp_and_answers_with_the_layers_rule(add_node, spin_until):
     from rclpy.task import Future
 
+    from epuck_common import suggestion
     from wander_node.wander_node import WanderNode
     add_node(WanderNode)
     probe = add_node("probe")
-    got = Future()
-    probe.create_subscription(JointState, topics.WANDER_SUGGESTION, lambda m: got.done() or got.set_result(m),
-                              qos.RELIABLE)
-    pub = probe.create_publisher(Image, topics.CAMERA_IMAGE, qos.RELIABLE)
-    img = Image(height=39, width=52, encoding="rgb8", step=156, data=BLANK.tobytes())
-    img.header.stamp.sec = 3
-    msg = spin_until(got, timeout=10, on_tick=lambda: pub.publish(img))
-    assert msg.header.stamp.sec == 3 and list(msg.name) == ["left_wheel_joint", "right_wheel_joint"]
+    got = {3: Future(), 6: Future()}                        # stamp s -> the suggestion for it
+
+    def on_suggestion(msg):
+        f = got.get(msg.header.stamp.sec)
+        if f is not None and not f.done():
+            f.set_result(msg)
+    probe.create_subscription(JointState, topics.WANDER_SUGGESTION, on_suggestion, qos.RELIABLE)
+    image_pub = probe.create_publisher(Image, topics.CAMERA_IMAGE, qos.RELIABLE)
+    range_pubs = [probe.create_publisher(Range, topics.IR[name], qos.RELIABLE) for name in INPUTS]
+
+    def publish_frame(sec: int, r: np.ndarray) -> None:
+        img = Image(height=39, width=52, encoding="rgb8", step=156, data=BLANK.tobytes())
+        img.header.stamp.sec = sec
+        image_pub.publish(img)
+        for pub, value in zip(range_pubs, r):
+            m = Range(radiation_type=Range.INFRARED, min_range=0.0, max_range=0.07, range=float(value))
+            m.header.stamp.sec = sec
+            pub.publish(m)
+    first = spin_until(got[3], timeout=10, on_tick=lambda: publish_frame(3, FREE))
+    assert list(first.name) == ["left_wheel_joint", "right_wheel_joint"]
+    assert suggestion.read(first) == pytest.approx((-1.0, 1.0), abs=0.05)      # the first frame: look around
+    second = spin_until(got[6], timeout=10, on_tick=lambda: publish_frame(6, ranges(ps6=0.03)))
+    assert suggestion.read(second) == pytest.approx((0.15, 0.3), abs=0.01)     # 3 s on, a wall on the left
 
 
 def test_a_robot_facing_away_turns_round_first_and_drives_the_short_way(tmp_path):

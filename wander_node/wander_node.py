@@ -1,21 +1,27 @@
-"""wander_node: camera image in, the wander network's suggestion out (layer 3).
+"""wander_node: camera image and six IR ranges in, the wander network's suggestion out (layer 3).
 
-A thin adapter: the image message becomes an RGB array, the rule is `WanderLayer`
-(layer.py), its clock the image's stamp.
+A thin adapter: the image and the ranges of one frame are joined by stamp (`RangeFrame`),
+the image becomes an RGB array, and the rule is `WanderLayer` (layer.py), its clock the
+frame's stamp.
 """
 from __future__ import annotations
 
+import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import Image, JointState
 
+from avoid_node.layer import INPUTS as IR_INPUTS
+from avoid_node.preprocess import DEFAULT_THRESHOLD as IR_THRESHOLD
 from epuck_common import qos, suggestion, topics
-from epuck_common.conversions import stamp_ns
 from epuck_common.networks import packaged
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
+from epuck_common.range_frame import RangeFrame
 from seek_node.preprocess import DEFAULT_THRESHOLD, color_problem, image_rgb
 
-from .layer import WanderLayer, WanderTiming
+from .layer import INPUTS, WanderLayer, WanderTiming
+
+IMAGE = "image"               # the frame's camera image, a part of the join beside the six ranges
 
 
 class WanderNode(Node):
@@ -24,37 +30,45 @@ class WanderNode(Node):
         p = Params(self)
         d = WanderTiming()
         path = p.declare("network", packaged("wander"),
-                         "trained wander network (2 inputs, 2 outputs); default: the shipped one")
+                         f"trained wander network ({len(INPUTS)} inputs, 2 outputs); default: the shipped one")
         color = p.declare("target_color", "green", "the colour that counts as the target in view (as seek_node's)",
                           check=color_problem)
         threshold = p.declare("threshold", DEFAULT_THRESHOLD, "relative colour value V (0..255) above which "
                               "the target is in view", low=0.0, high=255.0)
-        look = p.declare("look_time", d.look, "sim s of turning on the spot each time it looks around",
-                         above=0.0, high=60.0)
+        ir_threshold = p.declare("ir_threshold", IR_THRESHOLD, "raw IR value above which a sensor sees a wall "
+                                 "(as avoid_node's threshold)", above=0.0, high=4095.0)
+        look = p.declare("look_time", d.look, "sim s of turning on the spot each time it looks around "
+                         "(1.3: one whole turn at full speed)", above=0.0, high=60.0)
         explore = p.declare("explore_time", d.explore, "sim s of driving on between two looks",
                             low=0.0, high=600.0)
+        follow = p.declare("follow_time", d.follow, "sim s a wall seen on one side is followed after the IR "
+                           "last saw it (0: only while it is seen)", low=0.0, high=600.0)
         p.done()
-        self.layer = WanderLayer.from_file(path, color, threshold, WanderTiming(look, explore))
+        self.layer = WanderLayer.from_file(path, color, threshold, WanderTiming(look, explore, follow), ir_threshold)
+        self.frames = RangeFrame(self, IR_INPUTS, (IMAGE,), self._on_frame)
         self.pub = self.create_publisher(JointState, topics.WANDER_SUGGESTION, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
         self.create_subscription(Image, topics.CAMERA_IMAGE, self._on_image, qos.SENSOR_SUBSCRIBE,
                                  event_callbacks=qos.no_event_handlers_sub())
         self.get_logger().info(f"network {path}; with {color} out of view, looks around for {look:g} s "
-                               f"every {look + explore:g} s")
+                               f"every {look + explore:g} s and follows a wall for {follow:g} s after it "
+                               f"was last seen")
 
     def _warn(self, text: str) -> None:
         self.get_logger().warn(f"ignoring an image on {topics.CAMERA_IMAGE}: {text}", throttle_duration_sec=2.0)
 
     def _on_image(self, msg: Image) -> None:
         rgb = image_rgb(msg, self._warn)
-        if rgb is None:
-            return
+        if rgb is not None:
+            self.frames.offer(msg.header.stamp, IMAGE, rgb)
+
+    def _on_frame(self, stamp, t: int, ranges: np.ndarray, parts: dict) -> None:
         try:
-            left, right = self.layer.suggest(stamp_ns(msg.header.stamp), rgb)
+            left, right = self.layer.suggest(t, parts[IMAGE], ranges)
         except ValueError as err:
-            self.get_logger().warn(f"no suggestion for this image: {err}", throttle_duration_sec=2.0)
+            self.get_logger().warn(f"no suggestion for this frame: {err}", throttle_duration_sec=2.0)
             return
-        self.pub.publish(suggestion.make(msg.header.stamp, left, right))
+        self.pub.publish(suggestion.make(stamp, left, right))
 
 
 def main(args=None) -> int:

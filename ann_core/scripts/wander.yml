@@ -1,12 +1,13 @@
 # Layer 3, the report's further work: "a wandering behaviour ... occasionally turn around in
-# order to look at its surroundings".  2-3-2: inputs [target in view, time to look around].
+# order to look at its surroundings", and between looks follow the wall last seen.  4-6-2:
+# inputs [target in view, time to look around, wall on the left, wall on the right].
 layers:
   input:
-    size: 2
+    size: 4
     activation_function: linear
     bias_node: true
   hidden:
-    size: 3
+    size: 6
     activation_function: logistic
     bias_node: true
   output:

@@ -8,6 +8,8 @@
                              comparison with the report's networks on held-out worlds
   docs/reflex.png            one cluttered world driven by the report's rule, and by the full
                              controller (safety reflex, a stronger seek layer)
+  docs/wall-following.png    a target behind a wall: the report's two layers, and the full
+                             controller whose wander layer follows the wall to its gap
 """
 from __future__ import annotations
 
@@ -208,10 +210,11 @@ def evolve_picture(file: Path) -> Path:
     return atomic.write_bytes(file, buf.getvalue())
 
 
-def reflex_picture(file: Path) -> Path:
-    """The same world and noise seed (open-10, family seed 0, world 1, noise seed 2) driven
-    by the report's rule and by the full controller (the reflex, seek weight 0.6), each as the launcher's
-    trajectory picture, side by side."""
+def _side_by_side(family: str, family_seed: int, world: int, noise_seed: int,
+                  panels: tuple[tuple[str, str, dict], ...], file: Path) -> Path:
+    """World `world` of a family, driven once per panel (title, controller name, make()
+    keyword arguments) with the same noise seed, each as the launcher's trajectory
+    picture, side by side."""
     import tempfile
 
     from epuck_bringup.controllers import make
@@ -222,14 +225,12 @@ def reflex_picture(file: Path) -> Path:
     from epuck_sim_node.simulation import Simulation
 
     with tempfile.TemporaryDirectory() as tmp:
-        world_file = str(write_family(Path(tmp), "open-10", 0, 2)[1])
-        panels = []
-        for k, (title, kwargs) in enumerate((("the report's rule (--no-reflex --seek-weight 0.1)",
-                                              {"reflex": False, "seek_weight": 0.1}),
-                                             ("the full controller (the reflex, seek weight 0.6)", {}))):
-            sim = Simulation(load_world(world_file), 2)
-            controller = make("ann", target_color(sim.world.config, sim.world.config.robots[0]), **kwargs)
-            out = Outcome(world=world_file, seed=2)
+        world_file = str(write_family(Path(tmp), family, family_seed, world + 1)[world])
+        images = []
+        for k, (title, name, kwargs) in enumerate(panels):
+            sim = Simulation(load_world(world_file), noise_seed)
+            controller = make(name, target_color(sim.world.config, sim.world.config.robots[0]), **kwargs)
+            out = Outcome(world=world_file, seed=noise_seed)
             while not out.observe(sim.world, round(120.0 / sim.settings.control_period), True):
                 frame = sim.frame()
                 sim.command(*command_of(controller, frame))
@@ -237,9 +238,9 @@ def reflex_picture(file: Path) -> Path:
             out.finish(sim.world, 0.0)
             png = Path(tmp) / f"{k}.png"
             draw(sim.world, out, png)
-            panels.append((title, plt.imread(png)))
-    fig, axes = plt.subplots(1, 2, figsize=(12, 6.4))
-    for ax, (title, img) in zip(axes, panels):
+            images.append((title, plt.imread(png)))
+    fig, axes = plt.subplots(1, len(images), figsize=(6 * len(images), 6.4))
+    for ax, (title, img) in zip(axes, images):
         ax.imshow(img)
         ax.set_title(title, fontsize=11)
         ax.axis("off")
@@ -248,6 +249,21 @@ def reflex_picture(file: Path) -> Path:
     fig.savefig(buf, format="png", dpi=100, bbox_inches="tight", pad_inches=0.2)
     plt.close(fig)
     return atomic.write_bytes(file, buf.getvalue())
+
+
+def reflex_picture(file: Path) -> Path:
+    """open-10, family seed 0, world 1, noise seed 2: the report's rule and the full controller."""
+    return _side_by_side("open-10", 0, 1, 2, (
+        ("the report's rule (--no-reflex --seek-weight 0.1)", "ann", {"reflex": False, "seek_weight": 0.1}),
+        ("the full controller (the reflex, seek weight 0.6)", "ann", {})), file)
+
+
+def wall_following_picture(file: Path) -> Path:
+    """behind, family seed 1, world 3, noise seed 0: the report's two layers (no wander
+    layer) and the full controller, whose wander layer follows the wall to its gap."""
+    return _side_by_side("behind", 1, 3, 0, (
+        ("no wander layer (--controller no-wander)", "no-wander", {}),
+        ("the full controller: looks around, follows the wall", "ann", {})), file)
 
 
 def main() -> int:
@@ -262,7 +278,9 @@ def main() -> int:
     live_view_picture(DOCS / "live-view.png")
     evolve_picture(DOCS / "evolve.png")
     reflex_picture(DOCS / "reflex.png")
-    for name in ("run.png", "avoidance-network.png", "simulator.png", "live-view.png", "evolve.png", "reflex.png"):
+    wall_following_picture(DOCS / "wall-following.png")
+    for name in ("run.png", "avoidance-network.png", "simulator.png", "live-view.png", "evolve.png", "reflex.png",
+                 "wall-following.png"):
         print(f"drew docs/{name}")
     return 0
 

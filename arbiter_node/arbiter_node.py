@@ -70,7 +70,10 @@ class ArbiterNode(Node):
                                low=0.0, high=60.0),
                 turn=p.declare("reflex_turn", DEFAULTS.reflex.turn,
                                "least turn of the reflex at full caution, a share of full wheel speed",
-                               low=0.0, high=1.0)))
+                               low=0.0, high=1.0),
+                spot=p.declare("reflex_spot", DEFAULTS.reflex.spot,
+                               "while the direction is held, a command whose forward part is below this "
+                               "share of its turn (a turn on the spot) turns the held way", low=0.0, high=10.0)))
         watchdog = p.declare("watchdog_period", 0.05, "sim s between watchdog checks", above=0.0, high=10.0)
         self.stamped = p.declare("cmd_vel_stamped", False,
                                  "publish geometry_msgs/TwistStamped (the Webots e-puck driver on Jazzy)")

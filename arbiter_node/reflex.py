@@ -18,6 +18,11 @@ d is 0) and held while C' > 0 and for `hold` s of stamps after: without it the b
 avoidance inputs flip the turn from frame to frame in a pocket and the robot, no longer
 pushed forward, would rock there for good; with it the robot turns one way until the way
 is clear, and a pocket's next wall is turned from the same way, so it circles out.
+While the direction is held and the way is clear, a command that turns on the spot
+(|f| < spot |d|) turns the held way too: in a corner the avoidance layer may say "turn
+right" in the very frames in which the caution is 0, and the reflex "turn left" in the
+next, and a robot that obeys both rocks in the corner for the rest of the run.  A command
+that drives on (|f| >= spot |d|) is left as it is.
 """
 from __future__ import annotations
 
@@ -29,6 +34,7 @@ class ReflexConfig:
     enabled: bool = False
     hold: float = 2.0           # s of stamps the turn direction is held after the way is clear
     turn: float = 0.5           # share of full wheel speed the turn has at least, at C' = 1
+    spot: float = 0.2           # |f| below spot |d|: a turn on the spot, held the latched way too
 
 
 class Reflex:
@@ -53,6 +59,9 @@ class Reflex:
                     self._clear_since = t
                 if t - self._clear_since > self.config.hold * 1e9:
                     self.restart()
+                elif abs(f) < self.config.spot * abs(d):
+                    d = self.direction * abs(d)         # a turn on the spot, the held way
+                    return f + d, f - d
             return wheels
         self._clear_since = None
         if self.direction is None:

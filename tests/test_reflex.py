@@ -113,6 +113,38 @@ def test_the_turn_direction_is_held_until_the_way_has_been_clear_for_hold_second
     assert reflex(5 * S + 2, flipped, 1.0)[0] < 0          # a new latch: left, as d says
 
 
+def test_while_held_a_turn_on_the_spot_turns_the_held_way_and_a_drive_is_left_alone():
+    reflex = Reflex(ON)
+    assert reflex(0, (1.0, -1.0), 1.0)[0] > 0               # latched: turning right
+    assert reflex(1 * S // 10, (-1.0, 1.0), 0.0) == (1.0, -1.0)        # clear, held: on the spot, right
+    assert reflex(2 * S // 10, (-0.9, 1.0), 0.0) == pytest.approx((1.0, -0.9))     # f = 0.05 < 0.2 * 0.95: f +- 0.95
+    assert reflex(3 * S // 10, (0.2, 1.0), 0.0) == (0.2, 1.0)          # f = 0.6: driving on, as it is
+    assert reflex(3 * S, (-1.0, 1.0), 0.0) == (-1.0, 1.0)               # released after 2 s clear
+    off = Reflex(ReflexConfig(enabled=True, spot=0.0))
+    off(0, (1.0, -1.0), 1.0)
+    assert off(1 * S // 10, (-1.0, 1.0), 0.0) == (-1.0, 1.0)           # spot 0: never
+
+
+def test_a_robot_in_a_corner_gets_out_instead_of_rocking_between_avoidance_and_reflex():
+    # the avoidance layer says "right" in the frames where the caution is 0, the reflex's
+    # held direction "left" in the others: without the held turn on the spot the robot
+    # rocks in the corner (30 s of 60 stuck); with it it turns out and reaches the target
+    from arbiter_node.arbiter import ArbiterConfig
+    from arbiter_node.fusion import Fusion
+    from epuck_bringup.controllers import AnnController
+    from epuck_bringup.episode import run_fast
+    from epuck_bringup.evaluate import time_stuck
+    from epuck_bringup.families import write_family
+    with tempfile.TemporaryDirectory() as tmp:
+        world = str(write_family(Path(tmp), "behind", 33, 2)[1])
+        runs = {spot: run_fast(world, 1, AnnController(reflex=True, arbiter=ArbiterConfig(
+            fusion=Fusion(seek_weight=0.6), reflex=ReflexConfig(enabled=True, spot=spot))), 60.0)
+            for spot in (0.0, ReflexConfig().spot)}
+    assert not runs[0.0].reached_target and time_stuck(runs[0.0].trajectory) > 20.0
+    held = runs[ReflexConfig().spot]
+    assert held.reached_target and time_stuck(held.trajectory) == 0.0 and held.collisions == 0
+
+
 def test_the_reflex_never_speeds_up_a_robot_backing_up_and_stays_within_unit_wheels():
     reflex = Reflex(ON)
     left, right = reflex(0, (-0.9, -1.0), 1.0)

@@ -139,7 +139,7 @@ class Starter:
 
     The simulator starts paused (`start_paused`), sending its first frame again every 0.2 s;
     the run begins when the monitor has received that frame, the controller nodes are in the graph (someone
-    reads `ps0` and the camera, someone publishes `cmd_vel`), and `sim/pause` answers.  So
+    publishes each layer's suggestion and `cmd_vel`), and `sim/pause` answers.  So
     the recorded trajectory starts at t = 0 and no node misses the first frames.
     """
     WAIT = 30.0                  # wall s before starting anyway, with a warning
@@ -161,10 +161,12 @@ class Starter:
         m, t = self.monitor, self.topics
         ns = m.get_namespace().rstrip("/")
         prefixes = [f"{ns}/{name}/" if name else f"{ns}/" for name in m.robots]
+        # every layer node and the arbiter are up: each publishes its own topic (a reader of
+        # ps0 or of the camera proves little: avoid_node and wander_node both read ps0, seek_node
+        # and wander_node the camera, and a recorder reads everything)
+        outputs = (t.AVOID_SUGGESTION, t.SEEK_SUGGESTION, t.WANDER_SUGGESTION, t.CMD_VEL)
         return (m.last_ns is not None                 # the monitor has the first frame (sent while paused)
-                and all(m.count_subscribers(f"{p}{t.IR['ps0']}") > 0
-                        and m.count_subscribers(f"{p}{t.CAMERA_IMAGE}") > 0
-                        and m.count_publishers(f"{p}{t.CMD_VEL}") > 0 for p in prefixes)
+                and all(m.count_publishers(f"{p}{topic}") > 0 for p in prefixes for topic in outputs)
                 and self.client.service_is_ready()
                 and all(ready() for ready in self.also_ready))
 

@@ -21,10 +21,10 @@ from avoid_node.layer import FRONT, AvoidanceLayer
 from avoid_node.sweep import REFLEX_MEMORY, Sweep
 from epuck_common import epuck
 from seek_node.layer import SeekLayer
+from seek_node.preprocess import DEFAULT_THRESHOLD as V_THRESHOLD, color_weights, parse_color, sector_values
 from wander_node.layer import WanderLayer
 
 from .system import REFLEX, SEEK_WEIGHT
-from seek_node.preprocess import DEFAULT_THRESHOLD as V_THRESHOLD, color_weights, parse_color, sector_values
 
 
 def _layer(cls, network, *args, **kwargs):

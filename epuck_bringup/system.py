@@ -20,6 +20,7 @@ from avoid_node.sweep import REFLEX_MEMORY
 REFLEX = True
 SEEK_WEIGHT = 0.6
 
+
 @dataclass(frozen=True)
 class RunOptions:
     """What a run is asked for: the launcher's options, the in-process runner's arguments."""

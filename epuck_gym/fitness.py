@@ -48,8 +48,11 @@ def _worlds(families: tuple, seed: int, files: tuple):
 
 @lru_cache(maxsize=16)
 def _network(path: str, what: str):
+    from avoid_node.layer import INPUTS as AVOID_INPUTS
     from epuck_common.networks import load_layer_network, packaged
-    sizes = {"avoidance": (6, 2), "seek": (5, 2), "wander": (4, 2)}[what]
+    from seek_node.preprocess import SECTORS
+    from wander_node.layer import INPUTS as WANDER_INPUTS
+    sizes = {"avoidance": (len(AVOID_INPUTS), 2), "seek": (SECTORS, 2), "wander": (len(WANDER_INPUTS), 2)}[what]
     return load_layer_network(path or packaged(what), *sizes, what)
 
 

@@ -22,7 +22,7 @@ from epuck_common.node_main import run_node
 from epuck_common.params import Params
 
 from .arbiter import Arbiter, ArbiterConfig
-from .fusion import Fusion
+from .fusion import MAX_SEEK_WEIGHT, Fusion
 from .reflex import ReflexConfig
 
 DEFAULTS = ArbiterConfig()
@@ -35,7 +35,7 @@ class ArbiterNode(Node):
         p = Params(self)
         fusion = Fusion(
             seek_weight=p.declare("seek_weight", f.seek_weight, "weight of the seek layer (the report's 0.1)",
-                                  low=0.0, high=10.0),
+                                  low=0.0, high=MAX_SEEK_WEIGHT),
             bias=p.declare("bias", f.bias, "added to both wheels: drive straight when both layers are quiet",
                            low=-1.0, high=1.0),
             max_wheel_speed=p.declare("max_wheel_speed", f.max_wheel_speed,

@@ -52,6 +52,7 @@ from epuck_common import epuck
 
 
 MAX_SUGGESTION = 1e6
+MAX_SEEK_WEIGHT = 10.0          # the largest seek_weight the arbiter takes
 
 
 def inhibition(seek: tuple) -> float:

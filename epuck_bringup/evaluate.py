@@ -41,7 +41,7 @@ from safeio import atomic
 
 from .controllers import CONTROLLER_NAMES, make
 from .episode import DEFAULT_BUDGET, Outcome, run_fast, run_fast_robots
-from .system import REFLEX, SEEK_WEIGHT
+from .system import REFLEX, SEEK_WEIGHT, seek_weight_problem
 
 WORLD_TEMPLATE = """\
 # generated for episode {i} of an evaluation with seed {seed}
@@ -291,9 +291,8 @@ def check(args) -> None:
         raise InputError(f"must be at least 1, got {args.seeds}", file="--seeds")
     if args.workers < 1:
         raise InputError(f"must be at least 1, got {args.workers}", file="--workers")
-    if not (math.isfinite(args.seek_weight) and 0.0 <= args.seek_weight <= 10.0):
-        raise InputError(f"must be a number in 0..10 (the arbiter's seek_weight), got {args.seek_weight}",
-                         file="--seek-weight")
+    if seek_weight_problem(args.seek_weight):
+        raise InputError(seek_weight_problem(args.seek_weight), file="--seek-weight")
     if not 1 <= args.robots <= len(ROBOT_TARGETS):
         raise InputError(f"must be in 1..{len(ROBOT_TARGETS)}, got {args.robots}", file="--robots")
     if args.robots > 1 and (args.ros or args.family or args.worlds):

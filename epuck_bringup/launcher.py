@@ -29,7 +29,7 @@ from safeio import atomic
 
 from arbiter_node.fusion import Fusion
 
-from .system import REFLEX, SEEK_WEIGHT, SYSTEM, RunOptions, ros_args
+from .system import REFLEX, SEEK_WEIGHT, SYSTEM, RunOptions, ros_args, seek_weight_problem
 
 RESPAWN_DELAY = 0.5          # wall s before a dead node is started again, doubled at each restart
 MAX_RESPAWNS = 5             # restarts of one node before the launcher gives up
@@ -278,7 +278,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 NAMESPACE = re.compile(r"(/[A-Za-z_][A-Za-z0-9_]*)*/?")
 MIN_RTF, MAX_RTF = 0.01, 1000.0
-MAX_SEEK_WEIGHT = 10.0             # as the arbiter's seek_weight parameter
 
 
 def check_args(args: argparse.Namespace) -> str | None:
@@ -288,8 +287,8 @@ def check_args(args: argparse.Namespace) -> str | None:
         return f"--rtf: must be 0 (as fast as possible) or in {MIN_RTF:g}..{MAX_RTF:g}, got {args.rtf}"
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         return f"--duration: must be a positive number of sim seconds, got {args.duration}"
-    if not (math.isfinite(args.seek_weight) and 0.0 <= args.seek_weight <= MAX_SEEK_WEIGHT):
-        return f"--seek-weight: must be a number in 0..{MAX_SEEK_WEIGHT:g}, got {args.seek_weight}"
+    if seek_weight_problem(args.seek_weight):
+        return f"--seek-weight: {seek_weight_problem(args.seek_weight)}"
     from epuck_sim_node.world import MAX_SEED
     if not 0 <= args.seed <= MAX_SEED:
         return f"--seed: must be in 0..{MAX_SEED}, got {args.seed}"

@@ -21,6 +21,14 @@ REFLEX = True
 SEEK_WEIGHT = 0.6
 
 
+def seek_weight_problem(weight: float) -> str | None:
+    """Why `weight` cannot be the arbiter's seek_weight, or None (launcher and evaluate)."""
+    from arbiter_node.fusion import MAX_SEEK_WEIGHT
+    if math.isfinite(weight) and 0.0 <= weight <= MAX_SEEK_WEIGHT:
+        return None
+    return f"must be a number in 0..{MAX_SEEK_WEIGHT:g} (the arbiter's seek_weight), got {weight}"
+
+
 @dataclass(frozen=True)
 class RunOptions:
     """What a run is asked for: the launcher's options, the in-process runner's arguments."""

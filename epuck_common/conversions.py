@@ -23,10 +23,15 @@ def yaw_quaternion(yaw: float) -> Quaternion:
     return q
 
 
+def yaw_zw(yaw: float) -> tuple[float, float]:
+    """(z, w) of the quaternion of a rotation about z (x = y = 0)."""
+    return math.sin(yaw / 2), math.cos(yaw / 2)
+
+
 def set_yaw(q: Quaternion, yaw: float) -> None:
     """Write a rotation about z into an existing quaternion (no new message object)."""
     q.x = q.y = 0.0
-    q.z, q.w = math.sin(yaw / 2), math.cos(yaw / 2)
+    q.z, q.w = yaw_zw(yaw)
 
 
 def quaternion_yaw(q: Quaternion) -> float:

@@ -20,9 +20,10 @@ from std_msgs.msg import Bool, Float64, UInt32
 from std_srvs.srv import SetBool, Trigger
 
 from epuck_common import epuck, frames, qos, topics
-from epuck_common.conversions import set_yaw, stamp, stamp_ns
+from epuck_common.conversions import stamp, stamp_ns, yaw_zw
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
+from epuck_common.wire import WireMessage
 
 from . import topdown
 from .simulation import Simulation
@@ -74,7 +75,6 @@ class EpuckSimNode(Node):
         self.sim = Simulation(self.config, self.seed, self.settings, StepperConfig(
             lockstep=self.lockstep, lockstep_timeout=self.lockstep_timeout, resend_period=LOCKSTEP_RESEND,
             cmd_timeout=self.cmd_timeout))
-        self._clock_msg = ClockMsg()
         self._make_endpoints(stamped)
         self._last_topdown_ns = -10**18
         self.paused = start_paused
@@ -93,6 +93,9 @@ class EpuckSimNode(Node):
     def _make_endpoints(self, stamped: bool) -> None:
         self.pub_clock = self.create_publisher(ClockMsg, topics.CLOCK, qos.CLOCK,
                                                event_callbacks=qos.no_event_handlers_pub())
+        self._clock_wire = WireMessage(ClockMsg(), {"clock": ("clock", "iI")})
+        self._set_clock = self._clock_wire.slot("clock")
+        self._clock_bytes = self._clock_wire.bytes()
         self.pub_topdown = self.create_publisher(Image, topics.SIM_TOPDOWN, qos.RELIABLE,
                                                  event_callbacks=qos.no_event_handlers_pub())
         self.stamped = stamped
@@ -175,22 +178,23 @@ class EpuckSimNode(Node):
 
     def _resend(self) -> None:
         """The last frame again, same stamp and data (no new noise is drawn)."""
-        self.pub_clock.publish(self._clock_msg)
+        self.pub_clock.publish(self._clock_bytes)
         for io in self.robots:
             io.publish()
         self.sim.stepper.resent(time.monotonic())
 
     def _publish_frame(self) -> None:
-        now = stamp(self.world.time_ns)
-        self._clock_msg.clock = now
-        self.pub_clock.publish(self._clock_msg)
+        now = divmod(self.world.time_ns, 1_000_000_000)        # (sec, nanosec)
+        self._set_clock(*now)
+        self._clock_bytes = self._clock_wire.bytes()
+        self.pub_clock.publish(self._clock_bytes)
         for io, frame in zip(self.robots, self.sim.frames()):
             io.write(frame, now)
             io.publish()
         if (self.topdown_period > 0 and self.world.time_ns - self._last_topdown_ns >= self.topdown_period * 1e9
                 and self.pub_topdown.get_subscription_count() > 0):
             self._last_topdown_ns = self.world.time_ns
-            self.pub_topdown.publish(self._topdown(now))
+            self.pub_topdown.publish(self._topdown(stamp(self.world.time_ns)))
         self.sim.stepper.frame_sent(time.monotonic())
 
     # ---- messages --------------------------------------------------------------------
@@ -205,9 +209,9 @@ class EpuckSimNode(Node):
 
 
 class RobotIO:
-    """One robot's topics on the simulator node, and its frame's messages, built once: each
-    frame only writes its values into them (rclpy serialises at publish, so reuse is safe;
-    a resend sends the same frame again).
+    """One robot's topics on the simulator node, and its frame's messages, built once and
+    kept serialized (`WireMessage`): each frame only writes its numbers into them, and a
+    resend sends the same bytes again.
 
     A robot with a name has its topics under it (`epuck1/ps0`, `epuck1/cmd_vel`, ...) and
     its frame ids prefixed (`epuck1/base_link`); the one robot of a world without
@@ -217,51 +221,66 @@ class RobotIO:
     def __init__(self, node: EpuckSimNode, index: int, name: str, stamped: bool) -> None:
         self.node, self.index, self.name = node, index, name
         prefix = f"{name}/" if name else ""
-
-        def pub(msg_type, topic):
-            return node.create_publisher(msg_type, prefix + topic, qos.RELIABLE,
-                                         event_callbacks=qos.no_event_handlers_pub())
-
-        def with_frame(msg, frame_id: str):
-            msg.header.frame_id = prefix + frame_id if frame_id != frames.WORLD else frame_id
-            return msg
         self.cmd_topic = prefix + topics.CMD_VEL
         node.create_subscription(TwistStamped if stamped else Twist, self.cmd_topic,
                                  lambda msg: node._on_cmd(msg, index), qos.RELIABLE)
-        ranges = [with_frame(Range(radiation_type=Range.INFRARED, field_of_view=epuck.IR_APERTURE,
-                                   min_range=float(epuck.IR_TABLE_DISTANCE[0]), max_range=epuck.IR_MAX_RANGE),
-                             frames.ir(n)) for n in epuck.IR_NAMES]
-        self.ranges = list(zip([pub(Range, topics.IR[n]) for n in epuck.IR_NAMES], ranges))
-        self.image = with_frame(Image(height=epuck.CAMERA_HEIGHT, width=epuck.CAMERA_WIDTH, encoding="rgb8",
-                                      is_bigendian=0, step=3 * epuck.CAMERA_WIDTH), frames.CAMERA)
-        self.info = with_frame(camera_info(node.world.camera), frames.CAMERA)
-        self.odom = with_frame(Odometry(child_frame_id=prefix + frames.BASE_LINK), frames.ODOM)
-        self.truth = with_frame(Odometry(child_frame_id=prefix + frames.BASE_LINK), frames.WORLD)
-        self.collisions, self.distance, self.reached = UInt32(), Float64(), Bool()
-        self.messages = self.ranges + [
-            (pub(Image, topics.CAMERA_IMAGE), self.image), (pub(CameraInfo, topics.CAMERA_INFO), self.info),
-            (pub(Odometry, topics.ODOM), self.odom), (pub(Odometry, topics.SIM_GROUND_TRUTH), self.truth),
-            (pub(UInt32, topics.SIM_COLLISIONS), self.collisions),
-            (pub(Float64, topics.SIM_TARGET_DISTANCE), self.distance),
-            (pub(Bool, topics.SIM_TARGET_REACHED), self.reached)]
+        self.messages: list[tuple[object, WireMessage]] = []
 
-    def write(self, f, now) -> None:
-        """This frame's values into the messages."""
+        def wire(msg, topic: str, frame_id: str | None, **fields) -> WireMessage:
+            """msg's publisher on topic, its frame id set, the message kept serialized."""
+            if frame_id is not None:
+                msg.header.frame_id = frame_id if frame_id == frames.WORLD else prefix + frame_id
+                fields["stamp"] = ("header.stamp", "iI")
+            tpl = WireMessage(msg, fields)
+            pub = node.create_publisher(type(msg), prefix + topic, qos.RELIABLE,
+                                        event_callbacks=qos.no_event_handlers_pub())
+            self.messages.append((pub, tpl))
+            return tpl
+
+        self.ranges = [wire(Range(radiation_type=Range.INFRARED, field_of_view=epuck.IR_APERTURE,
+                                  min_range=float(epuck.IR_TABLE_DISTANCE[0]), max_range=epuck.IR_MAX_RANGE),
+                            topics.IR[n], frames.ir(n), range=("range", "f")) for n in epuck.IR_NAMES]
+        n_bytes = 3 * epuck.CAMERA_WIDTH * epuck.CAMERA_HEIGHT
+        image = wire(Image(height=epuck.CAMERA_HEIGHT, width=epuck.CAMERA_WIDTH, encoding="rgb8", is_bigendian=0,
+                           step=3 * epuck.CAMERA_WIDTH, data=bytes(n_bytes)),
+                     topics.CAMERA_IMAGE, frames.CAMERA, data=("data", f"{n_bytes}s"))
+        info = wire(camera_info(node.world.camera), topics.CAMERA_INFO, frames.CAMERA)
+        odom_fields = dict(xy=("pose.pose.position.x", "dd"), zw=("pose.pose.orientation.z", "dd"),
+                           vx=("twist.twist.linear.x", "d"), wz=("twist.twist.angular.z", "d"))
+        odom = wire(Odometry(child_frame_id=prefix + frames.BASE_LINK), topics.ODOM, frames.ODOM, **odom_fields)
+        truth = wire(Odometry(child_frame_id=prefix + frames.BASE_LINK), topics.SIM_GROUND_TRUTH, frames.WORLD,
+                     **{**odom_fields, "vx": ("twist.twist.linear.x", "dd")})
+        collisions = wire(UInt32(), topics.SIM_COLLISIONS, None, data=("data", "I"))
+        distance = wire(Float64(), topics.SIM_TARGET_DISTANCE, None, data=("data", "d"))
+        reached = wire(Bool(), topics.SIM_TARGET_REACHED, None, data=("data", "?"))
+        self._stamps = [tpl.slot("stamp") for _, tpl in self.messages if "stamp" in tpl]
+        self._ranges = [tpl.slot("range") for tpl in self.ranges]
+        self._image = image.slot("data")
+        self._odom = [odom.slot(k) for k in ("xy", "zw", "vx", "wz")]
+        self._truth = [truth.slot(k) for k in ("xy", "zw", "vx", "wz")]
+        self._collisions, self._distance, self._reached = (m.slot("data") for m in (collisions, distance, reached))
+        self._frame: list[bytes] = []
+
+    def write(self, f, now: tuple[int, int]) -> None:
+        """This frame's values into the messages; `now` is (sec, nanosec)."""
         robot = self.node.world.robots[self.index]
-        for (_, msg), r in zip(self.ranges, f.ir.range.tolist()):
-            msg.header.stamp = now
-            msg.range = r
-        self.image.header.stamp = self.info.header.stamp = now
-        self.image.data = f.image.tobytes()
-        odometry(self.odom, robot, now)
-        ground_truth(self.truth, robot, now)
-        self.collisions.data = robot.collisions
-        self.distance.data = f.target_distance
-        self.reached.data = f.target_reached
+        for set_stamp in self._stamps:
+            set_stamp(*now)
+        for set_range, r in zip(self._ranges, f.ir.range.tolist()):
+            set_range(r)
+        self._image(f.image.tobytes())
+        for slot, values in zip(self._odom, odometry(robot)):
+            slot(*values)
+        for slot, values in zip(self._truth, ground_truth(robot)):
+            slot(*values)
+        self._collisions(robot.collisions)
+        self._distance(f.target_distance)
+        self._reached(f.target_reached)
+        self._frame = [tpl.bytes() for _, tpl in self.messages]
 
     def publish(self) -> None:
-        for pub, msg in self.messages:
-            pub.publish(msg)
+        for (pub, _), data in zip(self.messages, self._frame):
+            pub.publish(data)
 
 
 def camera_info(cam) -> CameraInfo:
@@ -276,25 +295,22 @@ def camera_info(cam) -> CameraInfo:
     return info
 
 
-def odometry(msg: Odometry, robot, now) -> None:
-    # REP 105: the odom frame starts where the robot started (Robot.odometry_pose).
+def odometry(robot) -> tuple[tuple[float, ...], ...]:
+    """(x, y), (qz, qw), (v,), (omega,) of the wheel odometry.  REP 105: the odom frame
+    starts where the robot started (Robot.odometry_pose)."""
     th0, th = robot.spec.pose[2], robot.odom[2]
-    msg.header.stamp = now
-    msg.pose.pose.position.x, msg.pose.pose.position.y, _ = robot.odometry_pose()
-    set_yaw(msg.pose.pose.orientation, th - th0)
-    msg.twist.twist.linear.x, msg.twist.twist.angular.z = robot.odom_twist
+    x, y, _ = robot.odometry_pose()
+    v, omega = robot.odom_twist
+    return (x, y), yaw_zw(th - th0), (v,), (omega,)
 
 
-def ground_truth(msg: Odometry, robot, now) -> None:
+def ground_truth(robot) -> tuple[tuple[float, ...], ...]:
+    """(x, y), (qz, qw), (vx, vy), (omega,) of the true pose, the twist in the child frame
+    (body axes), as nav_msgs/Odometry specifies."""
     x, y, th = robot.pose
     vx, vy, wz = robot.velocity
-    msg.header.stamp = now
-    msg.pose.pose.position.x, msg.pose.pose.position.y = x, y
-    set_yaw(msg.pose.pose.orientation, th)
-    # twist in the child frame (body axes), as nav_msgs/Odometry specifies
-    msg.twist.twist.linear.x = math.cos(th) * vx + math.sin(th) * vy
-    msg.twist.twist.linear.y = -math.sin(th) * vx + math.cos(th) * vy
-    msg.twist.twist.angular.z = wz
+    c, s = math.cos(th), math.sin(th)
+    return (x, y), yaw_zw(th), (c * vx + s * vy, -s * vx + c * vy), (wz,)
 
 
 def main(args=None) -> int:

@@ -264,3 +264,79 @@ def test_bad_world_file_is_one_line_and_exit_2(tmp_path):
     assert r.returncode == 2
     assert r.stderr.strip() == (f"error: {bad}:2: blocks.0.color: unknown colour 'grean' (did you mean 'green'?); "
                                 f"give a name or [r, g, b] in 0..1")
+
+
+def test_every_published_message_is_the_frame_built_field_by_field(add_node, wait_until, tmp_path):
+    """The node keeps its messages serialized and rewrites their numbers in place; what
+    arrives must be the message built the plain way from the same frame and world state."""
+    from rclpy.serialization import deserialize_message, serialize_message
+    from std_msgs.msg import Bool, Float64, UInt32
+
+    from epuck_common.conversions import stamp, yaw_quaternion
+    world = tmp_path / "near.yml"           # a block 3 cm in front: finite ranges on ps0, ps7
+    world.write_text("arena: {width: 1.0, height: 1.0}\nblocks:\n"
+                     "  - {name: green, pose: [0.1, 0.0, 0.3], size: [0.08, 0.08], color: green}\n"
+                     "robot: {pose: [0.0, 0.0, 0.2]}\ntarget: green\n")
+    s = sim(add_node, world=str(world), lockstep=True, free_run=False, lockstep_timeout=30.0)
+    sent = []
+    frames_of = s.sim.frames
+    s.sim.frames = lambda: sent.append(frames_of()[0]) or [sent[-1]]
+    probe = add_node("probe")
+    cmd = probe.create_publisher(Twist, "cmd_vel", qos.RELIABLE)
+    types = {f"ps{i}": Range for i in range(8)}
+    types.update({"camera/image_raw": Image, "camera/camera_info": CameraInfo, "odom": Odometry,
+                  "sim/ground_truth": Odometry, "sim/collisions": UInt32, "sim/target_distance": Float64,
+                  "sim/target_reached": Bool, "clock": Clock})
+    got = {}
+    for topic, t in types.items():
+        probe.create_subscription(t, topic, lambda m, topic=topic: got.__setitem__(topic, m),
+                                  qos.CLOCK if topic == "clock" else qos.SENSOR_SUBSCRIBE)
+    twist = Twist()
+    twist.linear.x, twist.angular.z = -0.02, 0.7
+    for k in range(1, 4):                   # answer three frames, then the sim waits at t = 3 x 64 ms
+        wait_until(lambda: len(got) == len(types) and got["clock"].clock.nanosec == (k - 1) * 64_000_000,
+                   timeout=10.0)
+        cmd.publish(twist)
+    now_ns = 3 * 64_000_000
+    wait_until(lambda: all(stamp_of(m) in (now_ns, None) for m in got.values()), timeout=10.0)
+    f, robot = sent[-1], s.world.robots[0]
+    assert f.time_ns == now_ns and s.world.time_ns == now_ns
+    now = stamp(now_ns)
+
+    def expect(msg, frame_id=None):
+        if frame_id is not None:
+            msg.header.stamp, msg.header.frame_id = now, frame_id
+        return deserialize_message(serialize_message(msg), type(msg))     # float32 fields rounded
+    for i, r in enumerate(f.ir.range.tolist()):
+        want = expect(Range(radiation_type=Range.INFRARED, field_of_view=epuck.IR_APERTURE,
+                            min_range=float(epuck.IR_TABLE_DISTANCE[0]), max_range=epuck.IR_MAX_RANGE, range=r),
+                      f"ps{i}")
+        assert got[f"ps{i}"] == want
+    assert math.isfinite(got["ps0"].range)
+    assert got["camera/image_raw"] == expect(Image(height=39, width=52, encoding="rgb8", step=156,
+                                                   data=f.image.tobytes()), "camera")
+    assert got["camera/camera_info"].header.stamp == now and got["camera/camera_info"].header.frame_id == "camera"
+    odom = Odometry(child_frame_id="base_link")
+    odom.pose.pose.position.x, odom.pose.pose.position.y, _ = robot.odometry_pose()
+    odom.pose.pose.orientation = yaw_quaternion(robot.odom[2] - robot.spec.pose[2])
+    odom.twist.twist.linear.x, odom.twist.twist.angular.z = robot.odom_twist
+    assert got["odom"] == expect(odom, "odom")
+    assert odom.twist.twist.angular.z == pytest.approx(0.7, abs=1e-6)
+    x, y, th = robot.pose
+    vx, vy, wz = robot.velocity
+    truth = Odometry(child_frame_id="base_link")
+    truth.pose.pose.position.x, truth.pose.pose.position.y = x, y
+    truth.pose.pose.orientation = yaw_quaternion(th)
+    truth.twist.twist.linear.x = math.cos(th) * vx + math.sin(th) * vy
+    truth.twist.twist.linear.y = -math.sin(th) * vx + math.cos(th) * vy
+    truth.twist.twist.angular.z = wz
+    assert got["sim/ground_truth"] == expect(truth, "world")
+    # the three without a header: wait for this frame's (they may trail the stamped ones)
+    want = {"sim/collisions": robot.collisions, "sim/target_distance": f.target_distance,
+            "sim/target_reached": f.target_reached}
+    wait_until(lambda: all(got[k].data == v for k, v in want.items()), timeout=5.0)
+
+
+def stamp_of(msg):
+    t = msg.clock if isinstance(msg, Clock) else getattr(getattr(msg, "header", None), "stamp", None)
+    return None if t is None else t.sec * 10**9 + t.nanosec

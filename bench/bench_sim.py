@@ -27,13 +27,17 @@ import results  # noqa: E402
 STEPS = 1500
 
 
-def rtf(fn, steps=STEPS, period=epuck.CONTROL_PERIOD) -> float:
-    best = float("inf")
-    for _ in range(3):
-        t0 = time.perf_counter()
-        fn(steps)
-        best = min(best, time.perf_counter() - t0)
-    return steps * period / best
+def rtf_of(loops: dict, rounds: int = 5, steps: int = STEPS, period: float = epuck.CONTROL_PERIOD) -> dict:
+    """Best real-time factor of each loop over `rounds` rounds, the loops taking turns within
+    a round: on a shared machine a burst of other work then slows one round of every loop,
+    not every round of one."""
+    best = {name: float("inf") for name in loops}
+    for _ in range(rounds):
+        for name, fn in loops.items():
+            t0 = time.perf_counter()
+            fn(steps)
+            best[name] = min(best[name], time.perf_counter() - t0)
+    return {name: steps * period / wall for name, wall in best.items()}
 
 
 def world_loop(camera: bool):
@@ -111,15 +115,13 @@ def irsim_loop():
 
 
 def main() -> None:
-    results_of = {
-        "world, IR only": rtf(world_loop(camera=False)),
-        "world, IR + camera": rtf(world_loop(camera=True)),
-        "node, all topics": rtf(node_loop),
-    }
+    loops = {"world, IR only": world_loop(camera=False), "world, IR + camera": world_loop(camera=True),
+             "node, all topics": node_loop}
     peer = irsim_loop()
     if peer is not None:
-        results_of["ir-sim 2-D lidar (peer)"] = rtf(peer)
-    print(f"{STEPS} control steps of {epuck.CONTROL_PERIOD * 1e3:.0f} ms, best of 3")
+        loops["ir-sim 2-D lidar (peer)"] = peer
+    results_of = rtf_of(loops)
+    print(f"{STEPS} control steps of {epuck.CONTROL_PERIOD * 1e3:.0f} ms, best of 5 rounds taken in turns")
     print(f"{'what':<26} {'real-time factor':>17} {'vs ir-sim':>10}")
     base = results_of.get("ir-sim 2-D lidar (peer)")
     for name, value in results_of.items():

@@ -127,3 +127,20 @@ class WireMessage:
     def bytes(self) -> bytes:
         """The message as it stands, serialized: what `publish` takes."""
         return bytes(self._buf)
+
+
+def shared_slot(messages: list[WireMessage], name: str) -> Callable[..., None]:
+    """A writer of one value into field `name` of several messages (a frame's stamp in
+    every message of the frame): packed once, copied into each."""
+    formats = {m._offsets[name][0].format for m in messages}
+    if len(formats) != 1:
+        raise ValueError(f"{name}: the messages disagree on its format ({sorted(formats)})")
+    pack = messages[0]._offsets[name][0].pack
+    places = [(m._buf, m._offsets[name][1]) for m in messages]
+
+    def write(*values) -> None:
+        data = pack(*values)
+        n = len(data)
+        for buf, at in places:
+            buf[at:at + n] = data
+    return write

@@ -21,8 +21,9 @@ from epuck_common import epuck
 
 
 def to_uint8(rgb: np.ndarray) -> np.ndarray:
-    """0..1 floats -> 0..255 uint8, rounded to the nearest."""
-    return np.clip(np.rint(rgb * 255.0), 0, 255).astype(np.uint8)
+    """0..1 floats -> 0..255 uint8, rounded to the nearest (np.clip's Python wrapper costs
+    more than the two ufuncs on a palette this small)."""
+    return np.minimum(np.maximum(np.rint(rgb * 255.0), 0.0), 255.0).astype(np.uint8)
 
 
 @dataclass(frozen=True)
@@ -52,14 +53,16 @@ class CameraModel:
         """The image (height, width, 3) in 0..1 floats, or (`as_float` false) as uint8
         0..255, converted once per palette entry instead of once per pixel.
 
-        depth (width,): depth of the hit along the optical axis, inf where nothing was hit;
-        top (width,): height of the object hit (m); color (width, 3): its colour.
+        depth (width,): depth of the hit along the optical axis, at least CAMERA_NEAR, inf
+        where nothing was hit; top (width,): height of the object hit (m); color (width, 3):
+        its colour (top and color of a column that hit nothing are not used).
         """
         cy = self.height / 2
         f = self.focal_px
-        with np.errstate(divide="ignore", invalid="ignore"):
-            row_top = np.where(np.isfinite(depth), cy - f * (top - self.z) / depth, cy)
-            row_bottom = np.where(np.isfinite(depth), cy + f * self.z / depth, cy)
+        # depth >= CAMERA_NEAR where something was hit and inf elsewhere, so a column that
+        # sees nothing gets row_top = row_bottom = cy (no object rows) without a test.
+        row_top = cy - f * (top - self.z) / depth
+        row_bottom = cy + f * self.z / depth
         rows = self._row_centres                                      # (height, 1)
         # Each pixel indexes a palette: 0 background, 1 floor, 2 + c the object of column c
         # (one 2-D index and one take: much cheaper than broadcasting over the RGB axis).

@@ -21,6 +21,7 @@ class PolygonCaster:
         self.shapes = shapes
         self._moving = any(s.body.body_type != pymunk.Body.STATIC for s in shapes)
         self._p, self._e, self._owner = self._edges()
+        self._rows: dict[int, np.ndarray] = {}       # np.arange(n) per number of rays
 
     def _edges(self):
         """(E, 2) edge starts, (E, 2) edge vectors, (E,) index of the shape of each edge."""
@@ -33,7 +34,12 @@ class PolygonCaster:
                 p.append((a.x, a.y))
                 e.append((b.x - a.x, b.y - a.y))
                 owner.append(k)
-        return np.array(p), np.array(e), np.array(owner)
+        p, e = np.array(p).reshape(-1, 2), np.array(e).reshape(-1, 2)
+        # r x e = r . (e_y, -e_x): the cross products of every ray with every edge are one
+        # matrix product (2, E) with the rays' directions, beside r x q in the same product.
+        self._cross = np.empty((2, 2 * len(p)))
+        self._cross[0, :len(p)], self._cross[1, :len(p)] = e[:, 1], -e[:, 0]
+        return p, e, np.array(owner, dtype=int)
 
     def refresh(self) -> None:
         """Re-read the edges when some shape can move (a pushed block)."""
@@ -45,18 +51,29 @@ class PolygonCaster:
 
         Returns (distance (n,), inf where nothing within length; shape index (n,), -1 there).
         """
-        r = np.stack([np.cos(angles), np.sin(angles)], axis=1)          # (n, 2)
-        q = self._p - np.asarray(origin)                               # (E, 2)
-        e = self._e                                                    # (E, 2)
-        denom = r[:, 0:1] * e[None, :, 1] - r[:, 1:2] * e[None, :, 0]  # (n, E): r x e
+        r = np.empty((len(angles), 2))                                 # (n, 2) unit directions
+        np.cos(angles, out=r[:, 0])
+        np.sin(angles, out=r[:, 1])
+        q = self._p - origin                                           # (E, 2) origin -> edge start
+        e, n_edges = self._e, len(self._p)
+        cross = self._cross
+        cross[0, n_edges:], cross[1, n_edges:] = -q[:, 1], q[:, 0]       # r x q = r . (-q_y, q_x)
+        rx = r @ cross                                                 # (n, 2E): r x e, r x q
+        denom, qxr = rx[:, :n_edges], rx[:, n_edges:]
         qxe = q[:, 0] * e[:, 1] - q[:, 1] * e[:, 0]                    # (E,)
-        qxr = q[None, :, 0] * r[:, 1:2] - q[None, :, 1] * r[:, 0:1]    # (n, E)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = qxe[None, :] / denom
-            u = qxr / denom
-        ok = (t >= 0) & (u >= 0) & (u <= 1) & (t <= length) & (denom != 0)
-        t = np.where(ok, t, np.inf)
-        first = np.argmin(t, axis=1)
-        dist = t[np.arange(len(angles)), first]
-        owner = np.where(np.isfinite(dist), self._owner[first], -1)
+        with np.errstate(divide="ignore", invalid="ignore"):           # rays parallel to an edge
+            inv = 1.0 / denom
+        t = qxe * inv
+        u = qxr * inv
+        # NaN (parallel) fails every comparison, so it is never a hit.
+        t = np.where((t >= 0) & (u >= 0) & (u <= 1), t, np.inf)
+        first = t.argmin(axis=1)
+        rows = self._rows.get(len(angles))
+        if rows is None:
+            rows = self._rows[len(angles)] = np.arange(len(angles))
+        dist = t[rows, first]
+        missed = dist > length                                         # inf too
+        dist[missed] = np.inf
+        owner = self._owner[first]
+        owner[missed] = -1
         return dist, owner

@@ -23,7 +23,7 @@ from epuck_common import epuck, frames, qos, topics
 from epuck_common.conversions import stamp, stamp_ns, yaw_zw
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
-from epuck_common.wire import WireMessage
+from epuck_common.wire import WireMessage, shared_slot
 
 from . import topdown
 from .simulation import Simulation
@@ -253,7 +253,7 @@ class RobotIO:
         collisions = wire(UInt32(), topics.SIM_COLLISIONS, None, data=("data", "I"))
         distance = wire(Float64(), topics.SIM_TARGET_DISTANCE, None, data=("data", "d"))
         reached = wire(Bool(), topics.SIM_TARGET_REACHED, None, data=("data", "?"))
-        self._stamps = [tpl.slot("stamp") for _, tpl in self.messages if "stamp" in tpl]
+        self._stamp = shared_slot([tpl for _, tpl in self.messages if "stamp" in tpl], "stamp")
         self._ranges = [tpl.slot("range") for tpl in self.ranges]
         self._image = image.slot("data")
         self._odom = [odom.slot(k) for k in ("xy", "zw", "vx", "wz")]
@@ -264,8 +264,7 @@ class RobotIO:
     def write(self, f, now: tuple[int, int]) -> None:
         """This frame's values into the messages; `now` is (sec, nanosec)."""
         robot = self.node.world.robots[self.index]
-        for set_stamp in self._stamps:
-            set_stamp(*now)
+        self._stamp(*now)
         for set_range, r in zip(self._ranges, f.ir.range.tolist()):
             set_range(r)
         self._image(f.image.tobytes())

@@ -145,7 +145,8 @@ class Robot:
 
     def set_wheel_speeds(self, left: float, right: float) -> None:
         m = epuck.MAX_WHEEL_SPEED
-        self.wheels = np.clip(np.array([left, right], dtype=float), -m, m)
+        # min/max, not np.clip (a tenth of the cost for two numbers); NaN stays NaN as in np.clip
+        self.wheels = np.array([min(max(float(left), -m), m), min(max(float(right), -m), m)])
 
     def odometry_pose(self) -> tuple[float, float, float]:
         """(x, y, yaw) of the wheel odometry as the `odom` topic carries it: REP 105, the odom
@@ -370,7 +371,7 @@ class World:
             raw = raw * np.where(np.isfinite(dist), 0.2 + 0.8 * red, 1.0)
         if self.settings.ir_noise:
             raw = raw * (1.0 + epuck.ir_noise_fraction(d) * self.rng.standard_normal(raw.shape))
-        raw = np.clip(raw, 0.0, epuck.IR_TABLE_RAW[0])
+        raw = np.minimum(np.maximum(raw, 0.0), epuck.IR_TABLE_RAW[0])
         # The Webots driver's range: the noisy raw value read back through the table;
         # +inf where nothing is within range (REP 117).  In float32, as sensor_msgs/Range
         # carries it: every consumer sees the same value, in a message or not.
@@ -385,12 +386,12 @@ class World:
         dist, owner = self._caster.cast(origin, th + self._angles, self._camera_reach)
         if len(self.robots) > 1:
             dist, owner = self._other_robots(robot, origin, th + self._angles, dist, owner)
-        hit = owner >= 0
-        top = np.where(hit, self._heights[owner], 0.0)
-        color = np.where(hit[:, None], self._colors[owner], 0.0)
+        # Where nothing was hit (owner -1, dist inf) top and color are whatever index -1
+        # gives: the image does not use them there (depth is inf).
+        top = self._heights[owner]
         depth = np.maximum(dist * self._cos_angles, epuck.CAMERA_NEAR)
         # A little distance shading so that faces read as solid objects.
-        color *= (1.0 - 0.3 * np.minimum(np.where(hit, dist, 0.0) / 1.5, 1.0))[:, None]
+        color = self._colors[owner] * (1.0 - 0.3 * np.minimum(dist / 1.5, 1.0))[:, None]
         if not (self.settings.camera_noise and self.config.camera_noise > 0):
             return self.camera.render(depth, top, color, self._floor, self._background, as_float=False)
         img = self.camera.render(depth, top, color, self._floor, self._background)

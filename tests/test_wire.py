@@ -10,7 +10,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Image, Range
 from std_msgs.msg import Bool, Float64, UInt32
 
-from epuck_common.wire import WireMessage
+from epuck_common.wire import WireMessage, shared_slot
 
 
 def same(tpl, msg):
@@ -90,3 +90,16 @@ def test_a_field_that_cannot_be_found_is_refused():
         WireMessage(img, {"data": ("data", "12s")})
     with pytest.raises(ValueError, match="no sentinel"):
         WireMessage(UInt32(), {"data": ("data", "H")})
+
+
+def test_one_stamp_into_several_messages():
+    msgs = [Range(), Image(data=bytes(12)), Odometry()]
+    for m, frame_id in zip(msgs, ["ps0", "camera", "odom"]):
+        m.header.frame_id = frame_id
+    tpls = [WireMessage(m, {"stamp": ("header.stamp", "iI")}) for m in msgs]
+    shared_slot(tpls, "stamp")(5, 123_456_789)
+    for m, tpl in zip(msgs, tpls):
+        m.header.stamp.sec, m.header.stamp.nanosec = 5, 123_456_789
+        assert same(tpl, m)
+    with pytest.raises(ValueError, match="disagree"):
+        shared_slot([WireMessage(Float64(), {"x": ("data", "d")}), WireMessage(UInt32(), {"x": ("data", "I")})], "x")

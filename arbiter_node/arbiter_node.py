@@ -17,9 +17,10 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from epuck_common import epuck, qos, suggestion, topics
-from epuck_common.conversions import stamp, stamp_ns
+from epuck_common.conversions import stamp_ns
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
+from epuck_common.wire import WireMessage
 
 from .arbiter import Arbiter, ArbiterConfig
 from .fusion import MAX_SEEK_WEIGHT, Fusion
@@ -79,10 +80,17 @@ class ArbiterNode(Node):
                                  "publish geometry_msgs/TwistStamped (the Webots e-puck driver on Jazzy)")
         p.done()
         self.arbiter = Arbiter(config, log=self._log)
-        # the last frame's command: (stamp ns, message, how many subscribers had matched)
+        # the last frame's command: (stamp ns, serialized message, how many subscribers had matched)
         self._answer: tuple[int, object, int] | None = None
         self.pub = self.create_publisher(TwistStamped if self.stamped else Twist, topics.CMD_VEL, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
+        # the command kept serialized (epuck_common/wire.py): each frame packs its numbers in place
+        twist = "twist." if self.stamped else ""
+        self._cmd = WireMessage(TwistStamped() if self.stamped else Twist(),
+                                {"v": (twist + "linear.x", "d"), "omega": (twist + "angular.z", "d"),
+                                 **({"stamp": ("header.stamp", "iI")} if self.stamped else {})})
+        self._cmd_v, self._cmd_omega = self._cmd.slot("v"), self._cmd.slot("omega")
+        self._cmd_stamp = self._cmd.slot("stamp") if self.stamped else None
         self.create_subscription(JointState, topics.AVOID_SUGGESTION, self._on_avoid, qos.RELIABLE)
         self.create_subscription(JointState, topics.SEEK_SUGGESTION, self._on_seek, qos.RELIABLE)
         if config.wander:
@@ -150,12 +158,10 @@ class ArbiterNode(Node):
         if command is None:
             return
         if self.stamped:
-            msg = TwistStamped()
-            msg.header.stamp = stamp(t)
-            twist = msg.twist
-        else:
-            msg = twist = Twist()
-        twist.linear.x, twist.angular.z = float(command[0]), float(command[1])
+            self._cmd_stamp(*divmod(t, 1_000_000_000))
+        self._cmd_v(float(command[0]))
+        self._cmd_omega(float(command[1]))
+        msg = self._cmd.bytes()
         self.pub.publish(msg)
         if frame:
             self._answer = (t, msg, self.pub.get_subscription_count())

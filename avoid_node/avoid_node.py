@@ -54,6 +54,7 @@ class AvoidNode(Node):
         # a frame: the six ranges of one stamp, and with memory the odometry of that stamp
         self.odom = sweep.memory > 0.0
         self.frames = RangeFrame(self, INPUTS, (ODOM,) if self.odom else (), self._on_frame)
+        self.writer = suggestion.Writer(caution=True)
         self.pub = self.create_publisher(JointState, topics.AVOID_SUGGESTION, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
         if self.odom:
@@ -77,7 +78,7 @@ class AvoidNode(Node):
         except ValueError as err:
             self.get_logger().warn(f"no suggestion for this frame: {err}", throttle_duration_sec=2.0)
             return
-        self.pub.publish(suggestion.make(stamp, left, right, caution=caution))
+        self.pub.publish(self.writer.serialized(stamp, left, right, caution))
 
 
 def main(args=None) -> int:

@@ -19,7 +19,8 @@ def binary_inputs(ranges: np.ndarray, threshold: float = DEFAULT_THRESHOLD) -> n
     ranges = np.asarray(ranges, dtype=float)
     if np.isnan(ranges).any():
         raise ValueError("NaN range")
-    finite = np.clip(np.where(np.isfinite(ranges), ranges, epuck.IR_MAX_RANGE), 0.0, epuck.IR_MAX_RANGE)
-    raw = epuck.ir_raw(finite)
-    near = np.where(np.isposinf(ranges), False, np.where(np.isneginf(ranges), True, raw > threshold))
-    return near.astype(float)
+    # +inf (nothing in range) is 0 and -inf (too close) 1 whatever the threshold; finite
+    # ranges outside the table read as its ends (np.interp clamps by itself).
+    raw = epuck.ir_raw(np.where(ranges == -np.inf, 0.0, np.minimum(ranges, epuck.IR_MAX_RANGE)))
+    near = (raw > threshold) & (ranges != np.inf)
+    return (near | (ranges == -np.inf)).astype(float)

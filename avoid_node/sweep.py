@@ -98,8 +98,8 @@ class Caution:
         r = np.asarray(ranges, dtype=float)
         if np.isnan(r).any():
             raise ValueError("NaN range")
-        d = np.where(np.isneginf(r), 0.0, r)
-        return np.stack([self._x + d * self._cos, self._y + d * self._sin], axis=1)[~np.isposinf(r)]
+        d = np.where(r == -np.inf, 0.0, r)
+        return np.stack([self._x + d * self._cos, self._y + d * self._sin], axis=1)[r != np.inf]
 
     def gaps_of(self, p: np.ndarray) -> np.ndarray:
         """(k,) m the robot can drive straight ahead before the body-frame points (k, 2)

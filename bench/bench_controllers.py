@@ -41,9 +41,22 @@ def per_call_us(fn, n=N) -> float:
 
 
 def main() -> None:
+    from nav_msgs.msg import Odometry
+    from rclpy.parameter import Parameter
+
+    from epuck_bringup.system import SYSTEM, RunOptions
+    from wander_node.wander_node import WanderNode
+
     ctx = Context()
     rclpy.init(context=ctx)
-    avoid, seek, arb = AvoidNode(context=ctx), SeekNode(context=ctx), ArbiterNode(context=ctx)
+    run = RunOptions(rtf=0.0, lockstep=True)         # the full controller, as the launcher runs it
+
+    def make(cls, name):
+        spec = next(s for s in SYSTEM if s.name == name)
+        params = {k: v for k, v in spec.parameters(run).items() if k != "use_sim_time"}
+        return cls(context=ctx, parameter_overrides=[Parameter(k, value=v) for k, v in params.items()])
+    avoid, seek = make(AvoidNode, "avoid_node"), make(SeekNode, "seek_node")
+    wander, arb = make(WanderNode, "wander_node"), make(ArbiterNode, "arbiter_node")
     try:
         def stamp(k):
             return Time(sec=k // 15, nanosec=(k % 15) * 64_000_000)
@@ -53,12 +66,16 @@ def main() -> None:
             r = Range()
             r.range = 0.03 if name in ("ps7", "ps0") else float("inf")
             ranges.append(r)
+        odom = Odometry()
 
         def avoid_frame(k):
             t = stamp(k)
+            odom.header.stamp = t
+            odom.pose.pose.position.x = 0.001 * (k % 100)
+            avoid._on_odom(odom)
             for i, r in enumerate(ranges):
                 r.header.stamp = t
-                avoid._on_range(i, r)
+                avoid.frames._on_range(i, r)
 
         rgb = np.full((epuck.CAMERA_HEIGHT, epuck.CAMERA_WIDTH, 3), 200, dtype=np.uint8)
         rgb[14:26, 12:31] = (26, 204, 26)                     # a green block, sectors 1 and 2
@@ -70,17 +87,27 @@ def main() -> None:
             img.header.stamp = stamp(k)
             seek._on_image(img)
 
+        def wander_frame(k):
+            t = stamp(k)
+            img.header.stamp = t
+            wander._on_image(img)
+            for i, r in enumerate(ranges):
+                r.header.stamp = t
+                wander.frames._on_range(i, r)
+
         def arbiter_frame(k):
             t = stamp(k)
-            arb._on_seek(suggestion.make(t, 1.0, 0.9))
-            arb._on_avoid(suggestion.make(t, 0.0, 0.0))
+            arb._on_seek(suggestion.make(t, 1.0, 0.9, inhibition=0.0))
+            arb._on_wander(suggestion.make(t, 0.0, 0.0))
+            arb._on_avoid(suggestion.make(t, 0.0, 0.0, caution=0.2))
 
-        avoid_net, seek_net = serialize.load(packaged("avoidance")), serialize.load(packaged("seek"))
-        x6, x5 = np.array([0, 0, 1, 1, 0, 0.0]), np.array([0, 1, 1, 0, 0.0])
-        rows = [("avoid_node", per_call_us(avoid_frame), per_call_us(lambda k: avoid_net.run(x6))),
-                ("seek_node", per_call_us(seek_frame), per_call_us(lambda k: seek_net.run(x5))),
+        nets = {name: serialize.load(packaged(name)) for name in ("avoidance", "seek", "wander")}
+        x6, x5, x4 = np.array([0, 0, 1, 1, 0, 0.0]), np.array([0, 1, 1, 0, 0.0]), np.array([0, 1, 0, 0.0])
+        rows = [("avoid_node", per_call_us(avoid_frame), per_call_us(lambda k: nets["avoidance"].run(x6))),
+                ("seek_node", per_call_us(seek_frame), per_call_us(lambda k: nets["seek"].run(x5))),
+                ("wander_node", per_call_us(wander_frame), per_call_us(lambda k: nets["wander"].run(x4))),
                 ("arbiter_node", per_call_us(arbiter_frame), None)]
-        print(f"per sensor frame, best of 3 x {N} frames (target: under 300 us per node)")
+        print(f"per sensor frame, best of 3 x {N} frames, the full controller's parameters")
         print(f"{'node':<14} {'frame in -> out':>16} {'network alone':>14} {'node / network':>15}")
         for name, node_us, net_us in rows:
             net = f"{net_us:>11.1f} us" if net_us else f"{'-':>14}"
@@ -90,7 +117,7 @@ def main() -> None:
                                              "network_us": round(net_us, 2) if net_us else None}
                                       for name, node_us, net_us in rows})
     finally:
-        for node in (arb, seek, avoid):
+        for node in (arb, wander, seek, avoid):
             node.destroy_node()
         rclpy.try_shutdown(context=ctx)
 

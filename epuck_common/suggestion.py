@@ -18,6 +18,8 @@ import math
 
 from sensor_msgs.msg import JointState
 
+from .wire import WireMessage
+
 WHEEL_NAMES = ("left_wheel_joint", "right_wheel_joint")
 INHIBITION = "avoidance_inhibition"
 CAUTION = "caution"
@@ -31,6 +33,26 @@ def make(stamp, left: float, right: float, inhibition: float | None = None,
     msg.name = list(WHEEL_NAMES) + [n for n, _ in extra]
     msg.velocity = [float(left), float(right)] + [float(x) for _, x in extra]
     return msg
+
+
+class Writer:
+    """One layer's suggestions, kept serialized: the same names in every frame, so only the
+    stamp and the values are packed in place (`wire.WireMessage`); `serialized(...)` is what
+    `publish` takes, the message `make` builds, to the byte but for CDR padding."""
+
+    def __init__(self, inhibition: bool = False, caution: bool = False) -> None:
+        self.names = list(WHEEL_NAMES) + [n for n, on in ((INHIBITION, inhibition), (CAUTION, caution)) if on]
+        msg = JointState(name=self.names, velocity=[0.0] * len(self.names))
+        self._wire = WireMessage(msg, {"stamp": ("header.stamp", "iI"),
+                                       "values": ("velocity.0", "d" * len(self.names))})
+        self._stamp, self._values = self._wire.slot("stamp"), self._wire.slot("values")
+
+    def serialized(self, stamp, *values: float) -> bytes:
+        """The suggestion of the frame of `stamp` (a builtin_interfaces/Time): left, right,
+        then the named shares this writer carries, in `names` order."""
+        self._stamp(stamp.sec, stamp.nanosec)
+        self._values(*map(float, values))
+        return self._wire.bytes()
 
 
 def read_share(msg: JointState, name: str) -> float:

@@ -34,15 +34,17 @@ _SENTINELS = {"i": 0x5E7A_C0DE, "I": 0x9E3A_B1F5, "f": 1234.5677490234375, "d": 
 
 def _get(msg, path: str):
     for name in path.split("."):
-        msg = getattr(msg, name)
+        msg = msg[int(name)] if name.isdigit() else getattr(msg, name)
     return msg
 
 
 def _set(msg, path: str, value) -> None:
     *parents, leaf = path.split(".")
-    for name in parents:
-        msg = getattr(msg, name)
-    setattr(msg, leaf, value)
+    msg = _get(msg, ".".join(parents)) if parents else msg
+    if leaf.isdigit():
+        msg[int(leaf)] = value
+    else:
+        setattr(msg, leaf, value)
 
 
 class WireMessage:
@@ -53,7 +55,8 @@ class WireMessage:
     "dd" two float64 side by side (say position.x, position.y), "?" a bool, or
     "<n>s" a uint8[] of exactly n bytes (an image's data; the message must already hold n).
     A field of several codes is located by its first value; the rest follow it in CDR
-    order (each member aligned to its size, as in `Time` and `Point`).
+    order (each member aligned to its size, as in `Time` and `Point`, or the elements of a
+    sequence: "velocity.0" with "ddd" is a JointState's three velocities).
     """
 
     def __init__(self, msg, fields: dict[str, tuple[str, str]]) -> None:

@@ -9,7 +9,8 @@ import numpy as np
 from ann_core.network import Ann
 from epuck_common.networks import load_layer_network, packaged, suggestion_of
 
-from .preprocess import DEFAULT_THRESHOLD, SECTORS, binary_inputs, color_weights, fill_ahead, parse_color
+from .preprocess import (DEFAULT_THRESHOLD, SECTORS, binary_inputs, color_weights, fill_ahead, fill_ahead_of, parse_color,
+                         sector_max, target_value)
 
 
 class SeekLayer:
@@ -36,5 +37,8 @@ class SeekLayer:
         return fill_ahead(rgb, self.weights, self.threshold)
 
     def suggest_all(self, rgb: np.ndarray) -> tuple[float, float, float]:
-        """(left, right, inhibition): the seek suggestion as the arbiter takes it."""
-        return (*self.suggest(rgb), self.inhibition(rgb))
+        """(left, right, inhibition): the seek suggestion as the arbiter takes it (V of the
+        image computed once for both)."""
+        V = target_value(rgb, self.weights)
+        x = (sector_max(V.max(axis=0), SECTORS) > self.threshold).astype(float)
+        return (*suggestion_of(self.net.run(x)), fill_ahead_of(V, self.threshold))

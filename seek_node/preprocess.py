@@ -76,19 +76,50 @@ def to_rgb(data: bytes, width: int, height: int, step: int, encoding: str) -> np
     if len(data) != step * height:
         raise ImageError(f"data has {len(data)} bytes, expected step {step} x height {height} = {step * height}")
     rows = np.frombuffer(bytes(data), dtype=np.uint8).reshape(height, step)
-    return rows[:, : width * bpp].reshape(height, width, bpp)[:, :, list(order)]
+    # a view, not a copy: the channels in RGB order are a slice (0:3, or 2, 1, 0 backwards)
+    channels = slice(0, 3) if order == (0, 1, 2) else slice(2, None, -1)
+    return rows[:, : width * bpp].reshape(height, width, bpp)[:, :, channels]
+
+
+def target_value(rgb: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """(H, W) V = rgb . weights of every pixel: how much of the target colour it shows."""
+    return rgb.astype(float) @ weights
 
 
 def sector_values(rgb: np.ndarray, weights: np.ndarray, sectors: int = SECTORS) -> np.ndarray:
     """(sectors,) max V over each run of consecutive columns, left to right.  An image
     narrower than `sectors` columns leaves some runs empty: they see nothing (-inf)."""
-    V = rgb.astype(float) @ weights                         # (H, W)
-    columns = V.max(axis=0)                                 # (W,)
-    return np.array([part.max() if part.size else -np.inf for part in np.array_split(columns, sectors)])
+    return sector_max(target_value(rgb, weights).max(axis=0), sectors)
+
+
+def sector_max(columns: np.ndarray, sectors: int = SECTORS) -> np.ndarray:
+    """(sectors,) the maxima of `sectors` runs of consecutive entries of `columns` (W,), the
+    runs as np.array_split cuts them (the first W % sectors one longer), -inf for an empty one."""
+    w = len(columns)
+    if w < sectors:
+        return np.array([part.max() if part.size else -np.inf for part in np.array_split(columns, sectors)])
+    return np.maximum.reduceat(columns, _run_starts(w, sectors))
+
+
+_RUN_STARTS: dict[tuple[int, int], np.ndarray] = {}
+
+
+def _run_starts(w: int, sectors: int) -> np.ndarray:
+    starts = _RUN_STARTS.get((w, sectors))
+    if starts is None:
+        size, extra = divmod(w, sectors)
+        starts = _RUN_STARTS[(w, sectors)] = np.cumsum([0] + [size + (k < extra) for k in range(sectors - 1)])
+    return starts
 
 
 def binary_inputs(rgb: np.ndarray, weights: np.ndarray, threshold: float = DEFAULT_THRESHOLD) -> np.ndarray:
     return (sector_values(rgb, weights) > threshold).astype(float)
+
+
+def in_view(rgb: np.ndarray, weights: np.ndarray, threshold: float = DEFAULT_THRESHOLD) -> bool:
+    """Some sector of the image sees the target (any of binary_inputs is 1): some pixel's V
+    is above the threshold, since the sectors cover every column."""
+    return bool(target_value(rgb, weights).max() > threshold) if rgb.size else False
 
 
 NEAR_FILL = 0.7                # a column is filled by the target when this share of its rows is
@@ -100,8 +131,14 @@ def fill_ahead(rgb: np.ndarray, weights: np.ndarray, threshold: float = DEFAULT_
     fills (in at least NEAR_FILL of their rows).  The target block is 5 cm tall and the
     camera 2.8 cm above the floor: it fills a column only from about 9 cm away, where the
     front IR sensors start to see it, so this is "the target is near, ahead"."""
-    V = rgb.astype(float) @ weights                          # (H, W)
-    filled = (V > threshold).mean(axis=0) >= NEAR_FILL       # (W,)
-    w = filled.shape[0]
+    return fill_ahead_of(target_value(rgb, weights), threshold)
+
+
+def fill_ahead_of(V: np.ndarray, threshold: float = DEFAULT_THRESHOLD) -> float:
+    """fill_ahead from the image's (H, W) V."""
+    h, w = V.shape
+    if h == 0:
+        return 0.0
+    filled = np.count_nonzero(V > threshold, axis=0) / h >= NEAR_FILL    # (W,), as .mean(axis=0)
     lo, hi = int(round(AHEAD[0] * w)), int(round(AHEAD[1] * w))
-    return float(filled[lo:hi].mean()) if hi > lo else 0.0
+    return np.count_nonzero(filled[lo:hi]) / (hi - lo) if hi > lo else 0.0

@@ -28,6 +28,7 @@ class SeekNode(Node):
                                    "which an image sector counts as 1", low=0.0, high=255.0)
         params.done()
         self.layer = SeekLayer.from_file(path, color, threshold)
+        self.writer = suggestion.Writer(inhibition=True)
         self.pub = self.create_publisher(JointState, topics.SEEK_SUGGESTION, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
         self.create_subscription(Image, topics.CAMERA_IMAGE, self._on_image, qos.SENSOR_SUBSCRIBE,
@@ -47,7 +48,7 @@ class SeekNode(Node):
         except ValueError as err:
             self.get_logger().warn(f"no suggestion for this image: {err}", throttle_duration_sec=2.0)
             return
-        self.pub.publish(suggestion.make(msg.header.stamp, left, right, inhibition))
+        self.pub.publish(self.writer.serialized(msg.header.stamp, left, right, inhibition))
 
 
 def main(args=None) -> int:

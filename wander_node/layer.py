@@ -39,7 +39,7 @@ from ann_core.network import Ann
 from avoid_node.preprocess import DEFAULT_THRESHOLD as IR_THRESHOLD, binary_inputs as ir_inputs
 from epuck_common import epuck
 from epuck_common.networks import load_layer_network, packaged, suggestion_of
-from seek_node.preprocess import DEFAULT_THRESHOLD, binary_inputs, color_weights, parse_color
+from seek_node.preprocess import DEFAULT_THRESHOLD, color_weights, in_view, parse_color
 
 INPUTS = ("target in view", "look around", "wall on the left", "wall on the right")
 # s: one turn on the spot with the wheels at (-max, +max)
@@ -87,7 +87,7 @@ class WanderLayer:
             self._wall_ns, self._wall_left = t, bool(near[:3].sum() >= near[3:].sum())
         wall = self._wall_ns is not None and (t - self._wall_ns) * 1e-9 <= self.timing.follow
         sides = [float(wall and self._wall_left), float(wall and not self._wall_left)]
-        if binary_inputs(rgb, self.weights, self.threshold).any():
+        if in_view(rgb, self.weights, self.threshold):
             self._lost_ns = None
             return np.array([1.0, 0.0, *sides])
         if self._lost_ns is None:

@@ -46,6 +46,7 @@ class WanderNode(Node):
         p.done()
         self.layer = WanderLayer.from_file(path, color, threshold, WanderTiming(look, explore, follow), ir_threshold)
         self.frames = RangeFrame(self, IR_INPUTS, (IMAGE,), self._on_frame)
+        self.writer = suggestion.Writer()
         self.pub = self.create_publisher(JointState, topics.WANDER_SUGGESTION, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
         self.create_subscription(Image, topics.CAMERA_IMAGE, self._on_image, qos.SENSOR_SUBSCRIBE,
@@ -68,7 +69,7 @@ class WanderNode(Node):
         except ValueError as err:
             self.get_logger().warn(f"no suggestion for this frame: {err}", throttle_duration_sec=2.0)
             return
-        self.pub.publish(suggestion.make(stamp, left, right))
+        self.pub.publish(self.writer.serialized(stamp, left, right))
 
 
 def main(args=None) -> int:

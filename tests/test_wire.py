@@ -103,3 +103,19 @@ def test_one_stamp_into_several_messages():
         assert same(tpl, m)
     with pytest.raises(ValueError, match="disagree"):
         shared_slot([WireMessage(Float64(), {"x": ("data", "d")}), WireMessage(UInt32(), {"x": ("data", "I")})], "x")
+
+
+@pytest.mark.parametrize("shares", [{}, {"inhibition": 0.25}, {"caution": 1.0}, {"inhibition": 0.5, "caution": 0.0}])
+def test_a_serialized_suggestion_is_the_one_make_builds(shares):
+    from builtin_interfaces.msg import Time
+    from sensor_msgs.msg import JointState
+
+    from epuck_common import suggestion
+    writer = suggestion.Writer(inhibition="inhibition" in shares, caution="caution" in shares)
+    for k, (left, right) in enumerate([(0.5, -0.25), (1e-9, 3.0), (-1.0, 0.0)]):
+        t = Time(sec=k, nanosec=64_000_000 * k)
+        data = writer.serialized(t, left, right, *shares.values())
+        want = suggestion.make(t, left, right, **shares)
+        got = deserialize_message(data, JointState)
+        assert got == deserialize_message(serialize_message(want), JointState)
+        assert suggestion.read(got) == (left, right)

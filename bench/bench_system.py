@@ -1,16 +1,17 @@
-"""Benchmark: the whole system across four processes, next to the transport's own limit.
+"""Benchmark: the whole system, a process per node, next to the transport's own limit.
 
   latency   from a sensor frame to the cmd_vel that answers it, at real time: a probe takes
             the wall time at which each frame's first message (its /clock tick or its ps5
             reading, whichever comes first) and the TwistStamped carrying the same stamp
             arrive (p50, p99); also with one core kept busy by a background load
-  lockstep  sim time per wall time of a lockstep run at full speed, four processes (read off
-            /clock by a probe), and the same run with all four nodes in one process
+  lockstep  sim time per wall time of a lockstep run at full speed, a process per node (read
+            off /clock by a probe), and the same run with all the nodes in one process
   evaluate  episodes per second of the evaluation's fast path, next to its --ros path
 The peer, measured in the same run the same way: `minimal_chain.py`, four processes shaped
-like the project's frame with no computation.  The project's four nodes are started as the
-launcher starts them, without the launcher's own process, so both are four processes and
-a probe.  Prints ratios; writes out/bench/system.json.
+like the report's two-layer frame with no computation, and the same chain with a third
+layer (five processes, the shape of today's system with its wander layer).  The project's
+nodes are started as the launcher starts them (a process each, five), without the
+launcher's own process.  Prints ratios; writes out/bench/system.json.
 Run with `make bench`.
 """
 from __future__ import annotations
@@ -32,6 +33,11 @@ import results  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 CHAIN = [[sys.executable, str(HERE / "minimal_chain.py"), role] for role in ("ranges", "image", "pair", "source")]
+# The same chain in the shape of today's system: a third layer reading the image and the
+# ranges (the wander layer), and a pair that waits for three suggestions; five processes.
+CHAIN_3 = [[sys.executable, str(HERE / "minimal_chain.py"), *role] for role in
+           (["ranges"], ["image"], ["both"], ["pair", "--layers", "3"], ["source"])]
+CHAINS = {"minimal_chain": CHAIN, "minimal_chain_3_layers": CHAIN_3}
 
 
 def _busy(stop_at: float) -> None:
@@ -96,8 +102,8 @@ def latency(commands: list[list[str]], seconds: float = 30.0, busy: bool = False
 
 
 def project_nodes(run) -> list[list[str]]:
-    """The four nodes of the system table as four processes, as the launcher starts them
-    (without the launcher's own monitor process: the same four processes as the chain)."""
+    """The nodes of the system table, a process each, as the launcher starts them (without
+    the launcher's own monitor process)."""
     from epuck_bringup.system import SYSTEM, ros_args
     return [[sys.executable, "-m", spec.package] + ros_args(spec, run) for spec in SYSTEM]
 
@@ -107,8 +113,8 @@ def project_latency(seconds: float, busy: bool) -> np.ndarray:
     return latency(project_nodes(RunOptions(rtf=1.0, cmd_vel_stamped=True)), seconds, busy)
 
 
-def chain_latency(seconds: float, busy: bool) -> np.ndarray:
-    return latency([c + ["--seconds", str(seconds + 3)] for c in CHAIN], seconds, busy)
+def chain_latency(seconds: float, busy: bool, chain=CHAIN) -> np.ndarray:
+    return latency([c + ["--seconds", str(seconds + 3)] for c in chain], seconds, busy)
 
 
 def clock_rate(commands: list[list[str]], seconds: float = 20.0, warmup: float = 3.0) -> float:
@@ -137,13 +143,13 @@ def clock_rate(commands: list[list[str]], seconds: float = 20.0, warmup: float =
 def project_lockstep(duration: float = 60.0) -> tuple[float, float]:
     from epuck_bringup.inprocess import run_ros
     from epuck_bringup.system import RunOptions
-    four = clock_rate(project_nodes(RunOptions(rtf=0.0, lockstep=True)))
+    each = clock_rate(project_nodes(RunOptions(rtf=0.0, lockstep=True)))
     one = run_ros(None, 0, budget_s=duration, until_target=False)
-    return four, one.sim_time_s / one.wall_time_s
+    return each, one.sim_time_s / one.wall_time_s
 
 
-def chain_lockstep(seconds: float = 20.0) -> float:
-    return clock_rate([c + ["--lockstep", "--seconds", str(seconds + 30)] for c in CHAIN], seconds)
+def chain_lockstep(seconds: float = 20.0, chain=CHAIN) -> float:
+    return clock_rate([c + ["--lockstep", "--seconds", str(seconds + 30)] for c in chain], seconds)
 
 
 def evaluation_speed(episodes: int = 6) -> tuple[float, float]:
@@ -172,21 +178,30 @@ def pct(ms: np.ndarray) -> dict:
 
 
 def main() -> None:
-    r: dict = {}
+    from epuck_bringup.system import SYSTEM
+    n = len(SYSTEM)
+    r: dict = {"project_processes": n, "minimal_chain_processes": len(CHAIN),
+               "minimal_chain_3_layers_processes": len(CHAIN_3)}
     for busy in (False, True):
         key = "latency_busy_core" if busy else "latency"
-        r[key] = {"project": pct(project_latency(30.0, busy)), "minimal_chain": pct(chain_latency(30.0, busy))}
+        r[key] = {"project": pct(project_latency(30.0, busy))}
+        for name, chain in CHAINS.items():
+            r[key][name] = pct(chain_latency(30.0, busy, chain))
         r[key]["p99_ratio"] = round(r[key]["project"]["p99_ms"] / r[key]["minimal_chain"]["p99_ms"], 3)
-        p, c = r[key]["project"], r[key]["minimal_chain"]
-        print(f"{key}: project p50 {p['p50_ms']:.2f} / p99 {p['p99_ms']:.2f} ms, minimal chain p50 "
-              f"{c['p50_ms']:.2f} / p99 {c['p99_ms']:.2f} ms: p99 {r[key]['p99_ratio']:.2f}x the chain "
-              f"(target <= 1.25x)")
+        r[key]["p99_ratio_3_layers"] = round(r[key]["project"]["p99_ms"] / r[key]["minimal_chain_3_layers"]["p99_ms"], 3)
+        p, c, c3 = r[key]["project"], r[key]["minimal_chain"], r[key]["minimal_chain_3_layers"]
+        print(f"{key}: project ({n} processes) p50 {p['p50_ms']:.2f} / p99 {p['p99_ms']:.2f} ms; minimal chain "
+              f"p50 {c['p50_ms']:.2f} / p99 {c['p99_ms']:.2f} ms: p99 {r[key]['p99_ratio']:.2f}x (target <= 1.25x); "
+              f"its 3-layer shape p50 {c3['p50_ms']:.2f} / p99 {c3['p99_ms']:.2f} ms: "
+              f"p99 {r[key]['p99_ratio_3_layers']:.2f}x")
     four, one = project_lockstep()
-    chain = chain_lockstep()
-    r["lockstep"] = {"project_four_processes_rtf": round(four, 2), "project_one_process_rtf": round(one, 2),
-                     "minimal_chain_rtf": round(chain, 2), "ratio_to_chain": round(four / chain, 3)}
-    print(f"lockstep at full speed: four processes {four:.1f}x real time, minimal chain {chain:.1f}x "
-          f"({four / chain:.2f} of the chain; target >= 0.8); one process {one:.1f}x (target >= 60x)")
+    chain, chain3 = chain_lockstep(), chain_lockstep(chain=CHAIN_3)
+    r["lockstep"] = {"project_processes_rtf": round(four, 2), "project_one_process_rtf": round(one, 2),
+                     "minimal_chain_rtf": round(chain, 2), "ratio_to_chain": round(four / chain, 3),
+                     "minimal_chain_3_layers_rtf": round(chain3, 2), "ratio_to_chain_3_layers": round(four / chain3, 3)}
+    print(f"lockstep at full speed: project ({n} processes) {four:.1f}x real time, minimal chain {chain:.1f}x "
+          f"({four / chain:.2f} of it; target >= 0.8), its 3-layer shape {chain3:.1f}x ({four / chain3:.2f}); "
+          f"one process {one:.1f}x (target >= 60x)")
     fast, ros = evaluation_speed()
     r["evaluate"] = {"fast_episodes_per_s": round(fast, 3), "ros_episodes_per_s": round(ros, 3),
                      "ros_to_fast": round(ros / fast, 3)}

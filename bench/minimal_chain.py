@@ -1,13 +1,18 @@
-"""The transport's own limit: a four-process chain shaped like the project's sensor frame,
+"""The transport's own limit: a chain of processes shaped like the project's sensor frame,
 with no computation at all.  `bench_system.py` measures it in the same run as the project.
 
   source    publishes /clock, 8 Range (ps0..ps7) and a 52 x 39 rgb8 Image per frame, every
             64 ms (paced) or as soon as the frame's TwistStamped came back (lockstep)
   ranges    joins ps5 ps6 ps7 ps0 ps1 ps2 by stamp, publishes a JointState
   image     publishes a JointState per image
-  pair      joins the two JointStates by stamp, publishes a TwistStamped on cmd_vel
+  both      (the wander layer's shape) joins the image and the six ranges by stamp,
+            publishes a JointState
+  pair      joins the JointStates by stamp (two, or three with --layers 3), publishes a
+            TwistStamped on cmd_vel
 
-python bench/minimal_chain.py ROLE [--lockstep] [--seconds S]; the source prints
+The four processes source, ranges, image, pair are the report's two layers; with `both`
+and `pair --layers 3` the chain has the five processes of today's system (three layers).
+python bench/minimal_chain.py ROLE [--lockstep] [--seconds S] [--layers N]; the source prints
 `frames N wall T` at the end.  The same topic names and QoS as the project.
 """
 from __future__ import annotations
@@ -23,7 +28,8 @@ keep_dds_local(private_domain())
 
 def main() -> int:
     p = argparse.ArgumentParser()
-    p.add_argument("role", choices=["source", "ranges", "image", "pair"])
+    p.add_argument("role", choices=["source", "ranges", "image", "both", "pair"])
+    p.add_argument("--layers", type=int, default=2, choices=[2, 3], help="pair: how many suggestions per frame")
     p.add_argument("--lockstep", action="store_true")
     p.add_argument("--seconds", type=float, default=30.0)
     args = p.parse_args()
@@ -112,6 +118,19 @@ def main() -> int:
         pub = node.create_publisher(JointState, topics.SEEK_SUGGESTION, qos.RELIABLE)
         node.create_subscription(Image, topics.CAMERA_IMAGE, lambda m: pub.publish(
             JointState(header=m.header, name=["l", "r"], velocity=[0.0, 0.0])), qos.SENSOR_SUBSCRIBE)
+    elif args.role == "both":
+        pub = node.create_publisher(JointState, topics.WANDER_SUGGESTION, qos.RELIABLE)
+        parts: dict[int, int] = {}
+
+        def on_part(msg):
+            t = stamp_ns(msg.header.stamp)
+            parts[t] = parts.get(t, 0) + 1
+            if parts[t] == 7:
+                del parts[t]
+                pub.publish(JointState(header=msg.header, name=["l", "r"], velocity=[0.0, 0.0]))
+        for n in epuck.FRONT_SIX:
+            node.create_subscription(Range, topics.IR[n], on_part, qos.SENSOR_SUBSCRIBE)
+        node.create_subscription(Image, topics.CAMERA_IMAGE, on_part, qos.SENSOR_SUBSCRIBE)
     else:
         pub = node.create_publisher(TwistStamped, topics.CMD_VEL, qos.RELIABLE)
         halves: dict[int, int] = {}
@@ -119,13 +138,14 @@ def main() -> int:
         def on_half(msg):
             t = stamp_ns(msg.header.stamp)
             halves[t] = halves.get(t, 0) + 1
-            if halves[t] == 2:
+            if halves[t] == args.layers:
                 del halves[t]
                 out = TwistStamped()
                 out.header.stamp = msg.header.stamp
                 pub.publish(out)
-        node.create_subscription(JointState, topics.AVOID_SUGGESTION, on_half, qos.RELIABLE)
-        node.create_subscription(JointState, topics.SEEK_SUGGESTION, on_half, qos.RELIABLE)
+        suggestions = [topics.AVOID_SUGGESTION, topics.SEEK_SUGGESTION, topics.WANDER_SUGGESTION][: args.layers]
+        for topic in suggestions:
+            node.create_subscription(JointState, topic, on_half, qos.RELIABLE)
     if args.role != "source":
         try:
             while time.monotonic() < deadline:

@@ -53,7 +53,8 @@ class WireMessage:
     codes are struct codes, one per value written together from `path` on: "f" a float32,
     "d" a float64, "I"/"i" a uint32/int32, "iI" a builtin_interfaces/Time (sec, nanosec),
     "dd" two float64 side by side (say position.x, position.y), "?" a bool, or
-    "<n>s" a uint8[] of exactly n bytes (an image's data; the message must already hold n).
+    "<n>s" a uint8[] of exactly n bytes (an image's data; the message must already hold n;
+    its slot takes bytes or any C-contiguous array of n bytes).
     A field of several codes is located by its first value; the rest follow it in CDR
     order (each member aligned to its size, as in `Time` and `Point`, or the elements of a
     sequence: "velocity.0" with "ddd" is a JointState's three velocities).
@@ -122,6 +123,16 @@ class WireMessage:
         """A writer for field `name`: slot(*values) packs them at its offset."""
         fmt, offset = self._offsets[name]
         buf, pack_into = self._buf, fmt.pack_into
+        if fmt.format.endswith("s"):
+            n = fmt.size
+
+            def write_bytes(value) -> None:
+                """Any C-contiguous buffer of exactly n bytes (bytes, a numpy array): one copy."""
+                data = memoryview(value).cast("B")
+                if len(data) != n:
+                    raise ValueError(f"{name}: {len(data)} bytes for a field of {n}")
+                buf[offset:offset + n] = data
+            return write_bytes
 
         def write(*values) -> None:
             pack_into(buf, offset, *values)

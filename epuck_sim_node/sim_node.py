@@ -267,7 +267,7 @@ class RobotIO:
         self._stamp(*now)
         for set_range, r in zip(self._ranges, f.ir.range.tolist()):
             set_range(r)
-        self._image(f.image.tobytes())
+        self._image(f.image)                  # (39, 52, 3) C-contiguous uint8, copied once into the message
         for slot, values in zip(self._odom, odometry(robot)):
             slot(*values)
         for slot, values in zip(self._truth, ground_truth(robot)):

@@ -36,6 +36,10 @@ RAY_FILTER = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ ROBOT_CATE
 MAX_SEED = 2**63 - 1
 
 
+_SET_VELOCITY = pymunk.Body.velocity.fset
+_SET_ANGULAR_VELOCITY = pymunk.Body.angular_velocity.fset
+
+
 @dataclass(frozen=True)
 class SimSettings:
     control_period: float = epuck.CONTROL_PERIOD      # s per step()
@@ -170,8 +174,10 @@ class Robot:
         odometry integrates the wheels."""
         v, omega = self._v, self._omega
         heading = self.control.angle
-        self.control.velocity = (v * math.cos(heading), v * math.sin(heading))
-        self.control.angular_velocity = omega
+        # the properties' setters called directly: pymunk's typing mixin wraps every attribute
+        # assignment in a Python __setattr__, a microsecond per call, eight sub-steps a frame
+        _SET_VELOCITY(self.control, (v * math.cos(heading), v * math.sin(heading)))
+        _SET_ANGULAR_VELOCITY(self.control, omega)
         x, y, th = self.odom
         mid = th + omega * dt / 2          # midpoint rule: exact for arcs up to O(dt^3)
         self.odom = (x + v * dt * math.cos(mid), y + v * dt * math.sin(mid), th + omega * dt)

@@ -48,9 +48,15 @@ def test_image_data_and_odometry_fields():
     img.header.frame_id = "camera"
     tpl = WireMessage(img, {"stamp": ("header.stamp", "iI"), "data": ("data", "6084s")})
     pixels = rng.integers(0, 256, (39, 52, 3), dtype=np.uint8)
-    tpl.slot("data")(pixels.tobytes())
+    tpl.slot("data")(pixels)                     # the array itself, or its bytes
     img.data = pixels.tobytes()
     assert same(tpl, img)
+    tpl.slot("data")(pixels[::-1].tobytes())
+    img.data = pixels[::-1].tobytes()
+    assert same(tpl, img)
+    with pytest.raises(ValueError, match="6000 bytes for a field of 6084"):
+        tpl.slot("data")(bytes(6000))
+    assert same(tpl, img)                          # nothing written
 
     odom = Odometry(child_frame_id="base_link")
     odom.header.frame_id = "odom"

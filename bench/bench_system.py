@@ -172,6 +172,49 @@ def evaluation_speed(episodes: int = 6) -> tuple[float, float]:
     return fast, ros
 
 
+def event_cost_us(n: int = 3000) -> dict:
+    """us per message published and taken on one executor in one process (a Range and the
+    camera Image, as Python messages and raw bytes): the executor's share of a frame."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import Image, Range
+
+    from epuck_common import epuck, qos
+    from epuck_common.node_main import make_executor
+    ctx = Context()
+    rclpy.init(context=ctx)
+    a, b = rclpy.create_node("event_pub", context=ctx), rclpy.create_node("event_sub", context=ctx)
+    ex = make_executor(ctx)
+    ex.add_node(a)
+    ex.add_node(b)
+    image = Image(height=epuck.CAMERA_HEIGHT, width=epuck.CAMERA_WIDTH, encoding="rgb8", step=3 * epuck.CAMERA_WIDTH,
+                  data=bytes(3 * epuck.CAMERA_WIDTH * epuck.CAMERA_HEIGHT))
+    out = {}
+    try:
+        for name, msg in (("range", Range(range=0.05)), ("image", image)):
+            for raw in (False, True):
+                got = [0]
+                topic = f"bench_{name}_{'raw' if raw else 'msg'}"
+                pub = a.create_publisher(type(msg), topic, qos.RELIABLE)
+                b.create_subscription(type(msg), topic, lambda m: got.__setitem__(0, got[0] + 1), qos.RELIABLE, raw=raw)
+                deadline = time.monotonic() + 10
+                while pub.get_subscription_count() < 1 and time.monotonic() < deadline:
+                    ex.spin_once(timeout_sec=0.01)
+                data = serialize_message(msg)
+                t0 = time.perf_counter()
+                for _ in range(n):
+                    pub.publish(data)
+                    ex.spin_once(timeout_sec=1.0)
+                out[f"{name}_{'raw' if raw else 'message'}"] = round((time.perf_counter() - t0) / n * 1e6, 2)
+    finally:
+        ex.shutdown()
+        b.destroy_node()
+        a.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    return out
+
+
 def pct(ms: np.ndarray) -> dict:
     return {"frames": int(len(ms)), "p50_ms": round(float(np.percentile(ms, 50)), 3),
             "p99_ms": round(float(np.percentile(ms, 99)), 3)}
@@ -207,6 +250,10 @@ def main() -> None:
                      "ros_to_fast": round(ros / fast, 3)}
     print(f"evaluation: fast path {fast:.2f} episodes/s, --ros path {ros:.2f} episodes/s "
           f"({ros / fast:.2f} of the fast path; target >= 0.33)")
+    r["executor_event_us"] = event_cost_us()
+    e = r["executor_event_us"]
+    print(f"one message published and taken on one executor: Range {e['range_message']:.1f} us as a message, "
+          f"{e['range_raw']:.1f} us raw; Image {e['image_message']:.1f} / {e['image_raw']:.1f} us")
     results.write("system", r)
 
 

@@ -237,13 +237,13 @@ def main() -> None:
               f"p50 {c['p50_ms']:.2f} / p99 {c['p99_ms']:.2f} ms: p99 {r[key]['p99_ratio']:.2f}x (target <= 1.25x); "
               f"its 3-layer shape p50 {c3['p50_ms']:.2f} / p99 {c3['p99_ms']:.2f} ms: "
               f"p99 {r[key]['p99_ratio_3_layers']:.2f}x")
-    four, one = project_lockstep()
+    each, one = project_lockstep()
     chain, chain3 = chain_lockstep(), chain_lockstep(chain=CHAIN_3)
-    r["lockstep"] = {"project_processes_rtf": round(four, 2), "project_one_process_rtf": round(one, 2),
-                     "minimal_chain_rtf": round(chain, 2), "ratio_to_chain": round(four / chain, 3),
-                     "minimal_chain_3_layers_rtf": round(chain3, 2), "ratio_to_chain_3_layers": round(four / chain3, 3)}
-    print(f"lockstep at full speed: project ({n} processes) {four:.1f}x real time, minimal chain {chain:.1f}x "
-          f"({four / chain:.2f} of it; target >= 0.8), its 3-layer shape {chain3:.1f}x ({four / chain3:.2f}); "
+    r["lockstep"] = {"project_processes_rtf": round(each, 2), "project_one_process_rtf": round(one, 2),
+                     "minimal_chain_rtf": round(chain, 2), "ratio_to_chain": round(each / chain, 3),
+                     "minimal_chain_3_layers_rtf": round(chain3, 2), "ratio_to_chain_3_layers": round(each / chain3, 3)}
+    print(f"lockstep at full speed: project ({n} processes) {each:.1f}x real time, minimal chain {chain:.1f}x "
+          f"({each / chain:.2f} of it; target >= 0.8), its 3-layer shape {chain3:.1f}x ({each / chain3:.2f}); "
           f"one process {one:.1f}x (target >= 60x)")
     fast, ros = evaluation_speed()
     r["evaluate"] = {"fast_episodes_per_s": round(fast, 3), "ros_episodes_per_s": round(ros, 3),

@@ -102,50 +102,46 @@ def main() -> int:
                 send()
         wall = time.perf_counter() - state["started"]
         print(f"frames {state['frame'] - first} wall {wall:.3f}", flush=True)
-    elif args.role == "ranges":
-        pub = node.create_publisher(JointState, topics.AVOID_SUGGESTION, qos.RELIABLE)
-        pending: dict[int, int] = {}
-
-        def on_range(msg):
-            t = stamp_ns(msg.header.stamp)
-            pending[t] = pending.get(t, 0) + 1
-            if pending[t] == 6:
-                del pending[t]
-                pub.publish(JointState(header=msg.header, name=["l", "r"], velocity=[0.0, 0.0]))
-        for n in epuck.FRONT_SIX:
-            node.create_subscription(Range, topics.IR[n], on_range, qos.SENSOR_SUBSCRIBE)
-    elif args.role == "image":
-        pub = node.create_publisher(JointState, topics.SEEK_SUGGESTION, qos.RELIABLE)
-        node.create_subscription(Image, topics.CAMERA_IMAGE, lambda m: pub.publish(
-            JointState(header=m.header, name=["l", "r"], velocity=[0.0, 0.0])), qos.SENSOR_SUBSCRIBE)
-    elif args.role == "both":
-        pub = node.create_publisher(JointState, topics.WANDER_SUGGESTION, qos.RELIABLE)
-        parts: dict[int, int] = {}
-
-        def on_part(msg):
-            t = stamp_ns(msg.header.stamp)
-            parts[t] = parts.get(t, 0) + 1
-            if parts[t] == 7:
-                del parts[t]
-                pub.publish(JointState(header=msg.header, name=["l", "r"], velocity=[0.0, 0.0]))
-        for n in epuck.FRONT_SIX:
-            node.create_subscription(Range, topics.IR[n], on_part, qos.SENSOR_SUBSCRIBE)
-        node.create_subscription(Image, topics.CAMERA_IMAGE, on_part, qos.SENSOR_SUBSCRIBE)
     else:
-        pub = node.create_publisher(TwistStamped, topics.CMD_VEL, qos.RELIABLE)
-        halves: dict[int, int] = {}
+        def join(parts: int, publish):
+            """A callback that counts a frame's messages by stamp and calls publish(msg)
+            with its last one once `parts` have come."""
+            pending: dict[int, int] = {}
 
-        def on_half(msg):
-            t = stamp_ns(msg.header.stamp)
-            halves[t] = halves.get(t, 0) + 1
-            if halves[t] == args.layers:
-                del halves[t]
+            def on_part(msg):
+                t = stamp_ns(msg.header.stamp)
+                pending[t] = pending.get(t, 0) + 1
+                if pending[t] == parts:
+                    del pending[t]
+                    publish(msg)
+            return on_part
+
+        def suggest(topic: str):
+            pub = node.create_publisher(JointState, topic, qos.RELIABLE)
+            return lambda m: pub.publish(JointState(header=m.header, name=["l", "r"], velocity=[0.0, 0.0]))
+
+        def subscribe_ranges(cb):
+            for n in epuck.FRONT_SIX:
+                node.create_subscription(Range, topics.IR[n], cb, qos.SENSOR_SUBSCRIBE)
+
+        if args.role == "ranges":
+            subscribe_ranges(join(6, suggest(topics.AVOID_SUGGESTION)))
+        elif args.role == "image":
+            node.create_subscription(Image, topics.CAMERA_IMAGE, suggest(topics.SEEK_SUGGESTION), qos.SENSOR_SUBSCRIBE)
+        elif args.role == "both":
+            on_part = join(7, suggest(topics.WANDER_SUGGESTION))
+            subscribe_ranges(on_part)
+            node.create_subscription(Image, topics.CAMERA_IMAGE, on_part, qos.SENSOR_SUBSCRIBE)
+        else:
+            pub = node.create_publisher(TwistStamped, topics.CMD_VEL, qos.RELIABLE)
+
+            def command(msg):
                 out = TwistStamped()
                 out.header.stamp = msg.header.stamp
                 pub.publish(out)
-        suggestions = [topics.AVOID_SUGGESTION, topics.SEEK_SUGGESTION, topics.WANDER_SUGGESTION][: args.layers]
-        for topic in suggestions:
-            node.create_subscription(JointState, topic, on_half, qos.RELIABLE)
+            on_half = join(args.layers, command)
+            for topic in [topics.AVOID_SUGGESTION, topics.SEEK_SUGGESTION, topics.WANDER_SUGGESTION][: args.layers]:
+                node.create_subscription(JointState, topic, on_half, qos.RELIABLE)
     if args.role != "source":
         try:
             while time.monotonic() < deadline:

@@ -9,7 +9,7 @@ so each is serialized once by rclpy and then only those numbers are overwritten:
     tpl = WireMessage(Range(...), {"stamp": ("header.stamp", "iI"), "range": ("range", "f")})
     set_range = tpl.slot("range")
     set_range(0.042)                     # struct.pack_into at the field's offset
-    pub.publish(tpl.bytes())             # what rclpy would have serialized, to the byte
+    pub.publish(tpl.bytes())             # what rclpy would have serialized (but for padding)
 
 Where a field lies is found, not computed: the message is serialized with a sentinel in
 that field and the sentinel's bytes are looked up (exactly one match, or ValueError).  So

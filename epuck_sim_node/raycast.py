@@ -20,11 +20,11 @@ class PolygonCaster:
     def __init__(self, shapes: list[pymunk.Poly]) -> None:
         self.shapes = shapes
         self._moving = any(s.body.body_type != pymunk.Body.STATIC for s in shapes)
-        self._p, self._e, self._owner = self._edges()
-        self._rows: dict[int, np.ndarray] = {}       # np.arange(n) per number of rays
+        self._p, self._e, self._owner, self._cross = self._edges()
 
     def _edges(self):
-        """(E, 2) edge starts, (E, 2) edge vectors, (E,) index of the shape of each edge."""
+        """(E, 2) edge starts, (E, 2) edge vectors, (E,) index of the shape of each edge,
+        and the (2, 2E) matrix of cast(): its first E columns (e_y, -e_x) of each edge."""
         p, e, owner = [], [], []
         for k, shape in enumerate(self.shapes):
             verts = [shape.body.local_to_world(v) for v in shape.get_vertices()]
@@ -37,14 +37,14 @@ class PolygonCaster:
         p, e = np.array(p).reshape(-1, 2), np.array(e).reshape(-1, 2)
         # r x e = r . (e_y, -e_x): the cross products of every ray with every edge are one
         # matrix product (2, E) with the rays' directions, beside r x q in the same product.
-        self._cross = np.empty((2, 2 * len(p)))
-        self._cross[0, :len(p)], self._cross[1, :len(p)] = e[:, 1], -e[:, 0]
-        return p, e, np.array(owner, dtype=int)
+        cross = np.empty((2, 2 * len(p)))
+        cross[0, :len(p)], cross[1, :len(p)] = e[:, 1], -e[:, 0]
+        return p, e, np.array(owner, dtype=int), cross
 
     def refresh(self) -> None:
         """Re-read the edges when some shape can move (a pushed block)."""
         if self._moving:
-            self._p, self._e, self._owner = self._edges()
+            self._p, self._e, self._owner, self._cross = self._edges()
 
     def cast(self, origin: tuple[float, float], angles: np.ndarray, length: float):
         """First hits of rays from origin at the given world angles (n,).
@@ -68,10 +68,7 @@ class PolygonCaster:
         # NaN (parallel) fails every comparison, so it is never a hit.
         t = np.where((t >= 0) & (u >= 0) & (u <= 1), t, np.inf)
         first = t.argmin(axis=1)
-        rows = self._rows.get(len(angles))
-        if rows is None:
-            rows = self._rows[len(angles)] = np.arange(len(angles))
-        dist = t[rows, first]
+        dist = t[np.arange(len(angles)), first]
         missed = dist > length                                         # inf too
         dist[missed] = np.inf
         owner = self._owner[first]

@@ -95,7 +95,6 @@ class EpuckSimNode(Node):
                                                event_callbacks=qos.no_event_handlers_pub())
         self._clock_wire = WireMessage(ClockMsg(), {"clock": ("clock", "iI")})
         self._set_clock = self._clock_wire.slot("clock")
-        self._clock_bytes = self._clock_wire.bytes()
         self.pub_topdown = self.create_publisher(Image, topics.SIM_TOPDOWN, qos.RELIABLE,
                                                  event_callbacks=qos.no_event_handlers_pub())
         self.stamped = stamped
@@ -178,7 +177,7 @@ class EpuckSimNode(Node):
 
     def _resend(self) -> None:
         """The last frame again, same stamp and data (no new noise is drawn)."""
-        self.pub_clock.publish(self._clock_bytes)
+        self.pub_clock.publish(self._clock_wire.bytes())
         for io in self.robots:
             io.publish()
         self.sim.stepper.resent(time.monotonic())
@@ -186,8 +185,7 @@ class EpuckSimNode(Node):
     def _publish_frame(self) -> None:
         now = divmod(self.world.time_ns, 1_000_000_000)        # (sec, nanosec)
         self._set_clock(*now)
-        self._clock_bytes = self._clock_wire.bytes()
-        self.pub_clock.publish(self._clock_bytes)
+        self.pub_clock.publish(self._clock_wire.bytes())
         for io, frame in zip(self.robots, self.sim.frames()):
             io.write(frame, now)
             io.publish()
@@ -259,7 +257,6 @@ class RobotIO:
         self._odom = [odom.slot(k) for k in ("xy", "zw", "vx", "wz")]
         self._truth = [truth.slot(k) for k in ("xy", "zw", "vx", "wz")]
         self._collisions, self._distance, self._reached = (m.slot("data") for m in (collisions, distance, reached))
-        self._frame: list[bytes] = []
 
     def write(self, f, now: tuple[int, int]) -> None:
         """This frame's values into the messages; `now` is (sec, nanosec)."""
@@ -275,11 +272,11 @@ class RobotIO:
         self._collisions(robot.collisions)
         self._distance(f.target_distance)
         self._reached(f.target_reached)
-        self._frame = [tpl.bytes() for _, tpl in self.messages]
 
     def publish(self) -> None:
-        for (pub, _), data in zip(self.messages, self._frame):
-            pub.publish(data)
+        """The frame as the last write left it (a resend sends it again)."""
+        for pub, tpl in self.messages:
+            pub.publish(tpl.bytes())
 
 
 def camera_info(cam) -> CameraInfo:

@@ -389,9 +389,10 @@ class World:
         bx, by, th = self.robots[robot].pose
         origin = (bx + self.camera.x * math.cos(th), by + self.camera.x * math.sin(th))
         self._caster.refresh()
-        dist, owner = self._caster.cast(origin, th + self._angles, self._camera_reach)
+        angles = th + self._angles
+        dist, owner = self._caster.cast(origin, angles, self._camera_reach)
         if len(self.robots) > 1:
-            dist, owner = self._other_robots(robot, origin, th + self._angles, dist, owner)
+            dist, owner = self._other_robots(robot, origin, angles, dist, owner)
         # Where nothing was hit (owner -1, dist inf) top and color are whatever index -1
         # gives: the image does not use them there (depth is inf).
         top = self._heights[owner]

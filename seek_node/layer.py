@@ -9,8 +9,8 @@ import numpy as np
 from ann_core.network import Ann
 from epuck_common.networks import load_layer_network, packaged, suggestion_of
 
-from .preprocess import (DEFAULT_THRESHOLD, SECTORS, binary_inputs, color_weights, fill_ahead, fill_ahead_of, parse_color,
-                         sector_max, target_value)
+from .preprocess import (DEFAULT_THRESHOLD, SECTORS, binary_of, color_weights, fill_ahead, fill_ahead_of, parse_color,
+                         target_value)
 
 
 class SeekLayer:
@@ -29,7 +29,10 @@ class SeekLayer:
 
     def suggest(self, rgb: np.ndarray) -> tuple[float, float]:
         """(H, W, 3) uint8 RGB -> (left, right), the network's outputs."""
-        return suggestion_of(self.net.run(binary_inputs(rgb, self.weights, self.threshold)))
+        return self._suggest_of(target_value(rgb, self.weights))
+
+    def _suggest_of(self, V: np.ndarray) -> tuple[float, float]:
+        return suggestion_of(self.net.run(binary_of(V, self.threshold)))
 
     def inhibition(self, rgb: np.ndarray) -> float:
         """0..1: how much the avoidance layer is to be held back, because what is near and
@@ -40,5 +43,4 @@ class SeekLayer:
         """(left, right, inhibition): the seek suggestion as the arbiter takes it (V of the
         image computed once for both)."""
         V = target_value(rgb, self.weights)
-        x = (sector_max(V.max(axis=0), SECTORS) > self.threshold).astype(float)
-        return (*suggestion_of(self.net.run(x)), fill_ahead_of(V, self.threshold))
+        return (*self._suggest_of(V), fill_ahead_of(V, self.threshold))

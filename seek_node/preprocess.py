@@ -10,6 +10,8 @@ The 5 values are made binary like the training inputs: 1 where V exceeds a thres
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 SECTORS = 5
@@ -95,25 +97,24 @@ def sector_values(rgb: np.ndarray, weights: np.ndarray, sectors: int = SECTORS) 
 def sector_max(columns: np.ndarray, sectors: int = SECTORS) -> np.ndarray:
     """(sectors,) the maxima of `sectors` runs of consecutive entries of `columns` (W,), the
     runs as np.array_split cuts them (the first W % sectors one longer), -inf for an empty one."""
-    w = len(columns)
-    if w < sectors:
+    if len(columns) < sectors:
         return np.array([part.max() if part.size else -np.inf for part in np.array_split(columns, sectors)])
-    return np.maximum.reduceat(columns, _run_starts(w, sectors))
+    return np.maximum.reduceat(columns, _run_starts(len(columns), sectors))
 
 
-_RUN_STARTS: dict[tuple[int, int], np.ndarray] = {}
-
-
+@functools.lru_cache(maxsize=None)
 def _run_starts(w: int, sectors: int) -> np.ndarray:
-    starts = _RUN_STARTS.get((w, sectors))
-    if starts is None:
-        size, extra = divmod(w, sectors)
-        starts = _RUN_STARTS[(w, sectors)] = np.cumsum([0] + [size + (k < extra) for k in range(sectors - 1)])
-    return starts
+    size, extra = divmod(w, sectors)
+    return np.array([k * size + min(k, extra) for k in range(sectors)])
 
 
 def binary_inputs(rgb: np.ndarray, weights: np.ndarray, threshold: float = DEFAULT_THRESHOLD) -> np.ndarray:
-    return (sector_values(rgb, weights) > threshold).astype(float)
+    return binary_of(target_value(rgb, weights), threshold)
+
+
+def binary_of(V: np.ndarray, threshold: float = DEFAULT_THRESHOLD) -> np.ndarray:
+    """binary_inputs from the image's (H, W) V."""
+    return (sector_max(V.max(axis=0)) > threshold).astype(float)
 
 
 def in_view(rgb: np.ndarray, weights: np.ndarray, threshold: float = DEFAULT_THRESHOLD) -> bool:

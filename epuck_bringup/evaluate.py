@@ -291,8 +291,9 @@ def check(args) -> None:
         raise InputError(f"must be at least 1, got {args.seeds}", file="--seeds")
     if args.workers < 1:
         raise InputError(f"must be at least 1, got {args.workers}", file="--workers")
-    if seek_weight_problem(args.seek_weight):
-        raise InputError(seek_weight_problem(args.seek_weight), file="--seek-weight")
+    problem = seek_weight_problem(args.seek_weight)
+    if problem:
+        raise InputError(problem, file="--seek-weight")
     if not 1 <= args.robots <= len(ROBOT_TARGETS):
         raise InputError(f"must be in 1..{len(ROBOT_TARGETS)}, got {args.robots}", file="--robots")
     if args.robots > 1 and (args.ros or args.family or args.worlds):

@@ -287,8 +287,9 @@ def check_args(args: argparse.Namespace) -> str | None:
         return f"--rtf: must be 0 (as fast as possible) or in {MIN_RTF:g}..{MAX_RTF:g}, got {args.rtf}"
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         return f"--duration: must be a positive number of sim seconds, got {args.duration}"
-    if seek_weight_problem(args.seek_weight):
-        return f"--seek-weight: {seek_weight_problem(args.seek_weight)}"
+    problem = seek_weight_problem(args.seek_weight)
+    if problem:
+        return f"--seek-weight: {problem}"
     from epuck_sim_node.world import MAX_SEED
     if not 0 <= args.seed <= MAX_SEED:
         return f"--seed: must be in 0..{MAX_SEED}, got {args.seed}"

@@ -17,6 +17,11 @@
         validation: 0             episodes that choose the network kept (0: the training fitness does)
         sigma: 0.3
         seed: 0
+      - mode: training-reinforce  the same from the policy gradient (ann_core/policy_gradient.py)
+        fitness, options, generations, episodes, validation, seed: as above
+        population: 4             rollouts of each episode per update (their mean: the baseline)
+        sigma: 0.05               the policy's noise on each output
+        learning_rate: 0.02       how far each update moves the weights
 
 The error of a task (printed, and compared with its threshold) is the *total squared
 error* over the task's rows: E = sum_rows sum_outputs (target - actual)^2.
@@ -38,8 +43,11 @@ from safeio.errors import InputError
 from .script import ScriptSpec, parse_script, run_cost, with_input_size
 from safeio.yamlfile import Source, read_yaml
 
-MODES = ("training-backpropagation", "training-hebbian", "training-evolution", "testing")
+MODES = ("training-backpropagation", "training-hebbian", "training-evolution", "training-reinforce", "testing")
+# the modes that learn from a fitness provider's reward, and their keys
+FROM_REWARD = {"training-evolution": "cma-es", "training-reinforce": "reinforce"}
 EVOLUTION_KEYS = ("fitness", "options", "generations", "population", "episodes", "validation", "sigma", "seed")
+REINFORCE_KEYS = ("learning_rate",)
 # Bounds of one evolution task: candidates' episodes in all, and each count
 MAX_EPISODES = 10_000_000
 MAX_GENERATIONS, MAX_POPULATION, MAX_EPISODES_PER_CANDIDATE = 100_000, 10_000, 10_000
@@ -47,15 +55,18 @@ MAX_GENERATIONS, MAX_POPULATION, MAX_EPISODES_PER_CANDIDATE = 100_000, 10_000, 1
 
 @dataclass(frozen=True)
 class Evolution:
-    """A training-evolution task's search: CMA-ES over the plastic weights."""
+    """A task that learns from reward: CMA-ES over the plastic weights (training-evolution,
+    ann_core/evolution.py) or REINFORCE on them (training-reinforce, policy_gradient.py)."""
     fitness: str                        # the provider's name
     options: dict                       # its options, defaults filled in
-    generations: int
-    population: int
-    episodes: int                       # per candidate
-    sigma: float
+    generations: int                    # CMA-ES generations, or policy-gradient updates
+    population: int                     # candidates per generation, or rollouts of each episode per update
+    episodes: int                       # per candidate, or per update
+    sigma: float                        # CMA-ES's initial step, or the policy's output noise
     seed: int
     validation: int = 0                 # episodes each generation's best is validated on (0: none)
+    method: str = "cma-es"              # "cma-es" or "reinforce"
+    learning_rate: float = 0.0          # reinforce: the length of each update, in weight units
 
 
 @dataclass(frozen=True)
@@ -206,12 +217,15 @@ def parse_case(src: Source, script: ScriptSpec | None = None, options: dict | No
         if "mode" not in body:
             raise src.error(f"{path}.mode", f"missing 'mode' (one of {', '.join(MODES)})")
         mode = F.choice(src, f"{path}.mode", body["mode"], MODES, "mode")
-        if mode != "training-evolution":
-            for key in EVOLUTION_KEYS:
+        if mode not in FROM_REWARD:
+            for key in EVOLUTION_KEYS + REINFORCE_KEYS:
                 if key in body:
-                    raise src.error(f"{path}.{key}", f"'{key}' belongs to mode training-evolution only")
+                    raise src.error(f"{path}.{key}", f"'{key}' belongs to modes {' and '.join(FROM_REWARD)} only")
+        elif mode != "training-reinforce" and "learning_rate" in body:
+            raise src.error(f"{path}.learning_rate", "'learning_rate' belongs to mode training-reinforce only "
+                                                     "(CMA-ES's step is sigma)")
         else:
-            task, script = _evolution_task(src, path, body, i, script, d, options or {})
+            task, script = _evolution_task(src, path, body, i, script, d, options or {}, mode)
             tasks.append(task)
             continue
         epochs = F.positive_int(src, f"{path}.epochs", body.get("epochs", d["epochs"]))
@@ -251,11 +265,11 @@ def parse_case(src: Source, script: ScriptSpec | None = None, options: dict | No
 
 
 def _evolution_task(src: Source, path: str, body: Any, index: int, script: ScriptSpec,
-                    d: dict, overrides: dict) -> tuple[Task, ScriptSpec]:
+                    d: dict, overrides: dict, mode: str = "training-evolution") -> tuple[Task, ScriptSpec]:
     from . import fitness as registry
     for key in ("epochs", "error_threshold"):
         if key in body:
-            raise src.error(f"{path}.{key}", f"mode training-evolution has no '{key}' (generations, "
+            raise src.error(f"{path}.{key}", f"mode {mode} has no '{key}' (generations, "
                                              f"population and episodes say how long it runs)")
     if body.get("fitness") is None:
         raise src.error(f"{path}.fitness", f"missing 'fitness' (one of {', '.join(registry.names())})")
@@ -270,7 +284,9 @@ def _evolution_task(src: Source, path: str, body: Any, index: int, script: Scrip
                      ("episodes", MAX_EPISODES_PER_CANDIDATE)):
         counts[key] = F.positive_int(src, f"{path}.{key}", body.get(key, d[key]), maximum=top)
     if counts["population"] < 2:
-        raise src.error(f"{path}.population", "CMA-ES needs at least 2 candidates per generation")
+        raise src.error(f"{path}.population", "CMA-ES needs at least 2 candidates per generation"
+                        if mode == "training-evolution" else
+                        "REINFORCE's baseline needs at least 2 rollouts of each episode per update")
     total = counts["generations"] * counts["population"] * counts["episodes"]
     if total > MAX_EPISODES:
         raise src.error(f"{path}.generations", f"generations x population x episodes is {total:,} episodes, "
@@ -280,6 +296,11 @@ def _evolution_task(src: Source, path: str, body: Any, index: int, script: Scrip
     sigma = F.number(src, f"{path}.sigma", body.get("sigma", d["sigma"]), 1e3)
     if sigma <= 0:
         raise src.error(f"{path}.sigma", "must be positive")
+    learning_rate = 0.0
+    if mode == "training-reinforce":
+        learning_rate = F.number(src, f"{path}.learning_rate", body.get("learning_rate", d["learning_rate"]), 1e3)
+        if learning_rate <= 0:
+            raise src.error(f"{path}.learning_rate", "must be positive")
     seed = F.positive_int(src, f"{path}.seed", body.get("seed", d["seed"]), minimum=0, maximum=2**31 - 1)
     for key in overrides:
         if key not in provider.options:
@@ -303,8 +324,9 @@ def _evolution_task(src: Source, path: str, body: Any, index: int, script: Scrip
         if outputs is None:
             raise src.error(f"{path}.output", "fitness 'rows' scores the task's input and output rows: give both")
         options = {"input": inputs.tolist(), "output": outputs.tolist()}
-    evo = Evolution(fitness=name, options=options, sigma=sigma, seed=seed, validation=validation, **counts)
-    return Task(index=index, mode="training-evolution", epochs=counts["generations"], error_threshold=0.0,
+    evo = Evolution(fitness=name, options=options, sigma=sigma, seed=seed, validation=validation,
+                    method=FROM_REWARD[mode], learning_rate=learning_rate, **counts)
+    return Task(index=index, mode=mode, epochs=counts["generations"], error_threshold=0.0,
                 inputs=inputs, outputs=outputs, labels=("",) * len(inputs), evolution=evo), script
 
 

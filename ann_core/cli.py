@@ -68,7 +68,7 @@ def _run(net: Ann, case: Case, testing_only: bool, quiet: bool, evolution=None) 
 
 
 class Evolution:
-    """How `train` runs a case's training-evolution tasks: on the chosen backend, with a
+    """How `train` runs a case's training-evolution/-reinforce tasks: on the chosen backend, with a
     progress bar per generation, the best network saved (and the curve drawn) after every
     generation, and the run resumable from what was saved."""
 
@@ -81,14 +81,15 @@ class Evolution:
         from . import backends
         from .evolution import evolve
         from .training import TaskResult
+        evo = task.evolution
         if self.backend is None:
             try:
                 self.backend = backends.make(self.args.backend, self.args.workers, self.args.address)
             except ValueError as err:
                 raise InputError(str(err), file="command line", path="--address") from None
             if not self.args.quiet:
-                print(f"evolving on {self.backend.describe()}")
-        evo = task.evolution
+                print(f"{'learning' if evo.method == 'reinforce' else 'evolving'} on {self.backend.describe()}")
+        step = "update" if evo.method == "reinforce" else "generation"
         bar = None
 
         def start(g: int):
@@ -96,8 +97,10 @@ class Evolution:
             if self.args.quiet:
                 return lambda: None
             from tqdm import tqdm
-            bar = tqdm(total=(evo.population if g else 1) * evo.episodes + evo.validation,
-                       desc=f"generation {g}/{evo.generations}" if g else "the starting network",
+            # reinforce: the rollouts, then the new weights without noise on the training episodes
+            extra = evo.episodes if g and evo.method == "reinforce" else 0
+            bar = tqdm(total=(evo.population if g else 1) * evo.episodes + extra + evo.validation,
+                       desc=f"{step} {g}/{evo.generations}" if g else "the starting network",
                        unit="episode", leave=False, file=sys.stderr, mininterval=0.2)
             return lambda: bar.update(1)
 
@@ -114,7 +117,8 @@ class Evolution:
             if not self.args.quiet:
                 validated = (f"  validated {g.validation:.4f} (kept: {g.validation_kept:.4f})"
                              if g.validation is not None else "")
-                print(f"generation {g.index}/{evo.generations}: best {g.best:.4f}  mean {g.mean:.4f}  "
+                best = "fitness" if evo.method == "reinforce" else "best"    # reinforce: the new weights, no noise
+                print(f"{step} {g.index}/{evo.generations}: {best} {g.best:.4f}  mean {g.mean:.4f}  "
                       f"best so far {g.best_so_far:.4f}{validated}", flush=True)
 
         resume, self.resume = self.resume, None
@@ -134,9 +138,9 @@ def _resume_state(case: Case, out: Path):
     """The saved network and evolution state to go on from (--resume)."""
     from .evolution import EvolutionState
     training = [t for t in case.tasks if t.training]
-    if len(training) != 1 or training[0].mode != "training-evolution":
+    if len(training) != 1 or training[0].evolution is None:
         raise InputError("--resume continues an evolution: the case must have one training task, of mode "
-                         "training-evolution", file=case.file, path="tasks")
+                         "training-evolution or training-reinforce", file=case.file, path="tasks")
     if not out.is_file():
         return None, None
     net = serialize.load(out)
@@ -220,7 +224,7 @@ def cmd_train(args: argparse.Namespace) -> int:
         else:
             net, results = _train_with_restarts(case, args.seed, args.restarts, args.quiet, evolution)
     except KeyboardInterrupt:
-        if out.is_file() and any(t.mode == "training-evolution" for t in case.tasks):
+        if out.is_file() and any(t.evolution is not None for t in case.tasks):
             print(f"interrupted; the best network so far is in {out} (go on with --resume)", file=sys.stderr)
             return 130
         raise

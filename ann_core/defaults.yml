@@ -22,17 +22,19 @@ link:
   weights: [-0.5, 0.5]          # a number, a random range [low, high], or a matrix (post x pre[+bias])
   display: true                 # show this link's weights in `ann_core show`
 task:
-  mode: testing                 # training-backpropagation, training-hebbian, training-evolution, testing
+  mode: testing                 # training-backpropagation, training-hebbian, training-evolution, training-reinforce, testing
   epochs: 1000
   error_threshold: 0.01         # a testing task without one uses the last training task's
   input: null
   output: null
-  # training-evolution only (CMA-ES over the plastic weights; see ann_core/evolution.py)
+  # training-evolution and training-reinforce only (CMA-ES or REINFORCE over the plastic weights; ann_core/evolution.py)
   fitness: null                 # the fitness provider's name: `python -m ann_core fitnesses` lists them
   options: null                 # the provider's options (its defaults otherwise)
   generations: 20
   population: 10                # candidates per generation
   episodes: 1                   # episodes per candidate (the same ones for every candidate)
   validation: 0                 # other episodes that choose the network kept (0: the training fitness chooses)
-  sigma: 0.3                    # CMA-ES's initial step size, in weight units
+  sigma: 0.3                    # CMA-ES's initial step size, in weight units (training-reinforce: the policy's output noise)
   seed: 0                       # of the search (the network's own seed is train's --seed)
+  # training-reinforce only (REINFORCE with a baseline; see ann_core/policy_gradient.py)
+  learning_rate: 0.02           # the length of each update, in weight units

@@ -159,11 +159,15 @@ def fitness_curve(state, task, case, path: str | Path) -> Path:
     from safeio import atomic
     import io
     gens = state.generations
+    evo = task.evolution
+    pg = evo.method == "reinforce"
     fig, ax = plt.subplots(figsize=(6.4, 3.8))
     if gens:
         g = [x.index for x in gens]
-        ax.plot(g, [x.mean for x in gens], lw=1.2, color="tab:gray", marker=".", label="generation mean")
-        ax.plot(g, [x.best for x in gens], lw=1.0, color="tab:blue", marker=".", label="generation best")
+        ax.plot(g, [x.mean for x in gens], lw=1.2, color="tab:gray", marker=".",
+                label="the noisy policy's rollouts, mean" if pg else "generation mean")
+        ax.plot(g, [x.best for x in gens], lw=1.0, color="tab:blue", marker=".",
+                label="the updated weights, no noise" if pg else "generation best")
         start = [] if state.start is None else [(0, state.start)]
         ax.step([0] * len(start) + g, [s for _, s in start] + [x.best_so_far for x in gens], where="post",
                 lw=2.2, color="tab:green", alpha=0.8, label="best so far (the saved network)")
@@ -172,16 +176,21 @@ def fitness_curve(state, task, case, path: str | Path) -> Path:
     if gens and gens[0].validation is not None:
         g = [x.index for x in gens]
         ax.plot(g, [x.validation for x in gens], color="tab:purple", lw=1, ls=":", marker="x", ms=4,
-                label="generation best, validation episodes")
+                label="the updated weights, validation episodes" if pg else "generation best, validation episodes")
         ax.step([0] + g, [state.start_validation] + [x.validation_kept for x in gens], where="post",
                 color="tab:purple", lw=1.8, label="the network kept, validation episodes")
     from matplotlib.ticker import MaxNLocator
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-    evo = task.evolution
-    ax.set_xlabel(f"generation ({evo.population} candidates x {evo.episodes} episodes; "
-                  f"{state.env_steps:,} environment steps in all)")
+    if pg:
+        ax.set_xlabel(f"update ({evo.episodes} episodes x {evo.population} rollouts; "
+                      f"{state.env_steps:,} environment steps in all)")
+    else:
+        ax.set_xlabel(f"generation ({evo.population} candidates x {evo.episodes} episodes; "
+                      f"{state.env_steps:,} environment steps in all)")
     ax.set_ylabel(f"fitness ({evo.fitness})")
-    ax.set_title(f"evolving {Path(case.file).name} (script {case.script_name}), CMA-ES seed {evo.seed}", fontsize=10)
+    how = f"REINFORCE seed {evo.seed}" if pg else f"CMA-ES seed {evo.seed}"
+    ax.set_title(f"{'training' if pg else 'evolving'} {Path(case.file).name} (script {case.script_name}), {how}",
+                 fontsize=10)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="best")
     buf = io.BytesIO()

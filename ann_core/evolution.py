@@ -1,4 +1,6 @@
-"""Learning from reward: CMA-ES over a network's plastic weights (the `cma` package).
+"""Learning from reward: CMA-ES over a network's plastic weights (the `cma` package), or
+REINFORCE on them (training-reinforce: policy_gradient.py, which shares generation 0,
+validation, the record and its saving with this module).
 
 The genome is every arc of every plastic link, link by link in the script's order, row by
 row ((sum of arcs,) floats); non-plastic links and missing arcs are left as they are.
@@ -91,10 +93,12 @@ class EvolutionState:
     best: float = -math.inf
     best_validation: float | None = None
     env_steps: int = 0
+    theta: list[float] | None = None    # reinforce: the weights the next update starts from
 
     def to_meta(self, task: Task) -> dict:
         evo = task.evolution
-        return {"task": task.index + 1, "fitness_provider": evo.fitness, "seed": evo.seed,
+        reinforce = {"theta": self.theta, "learning_rate": evo.learning_rate} if evo.method == "reinforce" else {}
+        return {"task": task.index + 1, "method": evo.method, **reinforce, "fitness_provider": evo.fitness, "seed": evo.seed,
                 "population": evo.population, "episodes": evo.episodes, "sigma": evo.sigma,
                 "generations_done": len(self.fitness), "generations": evo.generations,
                 "best_fitness": self.best, "env_steps": self.env_steps, "x0": list(self.x0),
@@ -108,10 +112,13 @@ class EvolutionState:
     def from_meta(cls, meta: dict, task: Task) -> "EvolutionState":
         """The state saved by to_meta, checked to be this task's run (ValueError otherwise)."""
         evo = task.evolution
-        for key, want in (("fitness_provider", evo.fitness), ("seed", evo.seed), ("population", evo.population),
-                          ("episodes", evo.episodes), ("sigma", evo.sigma),
-                          ("validation_episodes", evo.validation)):
-            if meta.get(key) != want:
+        checked = [("method", evo.method), ("fitness_provider", evo.fitness), ("seed", evo.seed),
+                   ("population", evo.population), ("episodes", evo.episodes), ("sigma", evo.sigma),
+                   ("validation_episodes", evo.validation)]
+        if evo.method == "reinforce":
+            checked.append(("learning_rate", evo.learning_rate))
+        for key, want in checked:
+            if meta.get(key, "cma-es" if key == "method" else None) != want:
                 raise ValueError(f"it was made with {key} {meta.get(key)!r}, the case says {want!r}")
         fitness = meta.get("fitness") or []
         if any(len(f) != evo.population for f in fitness):
@@ -124,6 +131,10 @@ class EvolutionState:
                     start=opt(meta.get("start_fitness")), start_validation=opt(meta.get("start_validation")),
                     validation=[float(v) for v in validation], best=float(meta.get("best_fitness", -math.inf)),
                     best_validation=opt(meta.get("best_validation")), env_steps=int(meta.get("env_steps", 0)))
+        if evo.method == "reinforce" and fitness:
+            state.theta = [float(v) for v in meta["theta"]]
+            if len(state.theta) != len(state.x0):
+                raise ValueError("its theta does not have one weight per plastic arc")
         state.generations = [Generation(int(c[0]), c[1], c[2], c[3], int(c[4]), *(list(c[5:7]) + [None, None])[:2])
                              for c in meta.get("curve", [])]
         return state
@@ -159,6 +170,10 @@ def evolve(net: Ann, task: Task, backend, resume: EvolutionState | None = None,
             state.start_validation, steps = score(state.x0, validation_episodes, tick)
             state.best_validation = state.start_validation
             state.env_steps += steps
+
+    if evo.method == "reinforce":
+        from .policy_gradient import reinforce
+        return reinforce(net, task, backend, state, score, validation_episodes, on_generation, start_generation)
 
     def better(fitness_k: float, validation_k: float | None, best: float, best_validation: float | None) -> bool:
         """Does this generation's best replace the network kept (fitness `best`, validated

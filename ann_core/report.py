@@ -33,6 +33,10 @@ def training_line(result: TaskResult) -> str:
     t = result.task
     if result.evolution is not None:
         st = result.evolution
+        if t.evolution.method == "reinforce":
+            return (f"training task {t.index + 1} ({t.mode}): best fitness {st.best:.6g} after {result.epochs} "
+                    f"updates of {t.evolution.episodes} episode{'s' if t.evolution.episodes != 1 else ''} "
+                    f"x {t.evolution.population} rollouts ({st.env_steps:,} environment steps)")
         return (f"training task {t.index + 1} ({t.mode}): best fitness {st.best:.6g} after {result.epochs} "
                 f"generations of {t.evolution.population} ({t.evolution.episodes} episode"
                 f"{'s' if t.evolution.episodes != 1 else ''} each, {st.env_steps:,} environment steps)")

@@ -34,7 +34,7 @@ class TaskResult:
     passed: bool                       # error <= threshold
     actual: np.ndarray | None = None   # (rows, outputs): testing only
     history: tuple[tuple[int, float], ...] = ()   # (epoch, total error seen), backprop training
-    evolution: object | None = None    # training-evolution: its EvolutionState (ann_core/evolution.py)
+    evolution: object | None = None    # training-evolution/-reinforce: its EvolutionState (ann_core/evolution.py)
 
     def advice(self) -> str:
         """What to try when a training task ended above its threshold."""
@@ -95,7 +95,7 @@ def test(net: Ann, task: Task) -> TaskResult:
 
 
 def train_evolution(net: Ann, task: Task, backend=None, **hooks) -> TaskResult:
-    """CMA-ES on the task's fitness (ann_core/evolution.py), on `backend` (default: this
+    """CMA-ES or REINFORCE on the task's fitness (ann_core/evolution.py), on `backend` (default: this
     process); `hooks` go to `evolve` (saving after each generation, progress)."""
     from .backends import LocalBackend
     from .evolution import evolve
@@ -105,7 +105,7 @@ def train_evolution(net: Ann, task: Task, backend=None, **hooks) -> TaskResult:
 
 def run_case(net: Ann, case: Case, progress: Progress | None = None,
              testing_only: bool = False, evolution=None) -> list[TaskResult]:
-    """`evolution(net, task) -> TaskResult` runs a training-evolution task (default:
+    """`evolution(net, task) -> TaskResult` runs a training-evolution or -reinforce task (default:
     `train_evolution` in this process)."""
     results = []
     for task in case.tasks:
@@ -113,7 +113,7 @@ def run_case(net: Ann, case: Case, progress: Progress | None = None,
             results.append(test(net, task))
         elif testing_only:
             continue
-        elif task.mode == "training-evolution":
+        elif task.evolution is not None:             # training-evolution, training-reinforce
             results.append((evolution or train_evolution)(net, task))
         elif task.mode == "training-backpropagation":
             results.append(train_backprop(net, task, progress))

@@ -1,6 +1,9 @@
 """Fitness providers for ann_core's training-evolution tasks: a candidate network in one
 slot of the full controller (avoidance, or seek), the other layers from their files,
-driven through episodes of the ROS-free simulator.
+driven through episodes of the ROS-free simulator.  The controller is the launcher's
+(wander layer, seek weight 0.6, the arbiter's safety reflex) unless the options say
+otherwise: `reflex: false` leaves every collision to the networks, so that evolution sees
+what they do near obstacles instead of what the reflex hides.
 
 Registered (pyproject entry points, group ann_core.fitness) as `epuck-avoid` and
 `epuck-seek`.  Episode k runs world k of the world set (the families in turn, from
@@ -9,17 +12,24 @@ at most `budget_s` s; validation episode k (ann_core's episode VALIDATION + k) r
 k of `validation_families` from `world_seed + 1`.  Each scores
 
     spl_weight * SPL + success_weight * S - collision_penalty * collisions
-        + progress_weight * (1 - d_end / d_start)
+        + progress_weight * (1 - d_end / d_start) - near_penalty * t_near
 
 S = 1 when the target was reached, SPL = S * L / max(P, L) as `evaluate` measures it,
 d the shortest collision-free path from the robot to the target (start and end of the
-episode), so a failed episode still tells near from far.
+episode), so a failed episode still tells near from far; t_near the seconds in which some
+IR sensor read nearer than `near_m` (the last centimetre before a contact: where collisions
+come from, and far more frequent than they are, so that a candidate's risk is measured
+from fewer episodes; Floreano and Mondada's evolved avoidance penalised the strongest
+proximity reading in the same spirit).
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
 from functools import lru_cache
+
+from epuck_bringup.system import REFLEX, SEEK_WEIGHT
+from epuck_common.epuck import CONTROL_PERIOD as CONTROL_PERIOD_S
 
 OPTIONS = {
     "families": ["open-2", "open-6", "open-10", "colors", "behind", "facing-wall", "corridor", "movable"],
@@ -33,10 +43,14 @@ OPTIONS = {
     "avoid_network": "",          # the other slots' networks ("": the shipped ones)
     "seek_network": "",
     "wander_network": "",
+    "reflex": REFLEX,             # the arbiter's safety reflex (the launcher's default: on)
+    "seek_weight": SEEK_WEIGHT,   # the arbiter's weight of the seek layer (the report's: 0.1)
     "spl_weight": 1.0,
     "success_weight": 0.5,
     "collision_penalty": 0.2,
     "progress_weight": 0.5,
+    "near_penalty": 0.0,          # per second with some IR range below near_m
+    "near_m": 0.01,
 }
 
 
@@ -77,6 +91,10 @@ class ControllerFitness:
             return f"validation_families: {problem}"
         if options["budget_s"] <= 0:
             return "budget_s: must be positive"
+        if options["near_penalty"] < 0 or options["near_m"] <= 0:
+            return "near_penalty: must not be negative, near_m positive"
+        if not 0.0 <= options["seek_weight"] <= 10.0:
+            return "seek_weight: must be between 0 and 10"
         for key, what in (("avoid_network", "avoidance"), ("seek_network", "seek"), ("wander_network", "wander")):
             if options[key]:
                 try:
@@ -108,8 +126,10 @@ class ControllerFitness:
         controller = AnnController(
             net if self.slot == "avoidance" else _network(options["avoid_network"], "avoidance"),
             net if self.slot == "seek" else _network(options["seek_network"], "seek"), color,
-            wander_network=_network(options["wander_network"], "wander"))
-        out = run_fast(cfg, episode, controller, float(options["budget_s"]))
+            wander_network=_network(options["wander_network"], "wander"),
+            reflex=bool(options["reflex"]), seek_weight=float(options["seek_weight"]))
+        watch = NearWatch(controller, float(options["near_m"]))
+        out = run_fast(cfg, episode, watch, float(options["budget_s"]))
         distance = worlds.distance(episode)
         d_start = distance(*cfg.robots[0].pose[:2])
         _, x, y, _ = out.trajectory[-1]
@@ -118,8 +138,23 @@ class ControllerFitness:
         s = float(out.reached_target)
         score = (options["spl_weight"] * spl(out.reached_target, d_start, out.path_length_m)
                  + options["success_weight"] * s - options["collision_penalty"] * out.collisions
-                 + options["progress_weight"] * max(-1.0, progress))
+                 + options["progress_weight"] * max(-1.0, progress)
+                 - options["near_penalty"] * watch.near_frames * CONTROL_PERIOD_S)
         return score, len(out.trajectory) - 1
+
+
+class NearWatch:
+    """A controller passed through, counting the frames in which some IR sensor reads
+    nearer than `near_m`."""
+    uses_odometry = True
+
+    def __init__(self, controller, near_m: float) -> None:
+        self.controller, self.near_m, self.near_frames = controller, near_m, 0
+
+    def command(self, t, ranges, rgb, odom=None):
+        if min(ranges) < self.near_m:
+            self.near_frames += 1
+        return self.controller.command(t, ranges, rgb, odom)
 
 
 AVOID = ControllerFitness("avoidance")

@@ -21,3 +21,17 @@ def two_layer(pre_size: int, post_size: int, connection: str, extra: str = "",
           ab: {{pre: a, post: b, connection_type: {connection}, weights: 1.0 {extra}}}
         order: [a, b]
     """)
+
+
+def on_every_backend(run) -> list:
+    """`run(backend)` in this process, on two local worker processes and on a local Ray of
+    2 CPUs (loopback only): the three answers, in that order."""
+    from ann_core.backends import LocalBackend, RayBackend
+    answers = [run(LocalBackend(1))]
+    for make in (lambda: LocalBackend(2), lambda: RayBackend(workers=2)):
+        backend = make()
+        try:
+            answers.append(run(backend))
+        finally:
+            backend.close()
+    return answers

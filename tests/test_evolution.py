@@ -16,7 +16,7 @@ from ann_core.case import load_case
 from ann_core.evolution import evolve, genome, set_genome
 from ann_core.network import generate
 
-from helpers import script
+from helpers import on_every_backend, script
 
 ROWS = """
     input: ['0 0', '0 1', '1 0', '1 1']
@@ -87,19 +87,8 @@ def test_a_few_generations_on_a_fixed_seed_improve_the_fitness(tmp_path):
 
 def test_worker_processes_and_ray_give_the_networks_of_one_process(tmp_path):
     case = xor_case(tmp_path, generations=4)
-    one_net, one = run(case, LocalBackend(1))
-    pool = LocalBackend(2)
-    try:
-        two_net, two = run(case, pool)
-    finally:
-        pool.close()
-    ray = RayBackend(workers=2)
-    try:
-        assert "127.0.0.1" in ray.describe()
-        ray_net, on_ray = run(case, ray)
-    finally:
-        ray.close()
-    for other_net, other in ((two_net, two), (ray_net, on_ray)):
+    (one_net, one), *others = on_every_backend(lambda backend: run(case, backend))
+    for other_net, other in others:
         assert other.fitness == one.fitness
         assert all(np.array_equal(other_net.links[k].W, one_net.links[k].W) for k in one_net.links)
 
@@ -174,7 +163,7 @@ def test_evolution_keys_belong_to_the_evolution_mode_only(tmp_path):
     case.write_text("script: learn_xor\ntasks:\n  - mode: training-backpropagation\n    population: 4\n"
                     + textwrap.indent(textwrap.dedent(ROWS), "    "))
     p = train(case, "-o", tmp_path / "x.yml")
-    assert p.returncode == 2 and "tasks.0.population" in p.stderr and "training-evolution only" in p.stderr
+    assert p.returncode == 2 and "tasks.0.population" in p.stderr and "training-evolution and training-reinforce only" in p.stderr
 
 
 def test_resume_refuses_a_file_of_another_run(tmp_path):

@@ -1,0 +1,158 @@
+"""ann_core's training-reinforce mode: REINFORCE with a baseline on the plastic weights
+(no simulator: the `rows` fitness, whose expected score has a gradient to check against)."""
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ann_core import serialize
+from ann_core.backends import LocalBackend
+from ann_core.case import load_case
+from ann_core.evolution import evolve, genome
+from ann_core.network import generate
+from ann_core.policy_gradient import GaussianPolicy, plastic_gradient, policy_gradient, run_rollout
+
+from helpers import on_every_backend
+
+INPUT = ['0 0', '0 1', '1 0', '1 1']
+OR = ['0', '1', '1', '1']
+
+
+def pg_case(folder: Path, generations: int = 20, population: int = 8, output=OR, extra: str = "") -> Path:
+    path = folder / f"or_reinforce_{generations}.yml"
+    path.write_text(textwrap.dedent(f"""
+        script: learn_xor
+        tasks:
+          - mode: training-reinforce
+            fitness: rows
+            generations: {generations}
+            population: {population}
+            sigma: 0.1
+            learning_rate: 0.1
+            seed: 3
+            input: {INPUT}
+            output: {list(output)}
+        """) + extra)
+    return path
+
+
+def train(*args, **kw) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "ann_core", "train", *map(str, args)], capture_output=True,
+                          text=True, **kw)
+
+
+def test_the_policy_adds_noise_and_sums_its_score_function(tmp_path):
+    """Against the definition: grad log N(a; y, sigma^2) = (a - y)/sigma^2 dy/dtheta, dy/dtheta
+    by central finite differences of the noiseless network."""
+    case = load_case(pg_case(tmp_path))
+    net = generate(case.script, seed=1)
+    theta, sigma = genome(net), 0.2
+    policy = GaussianPolicy(net.spec, theta, sigma, np.random.default_rng(5))
+    x = np.array([1.0, 0.0])
+    a = policy.run(x)
+    y = net.run(x)
+    assert not np.allclose(a, y)                               # noise on the output
+    from ann_core.evolution import set_genome
+    dy = np.zeros((len(y), len(theta)))
+    for k in range(len(theta)):
+        for sign in (1, -1):
+            t = theta.copy()
+            t[k] += sign * 1e-6
+            set_genome(net, t)
+            dy[:, k] += sign * net.run(x) / 2e-6
+    assert policy.score_gradient == pytest.approx((a - y) / sigma ** 2 @ dy, rel=1e-5, abs=1e-6)
+    assert policy.run(x, training=True) == pytest.approx(y)   # backprop's own pass: no noise
+
+
+def test_the_estimate_is_the_gradient_of_the_expected_score(tmp_path):
+    """rows: E[score] = -sum (t - y)^2 - const, so the estimate over many rollouts must point
+    where that function's gradient (backpropagation's, with the targets) does."""
+    case = load_case(pg_case(tmp_path, output=['0', '1', '1', '0']))
+    evo = case.tasks[0].evolution
+    net = generate(case.script, seed=1)
+    theta = genome(net)
+    n = 3000
+    results = [run_rollout(("rows", evo.options, net.spec, theta.tolist(), 0, 0.1, (0, r))) for r in range(n)]
+    estimate = policy_gradient(results, 1, n)
+    exact = np.zeros_like(theta)
+    for x, t in zip(np.array(evo.options["input"]), np.array(evo.options["output"])):
+        exact -= 2 * plastic_gradient(net, net.gradients(x, t))      # d/dtheta of -(t - y)^2
+    cosine = estimate @ exact / np.linalg.norm(estimate) / np.linalg.norm(exact)
+    assert cosine > 0.999
+    assert np.linalg.norm(estimate) == pytest.approx(np.linalg.norm(exact), rel=0.1)
+
+
+def test_the_baseline_is_each_episodes_mean_score():
+    # two episodes of two rollouts: advantages +-1 and +-2 around each episode's own mean
+    results = [(1.0, 1, [1.0, 0.0]), (3.0, 1, [0.0, 1.0]), (10.0, 1, [2.0, 0.0]), (14.0, 1, [0.0, 2.0])]
+    assert policy_gradient(results, 2, 2) == pytest.approx([(-1 * 1 + -2 * 2) / 4, (1 * 1 + 2 * 2) / 4])
+
+
+def run(case_path: Path, backend):
+    case = load_case(case_path)
+    net = generate(case.script, seed=0)
+    return net, evolve(net, case.tasks[0], backend)
+
+
+def test_a_few_updates_on_a_fixed_seed_improve_the_fitness(tmp_path):
+    net, state = run(pg_case(tmp_path), LocalBackend(1))
+    assert len(state.generations) == 20 and len(state.fitness[0]) == 8
+    # per update: 8 rollouts, then the new weights without noise, 4 rows each; and the start
+    assert state.env_steps == (20 * (8 + 1) + 1) * 4
+    first, last = state.generations[0], state.generations[-1]
+    assert last.best_so_far > state.start + 0.5 and last.mean > first.mean
+    err = sum((float(t) - net.run(np.array(x.split(), float))[0]) ** 2 for x, t in zip(INPUT, OR))
+    assert -err == pytest.approx(state.best, abs=1e-12)            # the network kept is the best one
+    assert np.linalg.norm(np.array(state.theta) - np.array(state.x0)) <= 20 * 0.1 + 1e-9   # steps of 0.1
+
+
+def test_worker_processes_and_ray_give_the_networks_of_one_process(tmp_path):
+    case = pg_case(tmp_path, generations=3)
+    (one_net, one), *others = on_every_backend(lambda backend: run(case, backend))
+    for other_net, other in others:
+        assert other.fitness == one.fitness and other.theta == one.theta
+        assert all(np.array_equal(other_net.links[k].W, one_net.links[k].W) for k in one_net.links)
+
+
+def test_the_command_line_resumes_where_it_stopped(tmp_path):
+    straight = tmp_path / "straight.net.yml"
+    p = train(pg_case(tmp_path, generations=8), "-o", straight, "--workers", "1", "--plot", tmp_path / "c.png")
+    assert p.returncode == 0, p.stderr
+    assert "update 8/8: fitness" in p.stdout and "training-reinforce" in p.stdout
+    assert (tmp_path / "c.png").read_bytes()[:4] == b"\x89PNG"
+    resumed = tmp_path / "resumed.net.yml"
+    assert train(pg_case(tmp_path, generations=3), "-o", resumed, "-q", "--workers", "1").returncode == 0
+    again = train(pg_case(tmp_path, generations=8), "-o", resumed, "--workers", "1", "--resume")
+    assert again.returncode == 0, again.stderr
+    assert "3 generation(s) done" in again.stdout and "update 4/8" in again.stdout and "update 3/8" not in again.stdout
+    a, b = serialize.load(straight), serialize.load(resumed)
+    assert a.meta["evolution"]["fitness"] == b.meta["evolution"]["fitness"]
+    assert a.meta["evolution"]["theta"] == b.meta["evolution"]["theta"]
+    assert all(np.array_equal(a.links[k].W, b.links[k].W) for k in a.links)
+    # a CMA-ES case does not resume a REINFORCE run
+    cma = tmp_path / "cma.yml"
+    cma.write_text(pg_case(tmp_path, generations=8).read_text().replace("training-reinforce", "training-evolution")
+                   .replace("    learning_rate: 0.1\n", ""))
+    p = train(cma, "-o", resumed, "--resume", "--workers", "1")
+    assert p.returncode == 2 and "meta.evolution" in p.stderr and "method" in p.stderr
+
+
+@pytest.mark.parametrize("mode, line, field, words", [
+    ("training-reinforce", "learning_rate: -0.1", "tasks.0.learning_rate", "positive"),
+    ("training-reinforce", "population: 1", "tasks.0.population", "2 rollouts"),
+    ("training-evolution", "learning_rate: 0.1", "tasks.0.learning_rate", "training-reinforce only"),
+    ("training-backpropagation", "learning_rate: 0.1", "tasks.0.learning_rate", "training-reinforce only"),
+])
+def test_bad_reinforce_tasks_are_one_line_naming_the_field(tmp_path, mode, line, field, words):
+    case = tmp_path / "bad.yml"
+    fitness = "    fitness: rows\n" if mode != "training-backpropagation" else ""
+    case.write_text(f"script: learn_xor\ntasks:\n  - mode: {mode}\n{fitness}    {line}\n"
+                    f"    input: {INPUT}\n    output: {OR}\n")
+    out = tmp_path / "never.net.yml"
+    p = train(case, "-o", out)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert str(case) in p.stderr and field in p.stderr and words in p.stderr
+    assert not out.exists()

@@ -169,7 +169,7 @@ def evolve_picture(file: Path) -> Path:
 
     from ann_core import serialize
     folder = ROOT / "ann_core" / "networks" / "evolved"
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2), gridspec_kw={"width_ratios": [1, 1, 0.8]})
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2), gridspec_kw={"width_ratios": [1, 1, 1.1]})
     for ax, name, title in ((axes[0], "avoidance", "layer 1: avoidance (6-6-2)"), (axes[1], "seek", "layer 2: seek (5-5-2)")):
         evo = serialize.load(folder / f"{name}.net.yml").meta["evolution"]
         curve = evo["curve"]
@@ -189,19 +189,24 @@ def evolve_picture(file: Path) -> Path:
         ax.set_ylabel("fitness (mean score per episode)")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=6, loc="lower right")
+    # {controller: {"report": row, "evolved": row}}: the launcher's controller and the same
+    # without its reflex (there the collisions are the networks' own)
     table = json.loads((folder / "comparison.json").read_text())
     ax = axes[2]
-    metrics = [("success_rate", "success"), ("spl", "SPL"), ("collisions_per_episode", "collisions / episode")]
+    metrics = [("success_rate", "success"), ("spl", "SPL"), ("collisions_per_episode", "collisions\n/ episode")]
+    groups = [(c, m, f"{label}\n{c}") for c in table for m, label in metrics]
     width = 0.38
     for k, (label, color) in enumerate((("report", "tab:red"), ("evolved", "tab:green"))):
-        values = [table[label][m] for m, _ in metrics]
-        bars = ax.bar([i + (k - 0.5) * width for i in range(len(metrics))], values, width, color=color,
+        values = [table[c][label][m] for c, m, _ in groups]
+        bars = ax.bar([i + (k - 0.5) * width for i in range(len(groups))], values, width, color=color,
                       label=f"{label} networks")
         for b, v in zip(bars, values):
-            ax.annotate(f"{v:.2f}", (b.get_x() + b.get_width() / 2, v), ha="center", va="bottom", fontsize=7)
-    ax.set_xticks(range(len(metrics)), [m for _, m in metrics], fontsize=8)
-    ax.set_title(f"full controller, {table['report']['episodes']} held-out episodes", fontsize=10)
-    ax.legend(fontsize=7)
+            ax.annotate(f"{v:.2f}", (b.get_x() + b.get_width() / 2, v), ha="center", va="bottom", fontsize=6)
+    ax.set_xticks(range(len(groups)), [g for _, _, g in groups], fontsize=7)
+    episodes = next(iter(table.values()))["report"]["episodes"]
+    ax.set_title(f"{episodes} held-out episodes, with the reflex and without", fontsize=10)
+    ax.set_ylim(0, 1.18)
+    ax.legend(fontsize=7, loc="upper center", ncol=2)
     ax.grid(True, axis="y", alpha=0.3)
     fig.tight_layout()
     buf = io.BytesIO()

@@ -6,8 +6,8 @@ seek networks in the simulator, then measure them against the report's networks.
 2. layer 2: evolve_seek.yml, from the report's seek network, with the network of step 1
    as layer 1 (fitness epuck-seek);
 3. `evaluate` on held-out family worlds (`--family all`, seed 0: the training worlds come
-   from seed 1000) of the full controller with the report's networks and with the evolved
-   ones: OUT/comparison.json and a table.
+   from seed 1000) of the full controller, with and without the reflex, with the report's
+   networks and with the evolved ones: OUT/comparison.json and a table.
 
 Each step is `python -m ann_core train ...` as a user would type it (printed first), so
 `--backend ray [--address ...]`, `--workers` and `--resume` go straight to it.  OUT gets the
@@ -45,12 +45,21 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--candidate-episodes", type=int, help="another count of episodes per candidate than the cases'")
     p.add_argument("--validation", type=int, help="another count of validation episodes than the cases'")
     p.add_argument("--no-compare", action="store_true", help="skip the evaluation against the report's networks")
+    p.add_argument("--compare-only", action="store_true",
+                   help="only compare the networks already in OUT with the report's (for example after a change "
+                        "to the controller)")
     p.add_argument("--episodes", type=int, default=10, help="held-out worlds per family in the comparison (10)")
     p.add_argument("--seeds", type=int, default=3, help="noise seeds per held-out world (3)")
     args = p.parse_args(argv)
     from ann_core.cli import main as ann_core_main
 
     out = Path(args.out)
+    if args.compare_only:
+        missing = [f for f in ("avoidance.net.yml", "seek.net.yml") if not (out / f).is_file()]
+        if missing:
+            print(f"error: {out}: no {' and no '.join(missing)} to compare (evolve them first)", file=sys.stderr)
+            return 2
+        return compare(out, args.episodes, args.seeds, args.workers)
     out.mkdir(parents=True, exist_ok=True)
     extra = ["--backend", args.backend] + (["--address", args.address] if args.address else [])
     extra += (["--workers", str(args.workers)] if args.workers else []) + (["--resume"] if args.resume else [])
@@ -110,28 +119,37 @@ def _changed(case: str, changes: dict, out: Path) -> str:
     return str(copy)
 
 
+# where the networks are compared: the launcher's controller, and the same without the
+# arbiter's reflex (there the collisions are the networks' own doing)
+COMPARED = {"full": [], "no-reflex": ["--no-reflex"]}
+
+
 def compare(out: Path, episodes: int, seeds: int, workers: int | None) -> int:
-    """The full controller with the report's networks and with the evolved ones, on the
-    same held-out worlds."""
+    """The full controller, with and without the reflex, with the report's networks and with
+    the evolved ones, on the same held-out worlds."""
     from epuck_bringup.evaluate import main as evaluate_main
     common = ["--family", "all", "--episodes", str(episodes), "--seeds", str(seeds), "--seed", "0",
               "--controller", "ann"] + (["--workers", str(workers)] if workers else [])
-    rows = {}
-    for label, nets in (("report", []), ("evolved", ["--avoid-network", str(out / "avoidance.net.yml"),
-                                                     "--seek-network", str(out / "seek.net.yml")])):
-        path = out / f"evaluate_{label}.json"
-        print(f"$ python -m epuck_bringup.evaluate {' '.join(common + nets)} --json {path}", flush=True)
-        code = evaluate_main(common + nets + ["--json", str(path)])
-        if code != 0:
-            return code
-        rows[label] = json.loads(path.read_text())
     keys = ("success_rate", "spl", "collisions_per_episode", "mean_time_with_failures_s")
-    table = {label: {k: r[k] for k in keys} | {"episodes": r["episodes"]} for label, r in rows.items()}
+    table: dict[str, dict] = {}
+    for controller, switch in COMPARED.items():
+        for label, nets in (("report", []), ("evolved", ["--avoid-network", str(out / "avoidance.net.yml"),
+                                                         "--seek-network", str(out / "seek.net.yml")])):
+            path = out / f"evaluate_{label}_{controller}.json"
+            args = common + switch + nets
+            print(f"$ python -m epuck_bringup.evaluate {' '.join(args)} --json {path}", flush=True)
+            code = evaluate_main(args + ["--json", str(path)])
+            if code != 0:
+                return code
+            r = json.loads(path.read_text())
+            table.setdefault(controller, {})[label] = {k: r[k] for k in keys} | {"episodes": r["episodes"]}
     (out / "comparison.json").write_text(json.dumps(table, indent=2) + "\n")
-    print(f"\n{'networks':<10} {'episodes':>8} {'success':>8} {'SPL':>6} {'coll/ep':>8} {'time (fail=budget)':>19}")
-    for label, r in table.items():
-        print(f"{label:<10} {r['episodes']:>8} {r['success_rate']:>8.1%} {r['spl']:>6.3f} "
-              f"{r['collisions_per_episode']:>8.3f} {r['mean_time_with_failures_s']:>17.1f} s")
+    print(f"\n{'controller':<10} {'networks':<10} {'episodes':>8} {'success':>8} {'SPL':>6} {'coll/ep':>8} "
+          f"{'time (fail=budget)':>19}")
+    for controller, rows in table.items():
+        for label, r in rows.items():
+            print(f"{controller:<10} {label:<10} {r['episodes']:>8} {r['success_rate']:>8.1%} {r['spl']:>6.3f} "
+                  f"{r['collisions_per_episode']:>8.3f} {r['mean_time_with_failures_s']:>17.1f} s")
     print(f"{out / 'comparison.json'}")
     return 0
 

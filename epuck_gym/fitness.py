@@ -1,9 +1,11 @@
 """Fitness providers for ann_core's training-evolution tasks: a candidate network in one
 slot of the full controller (avoidance, or seek), the other layers from their files,
-driven through episodes of the ROS-free simulator.  The controller is the launcher's
-(wander layer, seek weight 0.6, the arbiter's safety reflex) unless the options say
-otherwise: `reflex: false` leaves every collision to the networks, so that evolution sees
-what they do near obstacles instead of what the reflex hides.
+driven through episodes of the ROS-free simulator.  `controllers` names the controllers
+each episode is run in, its score their mean: "full" is the launcher's (wander layer, seek
+weight `seek_weight`, the arbiter's safety reflex), "no-reflex" the same without the
+reflex, where every collision is the networks' own doing (with the reflex nearly none are
+left to see); both, and the networks are scored for the launcher's controller and for
+avoiding obstacles themselves.
 
 Registered (pyproject entry points, group ann_core.fitness) as `epuck-avoid` and
 `epuck-seek`.  Episode k runs world k of the world set (the families in turn, from
@@ -43,7 +45,7 @@ OPTIONS = {
     "avoid_network": "",          # the other slots' networks ("": the shipped ones)
     "seek_network": "",
     "wander_network": "",
-    "reflex": REFLEX,             # the arbiter's safety reflex (the launcher's default: on)
+    "controllers": ["full"],      # each episode in each of these ("full", "no-reflex"), scored by their mean
     "seek_weight": SEEK_WEIGHT,   # the arbiter's weight of the seek layer (the report's: 0.1)
     "spl_weight": 1.0,
     "success_weight": 0.5,
@@ -52,6 +54,10 @@ OPTIONS = {
     "near_penalty": 0.0,          # per second with some IR range below near_m
     "near_m": 0.01,
 }
+
+
+# a controller's name -> the arbiter's reflex on or off in it
+CONTROLLERS = {"full": REFLEX, "no-reflex": False}
 
 
 @lru_cache(maxsize=8)
@@ -93,6 +99,9 @@ class ControllerFitness:
             return "budget_s: must be positive"
         if options["near_penalty"] < 0 or options["near_m"] <= 0:
             return "near_penalty: must not be negative, near_m positive"
+        unknown = [c for c in options["controllers"] if c not in CONTROLLERS]
+        if unknown or len(set(options["controllers"])) != len(options["controllers"]):
+            return f"controllers: expected distinct names from {', '.join(CONTROLLERS)}, got {options['controllers']}"
         if not 0.0 <= options["seek_weight"] <= 10.0:
             return "seek_weight: must be between 0 and 10"
         for key, what in (("avoid_network", "avoidance"), ("seek_network", "seek"), ("wander_network", "wander")):
@@ -109,6 +118,11 @@ class ControllerFitness:
         return None
 
     def __call__(self, net, episode: int, options: dict) -> tuple[float, int]:
+        """The episode's score in each of the option's controllers, their mean; the steps of all."""
+        runs = [self._run(net, episode, options, CONTROLLERS[c]) for c in options["controllers"]]
+        return sum(score for score, _ in runs) / len(runs), sum(steps for _, steps in runs)
+
+    def _run(self, net, episode: int, options: dict, reflex: bool) -> tuple[float, int]:
         from epuck_bringup.controllers import AnnController
         from epuck_bringup.episode import run_fast
         from epuck_bringup.evaluate import spl
@@ -122,12 +136,13 @@ class ControllerFitness:
             worlds = _worlds(tuple(options["families"]), int(options["world_seed"]), tuple(options["worlds"]))
         cfg = worlds.config(episode)
         color = target_color(cfg, cfg.robots[0]) or "green"
-        # the full controller as the launcher runs it, its networks the cached ones but the candidate's
+        # the full controller as the launcher runs it (with or without the reflex), its networks
+        # the cached ones but the candidate's
         controller = AnnController(
             net if self.slot == "avoidance" else _network(options["avoid_network"], "avoidance"),
             net if self.slot == "seek" else _network(options["seek_network"], "seek"), color,
             wander_network=_network(options["wander_network"], "wander"),
-            reflex=bool(options["reflex"]), seek_weight=float(options["seek_weight"]))
+            reflex=reflex, seek_weight=float(options["seek_weight"]))
         watch = NearWatch(controller, float(options["near_m"]))
         out = run_fast(cfg, episode, watch, float(options["budget_s"]))
         distance = worlds.distance(episode)

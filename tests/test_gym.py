@@ -130,6 +130,25 @@ def test_the_fitness_of_the_reports_network_beats_a_network_that_only_spins():
     assert sum(s for s, _ in good) > sum(s for s, _ in bad)
 
 
+def test_an_episode_in_both_controllers_scores_their_mean_and_the_reflex_is_what_differs():
+    """open-10 worlds: without the reflex the report's networks collide in some of them."""
+    net = serialize.load(packaged("avoidance"))
+    base = dict(OPTIONS, families=["open-10"], budget_s=30.0)
+    scores = {}
+    for k in range(6):
+        for controllers in (["full"], ["no-reflex"], ["full", "no-reflex"]):
+            scores[k, tuple(controllers)] = AVOID(net, k, dict(base, controllers=controllers))
+    for k in range(6):
+        (full, n_full), (bare, n_bare), (both, n_both) = (scores[k, c] for c in
+                                                          (("full",), ("no-reflex",), ("full", "no-reflex")))
+        assert both == pytest.approx((full + bare) / 2) and n_both == n_full + n_bare
+    assert any(scores[k, ("full",)] != scores[k, ("no-reflex",)] for k in range(6))
+    # a near-contact penalty only ever lowers a score, and lowers it where the robot came close
+    near = [AVOID(net, k, dict(base, controllers=["no-reflex"], near_penalty=10.0))[0] for k in range(6)]
+    assert all(n <= scores[k, ("no-reflex",)][0] for k, n in enumerate(near))
+    assert any(n < scores[k, ("no-reflex",)][0] for k, n in enumerate(near))
+
+
 def evolution_case(tmp_path, options="{families: [open-2, facing-wall], budget_s: 20.0}"):
     case = tmp_path / "evolve.yml"
     case.write_text(textwrap.dedent(f"""
@@ -163,6 +182,9 @@ def test_a_few_generations_in_the_simulator_improve_a_fresh_network(tmp_path):
     ("{budget_s: -1.0}", "tasks.0.options.budget_s", "positive"),
     ("{avoid_network: /nonexistent.yml}", "tasks.0.options.avoid_network", "nonexistent"),
     ("{speed: 2}", "tasks.0.options", "speed"),
+    ("{controllers: [full, sideways]}", "tasks.0.options.controllers", "full, no-reflex"),
+    ("{controllers: [full, full]}", "tasks.0.options.controllers", "distinct"),
+    ("{near_penalty: -1.0}", "tasks.0.options.near_penalty", "negative"),
 ])
 def test_bad_fitness_options_are_one_line_naming_the_field(tmp_path, options, field, words):
     out = tmp_path / "never.yml"
@@ -209,7 +231,9 @@ def test_make_evolves_driver_evolves_both_networks_and_compares_them(tmp_path):
     # the seek network was evolved with the evolved avoidance network in place
     assert f"--option avoid_network={out / 'avoidance.net.yml'}" in p.stdout
     table = json.loads((out / "comparison.json").read_text())
-    assert set(table) == {"report", "evolved"} and table["report"]["episodes"] == table["evolved"]["episodes"] == 9
+    assert set(table) == {"full", "no-reflex"}          # the launcher's controller, and without its reflex
+    for rows in table.values():
+        assert set(rows) == {"report", "evolved"} and rows["report"]["episodes"] == rows["evolved"]["episodes"] == 9
 
 
 def test_a_family_named_twice_comes_up_twice_as_often_with_worlds_of_its_own():
@@ -237,3 +261,11 @@ def test_make_evolve_on_ray_gives_the_networks_of_local_workers(tmp_path):
         assert a.meta["evolution"]["fitness"] == b.meta["evolution"]["fitness"]
         assert a.meta["evolution"]["validation"] == b.meta["evolution"]["validation"]
         assert all(np.array_equal(a.links[k].W, b.links[k].W) for k in a.links)
+
+
+def test_compare_only_needs_the_networks_it_compares(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "epuck_gym.evolve", str(tmp_path / "empty"), "--compare-only"],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert "avoidance.net.yml" in p.stderr and "Traceback" not in p.stderr
+    assert not (tmp_path / "empty").exists()

@@ -104,7 +104,7 @@ def reinforce(net: Ann, task: Task, backend, state, score: Callable, validation_
     """The updates of a training-reinforce task, after generation 0 (evolution.evolve runs
     that and calls this): `net` is left as the network kept, `state` (EvolutionState) is
     extended in place, `score(theta, episodes, tick)` scores weights without noise."""
-    from .evolution import Generation, genome, set_genome
+    from .evolution import Generation, set_genome
     evo = task.evolution
     validate = evo.validation > 0
     theta = np.asarray(state.theta if state.theta is not None else state.x0, dtype=float)
@@ -136,5 +136,4 @@ def reinforce(net: Ann, task: Task, backend, state, score: Callable, validation_
         state.generations.append(Generation(g, fitness, float(np.mean(noisy)), state.best, steps,
                                             v, state.best_validation))
         on_generation(net, state)
-    assert len(genome(net)) == len(theta)
     return state

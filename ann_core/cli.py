@@ -340,9 +340,9 @@ def build_parser() -> argparse.ArgumentParser:
                         f"seed, at most this many times (default {DEFAULT_RESTARTS}; 0: never)")
     t.add_argument("--net", help="start from this saved network instead of a fresh one")
     t.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
-    t.add_argument("--plot", help="draw the training error curve (an evolution: its learning curve, "
-                                  "after every generation) to this PNG file")
-    e = t.add_argument_group("training-evolution tasks")
+    t.add_argument("--plot", help="draw the training error curve (learning from reward: its learning curve, "
+                                  "after every generation or update) to this PNG file")
+    e = t.add_argument_group("training-evolution and training-reinforce tasks")
     e.add_argument("--backend", choices=("local", "ray"), default="local",
                    help="where the episodes run: local worker processes (default) or Ray")
     e.add_argument("--workers", type=int, help="local worker processes, or a local Ray's CPUs "

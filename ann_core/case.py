@@ -22,6 +22,7 @@
         population: 4             rollouts of each episode per update (their mean: the baseline)
         sigma: 0.05               the policy's noise on each output
         learning_rate: 0.02       how far each update moves the weights
+        noise: always             or nonzero-input: no noise on steps whose input is all zero
 
 The error of a task (printed, and compared with its threshold) is the *total squared
 error* over the task's rows: E = sum_rows sum_outputs (target - actual)^2.
@@ -47,7 +48,8 @@ MODES = ("training-backpropagation", "training-hebbian", "training-evolution", "
 # the modes that learn from a fitness provider's reward, and their keys
 FROM_REWARD = {"training-evolution": "cma-es", "training-reinforce": "reinforce"}
 EVOLUTION_KEYS = ("fitness", "options", "generations", "population", "episodes", "validation", "sigma", "seed")
-REINFORCE_KEYS = ("learning_rate",)
+REINFORCE_KEYS = ("learning_rate", "noise")
+NOISE = ("always", "nonzero-input")     # training-reinforce: on which steps the policy explores
 # Bounds of one evolution task: candidates' episodes in all, and each count
 MAX_EPISODES = 10_000_000
 MAX_GENERATIONS, MAX_POPULATION, MAX_EPISODES_PER_CANDIDATE = 100_000, 10_000, 10_000
@@ -67,6 +69,7 @@ class Evolution:
     validation: int = 0                 # episodes each generation's best is validated on (0: none)
     method: str = "cma-es"              # "cma-es" or "reinforce"
     learning_rate: float = 0.0          # reinforce: the length of each update, in weight units
+    noise: str = "always"               # reinforce: explore on every step, or only where the input is not all zero
 
 
 @dataclass(frozen=True)
@@ -221,10 +224,11 @@ def parse_case(src: Source, script: ScriptSpec | None = None, options: dict | No
             for key in EVOLUTION_KEYS + REINFORCE_KEYS:
                 if key in body:
                     raise src.error(f"{path}.{key}", f"'{key}' belongs to modes {' and '.join(FROM_REWARD)} only")
-        elif mode != "training-reinforce" and "learning_rate" in body:
-            raise src.error(f"{path}.learning_rate", "'learning_rate' belongs to mode training-reinforce only "
-                                                     "(CMA-ES's step is sigma)")
         else:
+            for key in REINFORCE_KEYS if mode != "training-reinforce" else ():
+                if key in body:
+                    raise src.error(f"{path}.{key}", f"'{key}' belongs to mode training-reinforce only "
+                                                     "(CMA-ES's step is sigma)")
             task, script = _evolution_task(src, path, body, i, script, d, options or {}, mode)
             tasks.append(task)
             continue
@@ -296,8 +300,9 @@ def _evolution_task(src: Source, path: str, body: Any, index: int, script: Scrip
     sigma = F.number(src, f"{path}.sigma", body.get("sigma", d["sigma"]), 1e3)
     if sigma <= 0:
         raise src.error(f"{path}.sigma", "must be positive")
-    learning_rate = 0.0
+    learning_rate, noise = 0.0, "always"
     if mode == "training-reinforce":
+        noise = F.choice(src, f"{path}.noise", body.get("noise", d["noise"]), NOISE, "noise")
         learning_rate = F.number(src, f"{path}.learning_rate", body.get("learning_rate", d["learning_rate"]), 1e3)
         if learning_rate <= 0:
             raise src.error(f"{path}.learning_rate", "must be positive")
@@ -325,7 +330,7 @@ def _evolution_task(src: Source, path: str, body: Any, index: int, script: Scrip
             raise src.error(f"{path}.output", "fitness 'rows' scores the task's input and output rows: give both")
         options = {"input": inputs.tolist(), "output": outputs.tolist()}
     evo = Evolution(fitness=name, options=options, sigma=sigma, seed=seed, validation=validation,
-                    method=FROM_REWARD[mode], learning_rate=learning_rate, **counts)
+                    method=FROM_REWARD[mode], learning_rate=learning_rate, noise=noise, **counts)
     return Task(index=index, mode=mode, epochs=counts["generations"], error_threshold=0.0,
                 inputs=inputs, outputs=outputs, labels=("",) * len(inputs), evolution=evo), script
 

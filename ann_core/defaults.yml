@@ -38,3 +38,4 @@ task:
   seed: 0                       # of the search (the network's own seed is train's --seed)
   # training-reinforce only (REINFORCE with a baseline; see ann_core/policy_gradient.py)
   learning_rate: 0.02           # the length of each update, in weight units
+  noise: always                 # or nonzero-input: no noise (and no score term) on steps whose input is all zero

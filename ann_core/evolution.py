@@ -97,7 +97,8 @@ class EvolutionState:
 
     def to_meta(self, task: Task) -> dict:
         evo = task.evolution
-        reinforce = {"theta": self.theta, "learning_rate": evo.learning_rate} if evo.method == "reinforce" else {}
+        reinforce = ({"theta": self.theta, "learning_rate": evo.learning_rate, "noise": evo.noise}
+                     if evo.method == "reinforce" else {})
         return {"task": task.index + 1, "method": evo.method, **reinforce, "fitness_provider": evo.fitness, "seed": evo.seed,
                 "population": evo.population, "episodes": evo.episodes, "sigma": evo.sigma,
                 "generations_done": len(self.fitness), "generations": evo.generations,
@@ -116,7 +117,7 @@ class EvolutionState:
                    ("population", evo.population), ("episodes", evo.episodes), ("sigma", evo.sigma),
                    ("validation_episodes", evo.validation)]
         if evo.method == "reinforce":
-            checked.append(("learning_rate", evo.learning_rate))
+            checked += [("learning_rate", evo.learning_rate), ("noise", evo.noise)]
         for key, want in checked:
             if meta.get(key, "cma-es" if key == "method" else None) != want:
                 raise ValueError(f"it was made with {key} {meta.get(key)!r}, the case says {want!r}")

@@ -67,6 +67,17 @@ def test_the_policy_adds_noise_and_sums_its_score_function(tmp_path):
     assert policy.run(x, training=True) == pytest.approx(y)   # backprop's own pass: no noise
 
 
+def test_with_noise_on_nonzero_input_only_an_all_zero_input_is_answered_without_noise(tmp_path):
+    case = load_case(pg_case(tmp_path, extra="    noise: nonzero-input\n"))
+    assert case.tasks[0].evolution.noise == "nonzero-input"
+    net = generate(case.script, seed=1)
+    policy = GaussianPolicy(net.spec, genome(net), 0.2, np.random.default_rng(5), only_nonzero_input=True)
+    assert np.array_equal(policy.run(np.zeros(2)), net.run(np.zeros(2)))
+    assert not policy.score_gradient.any()                     # no noise, no score term
+    assert not np.allclose(policy.run(np.array([0.0, 1.0])), net.run(np.array([0.0, 1.0])))
+    assert policy.score_gradient.any()
+
+
 def test_the_estimate_is_the_gradient_of_the_expected_score(tmp_path):
     """rows: E[score] = -sum (t - y)^2 - const, so the estimate over many rollouts must point
     where that function's gradient (backpropagation's, with the targets) does."""
@@ -144,6 +155,8 @@ def test_the_command_line_resumes_where_it_stopped(tmp_path):
     ("training-reinforce", "learning_rate: -0.1", "tasks.0.learning_rate", "positive"),
     ("training-reinforce", "population: 1", "tasks.0.population", "2 rollouts"),
     ("training-evolution", "learning_rate: 0.1", "tasks.0.learning_rate", "training-reinforce only"),
+    ("training-evolution", "noise: always", "tasks.0.noise", "training-reinforce only"),
+    ("training-reinforce", "noise: sometimes", "tasks.0.noise", "nonzero-input"),
     ("training-backpropagation", "learning_rate: 0.1", "tasks.0.learning_rate", "training-reinforce only"),
 ])
 def test_bad_reinforce_tasks_are_one_line_naming_the_field(tmp_path, mode, line, field, words):

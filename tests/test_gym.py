@@ -213,6 +213,12 @@ def test_the_shipped_evolved_networks_load_in_the_nodes_layers():
     for case in ("evolve_avoidance.yml", "evolve_seek.yml"):
         body = read_yaml(str(folder.joinpath(case))).data
         assert body["tasks"][0]["mode"] == "training-evolution"
+    # the policy-gradient case the README measures: it loads, with the report's avoidance network
+    from ann_core.case import load_case
+    reinforce = load_case(str(folder.joinpath("reinforce_avoidance.yml")),
+                          script=serialize.load(packaged("avoidance")).spec).tasks[0].evolution
+    assert reinforce.method == "reinforce" and reinforce.noise == "nonzero-input"
+    assert reinforce.options["controllers"] == ["no-reflex"]
 
 
 def test_make_evolves_driver_evolves_both_networks_and_compares_them(tmp_path):

@@ -143,8 +143,10 @@ class ControllerFitness:
             net if self.slot == "seek" else _network(options["seek_network"], "seek"), color,
             wander_network=_network(options["wander_network"], "wander"),
             reflex=reflex, seek_weight=float(options["seek_weight"]))
-        watch = NearWatch(controller, float(options["near_m"]))
-        out = run_fast(cfg, episode, watch, float(options["budget_s"]))
+        # the near-contact count only when it is scored: it reads every frame's ranges
+        watch = NearWatch(controller, float(options["near_m"])) if options["near_penalty"] > 0 else None
+        out = run_fast(cfg, episode, watch or controller, float(options["budget_s"]))
+        near_s = watch.near_frames * CONTROL_PERIOD_S if watch else 0.0
         distance = worlds.distance(episode)
         d_start = distance(*cfg.robots[0].pose[:2])
         _, x, y, _ = out.trajectory[-1]
@@ -154,7 +156,7 @@ class ControllerFitness:
         score = (options["spl_weight"] * spl(out.reached_target, d_start, out.path_length_m)
                  + options["success_weight"] * s - options["collision_penalty"] * out.collisions
                  + options["progress_weight"] * max(-1.0, progress)
-                 - options["near_penalty"] * watch.near_frames * CONTROL_PERIOD_S)
+                 - options["near_penalty"] * near_s)
         return score, len(out.trajectory) - 1
 
 
@@ -167,7 +169,7 @@ class NearWatch:
         self.controller, self.near_m, self.near_frames = controller, near_m, 0
 
     def command(self, t, ranges, rgb, odom=None):
-        if min(ranges) < self.near_m:
+        if ranges.min() < self.near_m:
             self.near_frames += 1
         return self.controller.command(t, ranges, rgb, odom)
 

@@ -28,7 +28,7 @@ from typing import Callable
 import numpy as np
 
 from .case import Task
-from .fitness import resolve, score_and_steps
+from .fitness import provider, score_and_steps
 from .network import Ann
 
 
@@ -52,7 +52,6 @@ def set_genome(net: Ann, x: np.ndarray) -> None:
 
 # ---- one episode, wherever it runs ---------------------------------------------------
 
-_PROVIDERS: dict[str, object] = {}
 VALIDATION = 1_000_000          # validation episode k is episode VALIDATION + k
 
 
@@ -60,12 +59,9 @@ def run_episode(job: tuple) -> tuple[float, int]:
     """(fitness name, options, script, genome, episode) -> (score, steps).  A plain
     function of plain data: it runs in a worker process or a Ray task as well as here."""
     name, options, spec, x, episode = job
-    provider = _PROVIDERS.get(name)
-    if provider is None:
-        provider = _PROVIDERS[name] = resolve(name)
     net = Ann(spec)
     set_genome(net, np.asarray(x, dtype=float))
-    return score_and_steps(provider(net, episode, options))
+    return score_and_steps(provider(name)(net, episode, options))
 
 
 # ---- the search ----------------------------------------------------------------------

@@ -19,6 +19,7 @@ worker processes, or on other machines.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 from importlib import metadata
 from typing import Any, Mapping
 
@@ -56,6 +57,12 @@ def resolve(name: str):
         if ep.name == name:
             return ep.load()
     raise KeyError(name)
+
+
+@lru_cache(maxsize=None)
+def provider(name: str):
+    """`resolve(name)`, looked up once per process: the workers call it for every episode."""
+    return resolve(name)
 
 
 def score_and_steps(value) -> tuple[float, int]:

@@ -44,11 +44,8 @@ from typing import Callable
 import numpy as np
 
 from .case import Task
-from .fitness import resolve, score_and_steps
+from .fitness import provider, score_and_steps
 from .network import Ann
-
-_PROVIDERS: dict[str, object] = {}
-
 
 def plastic_gradient(net: Ann, grads: dict[str, np.ndarray]) -> np.ndarray:
     """`Ann.gradients`' per-link arrays in the genome's layout (plastic arcs, link by link,
@@ -86,16 +83,13 @@ class GaussianPolicy(Ann):
 
 
 def run_rollout(job: tuple) -> tuple[float, int, list[float]]:
-    """(fitness name, options, script, theta, episode, sigma, noise seed[, noise mode]) ->
+    """(fitness name, options, script, theta, episode, sigma, noise seed, noise mode) ->
     (score, steps, score-function sum G): one noisy episode, a plain function of plain data
     (a worker process or a Ray task runs it as well as this one)."""
-    name, options, spec, theta, episode, sigma, noise_seed, *mode = job
-    provider = _PROVIDERS.get(name)
-    if provider is None:
-        provider = _PROVIDERS[name] = resolve(name)
+    name, options, spec, theta, episode, sigma, noise_seed, noise = job
     policy = GaussianPolicy(spec, np.asarray(theta, dtype=float), sigma, np.random.default_rng(noise_seed),
-                            only_nonzero_input=mode == ["nonzero-input"])
-    score, steps = score_and_steps(provider(policy, episode, options))
+                            only_nonzero_input=noise == "nonzero-input")
+    score, steps = score_and_steps(provider(name)(policy, episode, options))
     return score, steps, policy.score_gradient.tolist()
 
 

@@ -19,10 +19,10 @@ k of `validation_families` from `world_seed + 1`.  Each scores
 S = 1 when the target was reached, SPL = S * L / max(P, L) as `evaluate` measures it,
 d the shortest collision-free path from the robot to the target (start and end of the
 episode), so a failed episode still tells near from far; t_near the seconds in which some
-IR sensor read nearer than `near_m` (the last centimetre before a contact: where collisions
-come from, and far more frequent than they are, so that a candidate's risk is measured
-from fewer episodes; Floreano and Mondada's evolved avoidance penalised the strongest
-proximity reading in the same spirit).
+IR sensor read nearer than `near_m` (the last centimetre before a contact; Floreano and
+Mondada's evolved avoidance penalised the strongest proximity reading in the same spirit).
+Off by default: measured on the avoidance case's training worlds, the episodes that come
+that near are the ones that collide, so it is no denser a signal than the collisions.
 """
 from __future__ import annotations
 

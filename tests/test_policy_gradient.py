@@ -86,7 +86,7 @@ def test_the_estimate_is_the_gradient_of_the_expected_score(tmp_path):
     net = generate(case.script, seed=1)
     theta = genome(net)
     n = 3000
-    results = [run_rollout(("rows", evo.options, net.spec, theta.tolist(), 0, 0.1, (0, r))) for r in range(n)]
+    results = [run_rollout(("rows", evo.options, net.spec, theta.tolist(), 0, 0.1, (0, r), "always")) for r in range(n)]
     estimate = policy_gradient(results, 1, n)
     exact = np.zeros_like(theta)
     for x, t in zip(np.array(evo.options["input"]), np.array(evo.options["output"])):

@@ -40,12 +40,15 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
         target_color = color_of(config, config.robots[0])
     nodes = []
     try:
-        for spec in SYSTEM:
+        # The controllers first, the simulator last: its first frame goes out as it is built
+        # and then reaches every layer at once (built first, it would wait for its resend,
+        # 0.2 s of wall time per episode).
+        for spec in reversed(SYSTEM):
             params = {**spec.parameters(run), **(spec.robot_params(target_color) if spec.per_robot else {})}
             overrides = [Parameter(k, value=v) for k, v in params.items()]
             nodes.append(spec.load()(context=context, parameter_overrides=overrides))
             ex.add_node(nodes[-1])
-        sim = nodes[0]
+        sim = nodes[-1]
         out = Outcome(world=str(world_file or sim.config.file), seed=seed)
         steps = round(budget_s / sim.world.settings.control_period)
         recorded = -1

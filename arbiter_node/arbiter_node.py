@@ -17,6 +17,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from epuck_common import epuck, qos, suggestion, topics
+from epuck_common.cdr import raw_subscription
 from epuck_common.conversions import stamp_ns
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
@@ -91,10 +92,10 @@ class ArbiterNode(Node):
                                  **({"stamp": ("header.stamp", "iI")} if self.stamped else {})})
         self._cmd_v, self._cmd_omega = self._cmd.slot("v"), self._cmd.slot("omega")
         self._cmd_stamp = self._cmd.slot("stamp") if self.stamped else None
-        self.create_subscription(JointState, topics.AVOID_SUGGESTION, self._on_avoid, qos.RELIABLE)
-        self.create_subscription(JointState, topics.SEEK_SUGGESTION, self._on_seek, qos.RELIABLE)
+        raw_subscription(self, JointState, topics.AVOID_SUGGESTION, self._on_avoid, qos.RELIABLE)
+        raw_subscription(self, JointState, topics.SEEK_SUGGESTION, self._on_seek, qos.RELIABLE)
         if config.wander:
-            self.create_subscription(JointState, topics.WANDER_SUGGESTION, self._on_wander, qos.RELIABLE)
+            raw_subscription(self, JointState, topics.WANDER_SUGGESTION, self._on_wander, qos.RELIABLE)
         self.create_timer(watchdog, self._watchdog)
         self.get_logger().info(f"wheel = (1 - I) A + {fusion.seek_weight:g} S"
                                f"{f' + {fusion.wander_weight:g} W' if config.wander else ''} + {fusion.bias:g} "
@@ -109,14 +110,14 @@ class ArbiterNode(Node):
         else:
             self.get_logger().info(text)
 
-    def _read(self, msg: JointState, topic: str):
+    def _read(self, msg, topic: str):
         try:
             return suggestion.read(msg)
         except ValueError as err:
             self.get_logger().warn(f"ignoring a suggestion on {topic}: {err}", throttle_duration_sec=2.0)
             return None
 
-    def _on_avoid(self, msg: JointState) -> None:
+    def _on_avoid(self, msg) -> None:
         values = self._read(msg, topics.AVOID_SUGGESTION)
         if values is not None:
             values = (*values, suggestion.read_share(msg, suggestion.CAUTION))
@@ -126,14 +127,14 @@ class ArbiterNode(Node):
                 self._send_again()
             self._send(t, command)
 
-    def _on_seek(self, msg: JointState) -> None:
+    def _on_seek(self, msg) -> None:
         values = self._read(msg, topics.SEEK_SUGGESTION)
         if values is not None:
             values = (*values, suggestion.read_inhibition(msg))
             t = stamp_ns(msg.header.stamp)
             self._send(t, self.arbiter.seek(t, values))
 
-    def _on_wander(self, msg: JointState) -> None:
+    def _on_wander(self, msg) -> None:
         values = self._read(msg, topics.WANDER_SUGGESTION)
         if values is not None:
             t = stamp_ns(msg.header.stamp)

@@ -13,6 +13,7 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
 
 from epuck_common import qos, suggestion, topics
+from epuck_common.cdr import raw_subscription
 from epuck_common.conversions import planar_pose
 from epuck_common.networks import packaged
 from epuck_common.node_main import run_node
@@ -58,13 +59,13 @@ class AvoidNode(Node):
         self.pub = self.create_publisher(JointState, topics.AVOID_SUGGESTION, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
         if self.odom:
-            self.create_subscription(Odometry, topics.ODOM, self._on_odom, qos.RELIABLE,
-                                     event_callbacks=qos.no_event_handlers_sub())
+            raw_subscription(self, Odometry, topics.ODOM, self._on_odom, qos.RELIABLE,
+                             event_callbacks=qos.no_event_handlers_sub())
         self.get_logger().info(f"network {path}; inputs {' '.join(INPUTS)} (raw IR > {threshold:g} is 1)"
                                + (f"; the caution remembers {sweep.memory:g} s of ray points (odom)"
                                   if self.odom else ""))
 
-    def _on_odom(self, msg: Odometry) -> None:
+    def _on_odom(self, msg) -> None:
         pose = planar_pose(msg.pose.pose)
         if not all(math.isfinite(v) for v in pose):
             self.get_logger().warn(f"non-finite pose on {topics.ODOM}; frame skipped", throttle_duration_sec=2.0)

@@ -1,8 +1,9 @@
 """Benchmark: per-frame cost of each controller node, next to its network's forward pass.
 
-In-process: each node's own callbacks are called with ready-made messages, so the figure
-is the node's work for one sensor frame from message in to message published (conversion,
-preprocessing, network, fusion, publish), without the DDS transport.  Run with `make bench`.
+In-process: each node's own callbacks are called with ready-made serialized messages, read
+as its subscriptions read them (epuck_common/cdr.py), so the figure is the node's work for
+one sensor frame from the bytes in to the message published (reading, preprocessing,
+network, fusion, publish), without the DDS transport.  Run with `make bench`.
 """
 from __future__ import annotations
 
@@ -16,12 +17,14 @@ import numpy as np  # noqa: E402
 import rclpy  # noqa: E402
 from builtin_interfaces.msg import Time  # noqa: E402
 from rclpy.context import Context  # noqa: E402
-from sensor_msgs.msg import Image, Range  # noqa: E402
+from rclpy.serialization import serialize_message  # noqa: E402
+from sensor_msgs.msg import Image, JointState, Range  # noqa: E402
 
 from ann_core import serialize  # noqa: E402
 from arbiter_node.arbiter_node import ArbiterNode  # noqa: E402
 from avoid_node.avoid_node import AvoidNode  # noqa: E402
 from epuck_common import epuck, suggestion  # noqa: E402
+from epuck_common.cdr import Reader  # noqa: E402
 from epuck_common.networks import packaged  # noqa: E402
 from seek_node.seek_node import SeekNode  # noqa: E402
 
@@ -61,45 +64,49 @@ def main() -> None:
         def stamp(k):
             return Time(sec=k // 15, nanosec=(k % 15) * 64_000_000)
 
-        ranges = []
-        for name in epuck.FRONT_SIX:
-            r = Range()
-            r.range = 0.03 if name in ("ps7", "ps0") else float("inf")
-            ranges.append(r)
-        odom = Odometry()
-
-        def avoid_frame(k):
-            t = stamp(k)
-            odom.header.stamp = t
-            odom.pose.pose.position.x = 0.001 * (k % 100)
-            avoid._on_odom(odom)
-            for i, r in enumerate(ranges):
-                r.header.stamp = t
-                avoid.frames._on_range(i, r)
-
+        # What each subscription hands its callback: the message as bytes (the nodes take
+        # them raw), read here as in the node (epuck_common/cdr.py); N frames made up front.
+        read_range, read_image, read_odom, read_js = Reader(Range), Reader(Image), Reader(Odometry), Reader(JointState)
+        range_raw, odom_raw, image_raw, suggestion_raw = [], [], [], []
         rgb = np.full((epuck.CAMERA_HEIGHT, epuck.CAMERA_WIDTH, 3), 200, dtype=np.uint8)
         rgb[14:26, 12:31] = (26, 204, 26)                     # a green block, sectors 1 and 2
-        img = Image()
-        img.height, img.width, img.encoding = epuck.CAMERA_HEIGHT, epuck.CAMERA_WIDTH, "rgb8"
-        img.step, img.data = 3 * epuck.CAMERA_WIDTH, rgb.tobytes()
+        for k in range(N):
+            t = stamp(k)
+            frame = []
+            for name in epuck.FRONT_SIX:
+                r = Range(range=0.03 if name in ("ps7", "ps0") else float("inf"))
+                r.header.stamp = t
+                frame.append(serialize_message(r))
+            range_raw.append(frame)
+            odom = Odometry()
+            odom.header.stamp, odom.pose.pose.position.x = t, 0.001 * (k % 100)
+            odom_raw.append(serialize_message(odom))
+            img = Image(height=epuck.CAMERA_HEIGHT, width=epuck.CAMERA_WIDTH, encoding="rgb8",
+                        step=3 * epuck.CAMERA_WIDTH, data=rgb.tobytes())
+            img.header.stamp = t
+            image_raw.append(serialize_message(img))
+            suggestion_raw.append([serialize_message(m) for m in (suggestion.make(t, 1.0, 0.9, inhibition=0.0),
+                                                                   suggestion.make(t, 0.0, 0.0),
+                                                                   suggestion.make(t, 0.0, 0.0, caution=0.2))])
+
+        def avoid_frame(k):
+            avoid._on_odom(read_odom(odom_raw[k]))
+            for i, raw in enumerate(range_raw[k]):
+                avoid.frames._on_range(i, read_range(raw))
 
         def seek_frame(k):
-            img.header.stamp = stamp(k)
-            seek._on_image(img)
+            seek._on_image(read_image(image_raw[k]))
 
         def wander_frame(k):
-            t = stamp(k)
-            img.header.stamp = t
-            wander._on_image(img)
-            for i, r in enumerate(ranges):
-                r.header.stamp = t
-                wander.frames._on_range(i, r)
+            wander._on_image(read_image(image_raw[k]))
+            for i, raw in enumerate(range_raw[k]):
+                wander.frames._on_range(i, read_range(raw))
 
         def arbiter_frame(k):
-            t = stamp(k)
-            arb._on_seek(suggestion.make(t, 1.0, 0.9, inhibition=0.0))
-            arb._on_wander(suggestion.make(t, 0.0, 0.0))
-            arb._on_avoid(suggestion.make(t, 0.0, 0.0, caution=0.2))
+            seek_raw, wander_raw, avoid_raw = suggestion_raw[k]
+            arb._on_seek(read_js(seek_raw))
+            arb._on_wander(read_js(wander_raw))
+            arb._on_avoid(read_js(avoid_raw))
 
         nets = {name: serialize.load(packaged(name)) for name in ("avoidance", "seek", "wander")}
         x6, x5, x4 = np.array([0, 0, 1, 1, 0, 0.0]), np.array([0, 1, 1, 0, 0.0]), np.array([0, 1, 0, 0.0])

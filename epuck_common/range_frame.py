@@ -9,6 +9,7 @@ import numpy as np
 from sensor_msgs.msg import Range
 
 from . import qos, topics
+from .cdr import raw_subscription
 from .conversions import stamp_ns
 from .stamp_join import StampJoin
 
@@ -23,10 +24,10 @@ class RangeFrame:
         self.node, self.names, self.on_frame = node, names, on_frame
         self.join = StampJoin(parts=len(names) + len(extras))
         for i, name in enumerate(names):
-            node.create_subscription(Range, topics.IR[name], lambda m, i=i: self._on_range(i, m),
-                                     qos.SENSOR_SUBSCRIBE, event_callbacks=qos.no_event_handlers_sub())
+            raw_subscription(node, Range, topics.IR[name], lambda m, i=i: self._on_range(i, m),
+                             qos.SENSOR_SUBSCRIBE, event_callbacks=qos.no_event_handlers_sub())
 
-    def _on_range(self, index: int, msg: Range) -> None:
+    def _on_range(self, index: int, msg) -> None:
         if math.isnan(msg.range):
             self.node.get_logger().warn(f"NaN range on {topics.IR[self.names[index]]}; frame skipped",
                                         throttle_duration_sec=2.0)

@@ -20,6 +20,7 @@ from std_msgs.msg import Bool, Float64, UInt32
 from std_srvs.srv import SetBool, Trigger
 
 from epuck_common import epuck, frames, qos, topics
+from epuck_common.cdr import raw_subscription
 from epuck_common.conversions import stamp, stamp_ns, yaw_zw
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
@@ -220,8 +221,8 @@ class RobotIO:
         self.node, self.index, self.name = node, index, name
         prefix = f"{name}/" if name else ""
         self.cmd_topic = prefix + topics.CMD_VEL
-        node.create_subscription(TwistStamped if stamped else Twist, self.cmd_topic,
-                                 lambda msg: node._on_cmd(msg, index), qos.RELIABLE)
+        raw_subscription(node, TwistStamped if stamped else Twist, self.cmd_topic,
+                         lambda msg: node._on_cmd(msg, index), qos.RELIABLE)
         self.messages: list[tuple[object, WireMessage]] = []
 
         def wire(msg, topic: str, frame_id: str | None, **fields) -> WireMessage:

@@ -8,6 +8,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import Image, JointState
 
 from epuck_common import qos, suggestion, topics
+from epuck_common.cdr import raw_subscription
 from epuck_common.networks import packaged
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
@@ -31,15 +32,15 @@ class SeekNode(Node):
         self.writer = suggestion.Writer(inhibition=True)
         self.pub = self.create_publisher(JointState, topics.SEEK_SUGGESTION, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
-        self.create_subscription(Image, topics.CAMERA_IMAGE, self._on_image, qos.SENSOR_SUBSCRIBE,
-                                 event_callbacks=qos.no_event_handlers_sub())
+        raw_subscription(self, Image, topics.CAMERA_IMAGE, self._on_image, qos.SENSOR_SUBSCRIBE,
+                         event_callbacks=qos.no_event_handlers_sub())
         self.get_logger().info(f"network {path}; seeking {color} "
                                f"(V = rgb . {self.layer.weights.round(3).tolist()} > {threshold:g})")
 
     def _warn(self, text: str) -> None:
         self.get_logger().warn(f"ignoring an image on {topics.CAMERA_IMAGE}: {text}", throttle_duration_sec=2.0)
 
-    def _on_image(self, msg: Image) -> None:
+    def _on_image(self, msg) -> None:
         rgb = image_rgb(msg, self._warn)
         if rgb is None:
             return

@@ -13,6 +13,7 @@ from sensor_msgs.msg import Image, JointState
 from avoid_node.layer import INPUTS as IR_INPUTS
 from avoid_node.preprocess import DEFAULT_THRESHOLD as IR_THRESHOLD
 from epuck_common import qos, suggestion, topics
+from epuck_common.cdr import raw_subscription
 from epuck_common.networks import packaged
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
@@ -49,8 +50,8 @@ class WanderNode(Node):
         self.writer = suggestion.Writer()
         self.pub = self.create_publisher(JointState, topics.WANDER_SUGGESTION, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
-        self.create_subscription(Image, topics.CAMERA_IMAGE, self._on_image, qos.SENSOR_SUBSCRIBE,
-                                 event_callbacks=qos.no_event_handlers_sub())
+        raw_subscription(self, Image, topics.CAMERA_IMAGE, self._on_image, qos.SENSOR_SUBSCRIBE,
+                         event_callbacks=qos.no_event_handlers_sub())
         self.get_logger().info(f"network {path}; with {color} out of view, looks around for {look:g} s "
                                f"every {look + explore:g} s and follows a wall for {follow:g} s after it "
                                f"was last seen")
@@ -58,7 +59,7 @@ class WanderNode(Node):
     def _warn(self, text: str) -> None:
         self.get_logger().warn(f"ignoring an image on {topics.CAMERA_IMAGE}: {text}", throttle_duration_sec=2.0)
 
-    def _on_image(self, msg: Image) -> None:
+    def _on_image(self, msg) -> None:
         rgb = image_rgb(msg, self._warn)
         if rgb is not None:
             self.frames.offer(msg.header.stamp, IMAGE, rgb)

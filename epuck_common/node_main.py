@@ -2,6 +2,7 @@
 executor every node, the launcher's monitor and the in-process runner spin on."""
 from __future__ import annotations
 
+import faulthandler
 import os
 import signal
 import sys
@@ -44,6 +45,17 @@ def make_executor(context=None, kind: str | None = None):
     return SingleThreadedExecutor(context=context)
 
 
+def _devnull():
+    # kept open for the life of the process: faulthandler writes to its file descriptor
+    global _DEVNULL
+    if _DEVNULL is None:
+        _DEVNULL = open(os.devnull, "w")
+    return _DEVNULL
+
+
+_DEVNULL = None
+
+
 def run_node(make_node: Callable[[], object], args=None) -> int:
     """Start a node and spin it until Ctrl-C, SIGTERM, shutdown or its `finished` turns true.
 
@@ -74,6 +86,10 @@ def run_node(make_node: Callable[[], object], args=None) -> int:
         if not stopping.is_set():
             stopping.set()
             threading.Thread(target=force_exit, daemon=True).start()
+            # That thread needs the GIL, and a call stuck in C++ can hold it (a node's DDS
+            # endpoints being torn down): faulthandler's watchdog is a C thread that exits
+            # (code 1) without it, a second later; its thread dump is not wanted.
+            faulthandler.dump_traceback_later(STOP_GRACE + 1.0, exit=True, file=_devnull())
 
     def force_exit() -> None:
         # A callback that never returns (a bug, a huge input) must not keep the node alive.
@@ -99,6 +115,9 @@ def run_node(make_node: Callable[[], object], args=None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        # Out of the executor before it stops and the node goes: the events executor keeps
+        # the node's subscriptions' callbacks registered with DDS until the node is removed.
+        executor.remove_node(node)
         executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()

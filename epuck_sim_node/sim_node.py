@@ -185,9 +185,12 @@ class EpuckSimNode(Node):
 
     def _publish_frame(self) -> None:
         now = divmod(self.world.time_ns, 1_000_000_000)        # (sec, nanosec)
+        # The sensors are read (and the noise drawn) before anything goes out: once the
+        # clock has ticked, the frame follows it at once.
+        frames = self.sim.frames()
         self._set_clock(*now)
         self.pub_clock.publish(self._clock_wire.bytes())
-        for io, frame in zip(self.robots, self.sim.frames()):
+        for io, frame in zip(self.robots, frames):
             io.write(frame, now)
             io.publish()
         if (self.topdown_period > 0 and self.world.time_ns - self._last_topdown_ns >= self.topdown_period * 1e9
@@ -236,17 +239,22 @@ class RobotIO:
             self.messages.append((pub, tpl))
             return tpl
 
-        self.ranges = [wire(Range(radiation_type=Range.INFRARED, field_of_view=epuck.IR_APERTURE,
-                                  min_range=float(epuck.IR_TABLE_DISTANCE[0]), max_range=epuck.IR_MAX_RANGE),
-                            topics.IR[n], frames.ir(n), range=("range", "f")) for n in epuck.IR_NAMES]
+        # Published in the order of these calls: first what the layers wait for (the image:
+        # seek and wander; the odometry and the six front ranges: avoid), so that each layer
+        # can start on its frame while the rest goes out.
         n_bytes = 3 * epuck.CAMERA_WIDTH * epuck.CAMERA_HEIGHT
         image = wire(Image(height=epuck.CAMERA_HEIGHT, width=epuck.CAMERA_WIDTH, encoding="rgb8", is_bigendian=0,
                            step=3 * epuck.CAMERA_WIDTH, data=bytes(n_bytes)),
                      topics.CAMERA_IMAGE, frames.CAMERA, data=("data", f"{n_bytes}s"))
-        info = wire(camera_info(node.world.camera), topics.CAMERA_INFO, frames.CAMERA)
         odom_fields = dict(xy=("pose.pose.position.x", "dd"), zw=("pose.pose.orientation.z", "dd"),
                            vx=("twist.twist.linear.x", "d"), wz=("twist.twist.angular.z", "d"))
         odom = wire(Odometry(child_frame_id=prefix + frames.BASE_LINK), topics.ODOM, frames.ODOM, **odom_fields)
+        front_first = epuck.FRONT_SIX + tuple(n for n in epuck.IR_NAMES if n not in epuck.FRONT_SIX)
+        ranges = {n: wire(Range(radiation_type=Range.INFRARED, field_of_view=epuck.IR_APERTURE,
+                                min_range=float(epuck.IR_TABLE_DISTANCE[0]), max_range=epuck.IR_MAX_RANGE),
+                          topics.IR[n], frames.ir(n), range=("range", "f")) for n in front_first}
+        self.ranges = [ranges[n] for n in epuck.IR_NAMES]               # ps0..ps7, as the frame holds them
+        info = wire(camera_info(node.world.camera), topics.CAMERA_INFO, frames.CAMERA)
         truth = wire(Odometry(child_frame_id=prefix + frames.BASE_LINK), topics.SIM_GROUND_TRUTH, frames.WORLD,
                      **{**odom_fields, "vx": ("twist.twist.linear.x", "dd")})
         collisions = wire(UInt32(), topics.SIM_COLLISIONS, None, data=("data", "I"))

@@ -16,6 +16,7 @@ value never leaves a half-written network behind.
 """
 from __future__ import annotations
 
+import copy
 import dataclasses
 from pathlib import Path
 from typing import Any
@@ -67,8 +68,35 @@ def save(net: Ann, path: str | Path, meta: dict[str, Any] | None = None) -> Path
     return atomic.write_text(path, text)
 
 
+# Parsed network files by (path, inode, size, mtime): the evaluation's --ros path builds the
+# same three layer networks for every episode, and parsing the YAML is most of a load (5 ms
+# of 6).  What is kept is immutable (the frozen spec, its weights as tuples) plus the meta,
+# copied out on every hit; a changed file has another key.
+_PARSED: dict[tuple, tuple] = {}
+_PARSED_MAX = 32
+
+
 def load(path: str | Path) -> Ann:
     """Read a network file written by `save`; any problem is one InputError."""
+    try:
+        st = Path(path).stat()
+        key = (str(Path(path).resolve()), st.st_ino, st.st_size, st.st_mtime_ns)
+    except OSError:
+        key = None                               # read_yaml gives the error
+    if key in _PARSED:
+        spec, meta, seed = _PARSED[key]
+        net = Ann(spec, seed=seed)
+        net.meta = copy.deepcopy(meta)
+        return net
+    net = _parse(path)
+    if key is not None:
+        if len(_PARSED) >= _PARSED_MAX:
+            _PARSED.pop(next(iter(_PARSED)))
+        _PARSED[key] = (net.spec, copy.deepcopy(net.meta), net.seed)
+    return net
+
+
+def _parse(path: str | Path) -> Ann:
     src = read_yaml(path)
     data = src.data
     if not isinstance(data, dict) or data.get("format") != FORMAT:

@@ -27,6 +27,7 @@ the real nodes in-process.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import glob
 import json
 import math
@@ -141,14 +142,15 @@ def shortest_for(world_file: str, seed: int) -> tuple[float, str | None]:
     return _SHORTEST[key]
 
 
-def run_episode(task: dict) -> dict:
-    """One episode: the task's world, noise seed and controller; its result row."""
+def run_episode(task: dict, context=None) -> dict:
+    """One episode: the task's world, noise seed and controller; its result row
+    (`context`: the rclpy context of the --ros runs, inprocess.session)."""
     L, color = shortest_for(task["world"], task["seed"])
     color = task.get("target_color") or color or "green"
     arbiter = {"reflex": task["reflex"], "seek_weight": task["seek_weight"]}
     if task.get("ros"):
         from .inprocess import run_ros
-        out = run_ros(task["world"], task["seed"], task["budget"], target_color=color, **arbiter)
+        out = run_ros(task["world"], task["seed"], task["budget"], target_color=color, context=context, **arbiter)
     else:
         controller = make(task["controller"], color, task.get("avoid_network"), task.get("seek_network"),
                           task.get("wander_network"), **arbiter)
@@ -359,9 +361,12 @@ def run_tasks(tasks: list[dict], workers: int, desc: str) -> list[dict]:
     rows: list[dict] = []
     try:
         if workers <= 1 or len(tasks) <= 1:
-            for t in tasks:
-                rows.append(run_episode(t))
-                bar.update()
+            from .inprocess import session
+            with contextlib.ExitStack() as stack:
+                context = stack.enter_context(session()) if any(t.get("ros") for t in tasks) else None
+                for t in tasks:
+                    rows.append(run_episode(t, context))
+                    bar.update()
         else:
             import multiprocessing as mp
             with mp.get_context("fork").Pool(workers) as pool:

@@ -4,6 +4,7 @@ Needs ROS_AUTOMATIC_DISCOVERY_RANGE / ROS_DOMAIN_ID set before rclpy is first in
 (the launcher, the evaluation and the tests all do that)."""
 from __future__ import annotations
 
+import contextlib
 import time
 from pathlib import Path
 
@@ -27,6 +28,9 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
     if own:
         context = Context()
         rclpy.init(context=context)
+    # A fresh executor per run unless one is given: the events executor can still hold
+    # events of the nodes of the run before (a context is fine to share: `session`).
+    own_executor = executor is None
     ex = executor or make_executor(context)
     t0 = time.perf_counter()
     run = RunOptions(world=str(world_file) if world_file else None, seed=seed, rtf=0.0, lockstep=True, reflex=reflex,
@@ -64,7 +68,23 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
         for node in reversed(nodes):
             ex.remove_node(node)
             node.destroy_node()
-        if own:
+        if own_executor:
             ex.shutdown()
+        if own:
             rclpy.try_shutdown(context=context)
     return out
+
+
+@contextlib.contextmanager
+def session():
+    """One rclpy context for many runs (`run_ros(..., context=ctx)`): each run still builds
+    its own nodes and executor, but the context's start and shutdown (some 25 ms) are paid
+    once, not per episode."""
+    import rclpy
+    from rclpy.context import Context
+    context = Context()
+    rclpy.init(context=context)
+    try:
+        yield context
+    finally:
+        rclpy.try_shutdown(context=context)

@@ -22,15 +22,10 @@ import pytest  # noqa: E402
 
 @pytest.fixture
 def ros_context():
-    import rclpy
-    from rclpy.context import Context
-
-    ctx = Context()
-    rclpy.init(context=ctx)
-    try:
+    """A fresh rclpy context per test."""
+    from epuck_bringup.inprocess import session
+    with session() as ctx:
         yield ctx
-    finally:
-        rclpy.try_shutdown(context=ctx)
 
 
 @pytest.fixture

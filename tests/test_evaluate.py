@@ -129,10 +129,12 @@ def test_the_ablations_and_the_baseline_run_on_the_same_worlds(tmp_path):
 
 
 def test_ros_path_gives_the_fast_paths_results(tmp_path, capsys):
+    # three episodes: one after another on one rclpy context, each with its own nodes
     fast, ros = tmp_path / "fast.json", tmp_path / "ros.json"
-    assert main(["--episodes", "1", "--seed", "2", "--budget", "25", "--json", str(fast)]) == 0
-    assert main(["--episodes", "1", "--seed", "2", "--budget", "25", "--json", str(ros), "--ros"]) == 0
+    assert main(["--episodes", "3", "--seed", "2", "--budget", "25", "--json", str(fast)]) == 0
+    assert main(["--episodes", "3", "--seed", "2", "--budget", "25", "--json", str(ros), "--ros"]) == 0
     assert json.loads(fast.read_text()) == json.loads(ros.read_text())
+    assert json.loads(fast.read_text())["episodes"] == 3
 
 
 def test_ros_path_gives_the_fast_paths_results_with_the_reflex_and_its_memory(tmp_path, capsys):

@@ -34,6 +34,25 @@ def test_round_trip_gives_identical_outputs_and_weights(tmp_path):
     assert back.spec.layers == net.spec.layers and back.spec.order == net.spec.order
 
 
+def test_a_file_loaded_again_is_a_new_network_and_a_rewritten_file_is_read_again(tmp_path):
+    net, task = trained_xor(300)
+    path = serialize.save(net, tmp_path / "xor.net.yml", meta={"seed": 1, "notes": [1, 2]})
+    first, second = serialize.load(path), serialize.load(path)          # the second from the parsed cache
+    assert first is not second and first.links["input_hidden"].W is not second.links["input_hidden"].W
+    for x in task.inputs:
+        assert np.array_equal(first.run(x), second.run(x))
+    first.train_epoch(task.inputs, task.outputs)                         # training one leaves the other
+    first.meta["notes"].append(3)
+    third = serialize.load(path)
+    for name in net.links:
+        assert np.array_equal(third.links[name].W, net.links[name].W)
+        assert not np.array_equal(first.links[name].W, net.links[name].W)
+    assert third.meta["notes"] == [1, 2]
+    serialize.save(first, path, meta={"seed": 1})                        # the file changes: read again
+    for name in net.links:
+        assert np.array_equal(serialize.load(path).links[name].W, first.links[name].W)
+
+
 def test_round_trip_keeps_masks_settings_and_recurrence(tmp_path):
     spec = script("""
         layers:

@@ -1,9 +1,9 @@
 """Benchmark: the whole system, a process per node, next to the transport's own limit.
 
   latency   from a sensor frame to the cmd_vel that answers it, at real time: a probe takes
-            the wall time at which each frame's first message (its /clock tick or its ps5
-            reading, whichever comes first) and the TwistStamped carrying the same stamp
-            arrive (p50, p99); also with one core kept busy by a background load
+            the wall time at which each frame's first message (its /clock tick, its image or
+            its ps5 reading, whichever comes first) and the TwistStamped carrying the same
+            stamp arrive (p50, p99); also with one core kept busy by a background load
   lockstep  sim time per wall time of a lockstep run at full speed, a process per node (read
             off /clock by a probe), and the same run with all the nodes in one process
   evaluate  episodes per second of the evaluation's fast path, next to its --ros path
@@ -73,7 +73,7 @@ def latency(commands: list[list[str]], seconds: float = 30.0, busy: bool = False
     from geometry_msgs.msg import TwistStamped
     from rclpy.qos import QoSProfile
     from rosgraph_msgs.msg import Clock
-    from sensor_msgs.msg import Range
+    from sensor_msgs.msg import Image, Range
 
     from epuck_common.conversions import stamp_ns
 
@@ -86,8 +86,10 @@ def latency(commands: list[list[str]], seconds: float = 30.0, busy: bool = False
         with probe_among(commands, "latency_probe") as (node, ex, procs):
             node.create_subscription(Clock, "/clock", lambda m: seen.setdefault(stamp_ns(m.clock), time.perf_counter()),
                                      QoSProfile(depth=50))
-            node.create_subscription(Range, "/ps5", lambda m: seen.setdefault(stamp_ns(m.header.stamp),
-                                                                            time.perf_counter()), QoSProfile(depth=50))
+            for msg_type, topic in ((Range, "/ps5"), (Image, "/camera/image_raw")):
+                node.create_subscription(msg_type, topic, lambda m: seen.setdefault(stamp_ns(m.header.stamp),
+                                                                                    time.perf_counter()),
+                                         QoSProfile(depth=50))
             node.create_subscription(TwistStamped, "/cmd_vel",
                                      lambda m: answered.setdefault(stamp_ns(m.header.stamp), time.perf_counter()),
                                      QoSProfile(depth=50))

@@ -146,6 +146,9 @@ def project_lockstep(duration: float = 60.0) -> tuple[float, float]:
     from epuck_bringup.inprocess import run_ros
     from epuck_bringup.system import RunOptions
     each = clock_rate(project_nodes(RunOptions(rtf=0.0, lockstep=True)))
+    # as clock_rate skips its first seconds: a short run first takes the process's one-off
+    # set-up (imports, the message definitions rosbags builds on first use, ~0.3 s)
+    run_ros(None, 0, budget_s=2.0, until_target=False)
     one = run_ros(None, 0, budget_s=duration, until_target=False)
     return each, one.sim_time_s / one.wall_time_s
 

@@ -22,7 +22,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("bag", metavar="DIR", help="the bag folder to create")
     p.add_argument("topics", nargs="*", metavar="TOPIC", help="topics to record (default: all)")
     p.add_argument("--duration", type=float, help="stop after this many seconds of the recorder's clock, counted "
-                                                  "from the first message (with TOPICs: once each has sent one)")
+                                                  "from the first message (with TOPICs: once each has sent one); "
+                                                  "messages stamped before the end that are still on their way "
+                                                  "are taken for 0.3 s of wall time more")
     p.add_argument("--namespace", default="", help="relative topic names are resolved in this namespace")
     p.add_argument("--wall-time", action="store_true",
                    help="stamp messages with wall time (default: sim time from /clock, which is then recorded too)")

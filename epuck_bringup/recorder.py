@@ -11,6 +11,7 @@ over DDS; the bag is where ROS tools find them.
 """
 from __future__ import annotations
 
+import time
 from pathlib import Path
 from typing import Iterable
 
@@ -21,10 +22,17 @@ from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 
 from epuck_common import tf_tree, topics
+from epuck_common.cdr import Reader
 from epuck_common.conversions import planar_pose, stamp_ns
 
 from . import bag
 from .topic_tap import TopicTap
+
+# --duration: once the recorder's clock has passed the end, the messages of the last frames
+# before it can still be on their way (a recorder behind a fast simulator on a loaded
+# machine was seen three frames behind its clock); for this many wall seconds more the
+# messages stamped at or before the end are still written, and nothing later.
+DRAIN_S = 0.3
 
 
 class Recorder(Node):
@@ -36,8 +44,10 @@ class Recorder(Node):
         self.bag = bag.BagWriter(path)           # raises InputError for a bad folder
         self.duration_ns = None if duration is None else int(duration * 1e9)
         self.first_ns: int | None = None
+        self.end_ns: int | None = None           # --duration: the clock passed this
+        self._drain_until: float | None = None   # wall time the recorder stops, once ended
+        self._readers: dict[str, Reader] = {}
         self._seen: set[str] = set()
-        self.finished = False                   # run_node stops when True (--duration)
         self.tap = TopicTap(self, self._on_message, self._on_topic, topic_names)
         # per robot (its topic prefix: "" or "/epuck1"): the newest odometry and truth poses
         self._poses: dict[tuple[str, str], tuple[int, tuple[float, float, float]]] = {}
@@ -57,12 +67,19 @@ class Recorder(Node):
         self.get_logger().info(f"recording {topic} [{type_name}]")
         return True
 
+    @property
+    def finished(self) -> bool:
+        """run_node stops when True: DRAIN_S after the clock passed --duration."""
+        return self._drain_until is not None and time.monotonic() >= self._drain_until
+
     def _on_message(self, topic: str, type_name: str, raw: bytes) -> None:
         if self._closed:
             return
         if topic == topics.CLOCK and self.sim_time:
             self.clock_ns = stamp_ns(deserialize_message(raw, Clock).clock)
         now = self.clock_ns if self.sim_time else self.get_clock().now().nanoseconds
+        if self.end_ns is not None and not self._before_end(type_name, raw):
+            return
         if self.first_ns is None:
             # --duration counts from the first message, or, with topics named, from when
             # every one of them has delivered one
@@ -73,8 +90,21 @@ class Recorder(Node):
         for kind in (topics.ODOM, topics.SIM_GROUND_TRUTH):
             if topic.endswith("/" + kind):
                 self._pose(topic[: -len(kind) - 1], kind, raw)
-        if self.duration_ns is not None and self.first_ns is not None and now - self.first_ns >= self.duration_ns:
-            self.finished = True
+        if (self.end_ns is None and self.duration_ns is not None and self.first_ns is not None
+                and now - self.first_ns >= self.duration_ns):
+            self.end_ns = self.first_ns + self.duration_ns
+            self._drain_until = time.monotonic() + DRAIN_S
+
+    def _before_end(self, type_name: str, raw: bytes) -> bool:
+        """After the end: a message stamped at or before it (one of the last frames, still on
+        its way when the clock passed the end) is written; one without a stamp is not."""
+        try:
+            if type_name not in self._readers:
+                self._readers[type_name] = Reader(type_name)
+            header = getattr(self._readers[type_name](raw), "header", None)
+        except ValueError:
+            return False
+        return header is not None and stamp_ns(header.stamp) <= self.end_ns
 
     def _pose(self, robot: str, kind: str, raw: bytes) -> None:
         """Pair a robot's odometry and ground truth of one frame into that frame's /tf."""

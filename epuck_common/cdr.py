@@ -43,12 +43,16 @@ class Reader:
     itself and lets the padding be.  ValueError for bytes that are not a message of the type.
     """
 
-    def __init__(self, msg_type: type) -> None:
+    def __init__(self, msg_type: type | str) -> None:
+        """`msg_type`: rclpy's class, or the type's name ('sensor_msgs/msg/Range')."""
         from rosbags.serde import SerdeError
         store = typestore()
         self._errors = (SerdeError, struct.error, UnicodeDecodeError, ValueError, IndexError)
-        self.name = type_name(msg_type)
-        msgdef = store.get_msgdef(self.name)
+        self.name = msg_type if isinstance(msg_type, str) else type_name(msg_type)
+        try:
+            msgdef = store.get_msgdef(self.name)
+        except KeyError:
+            raise ValueError(f"no definition of {self.name} among the Jazzy messages rosbags knows") from None
         self._store, self._cls = store, msgdef.cls
         self._le, self._be = msgdef.deserialize_cdr_le, msgdef.deserialize_cdr_be
 

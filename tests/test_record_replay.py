@@ -283,3 +283,43 @@ def test_standalone_record_stops_after_its_duration_with_the_topics_it_was_given
     assert meta["duration"]["nanoseconds"] >= 2.0e9                   # sim time, first to last message
     span = stamps_of(folder, "/ps0")
     assert span[-1] - span[0] >= 1.9e9 and counts["/ps0"] >= 29       # 2 s at 15.6 frames/s, every frame
+
+
+def test_after_its_duration_the_recorder_still_takes_the_frames_that_were_on_their_way(add_node, tmp_path, monkeypatch):
+    """The clock passes the end (0.2 s) while the frame at 0.192 s is still on its way: that
+    frame's range is written; the next frame's, and a stampless /clock, are not; the
+    recorder stops DRAIN_S of wall time after the end."""
+    from rclpy.serialization import serialize_message
+    from rosgraph_msgs.msg import Clock
+    from sensor_msgs.msg import Range
+
+    from epuck_bringup import recorder
+    from epuck_common.conversions import stamp
+
+    wall = [100.0]
+    monkeypatch.setattr(recorder.time, "monotonic", lambda: wall[0])
+    rec = add_node(recorder.Recorder, path=tmp_path / "drain", topic_names=["ps0"], duration=0.2)
+    rec.bag.add_topic("/ps0", "sensor_msgs/msg/Range", [bag.qos(True, False, 10)])
+    rec.bag.add_topic("/clock", "rosgraph_msgs/msg/Clock", [bag.qos(True, False, 1)])
+
+    def clock(ms):
+        rec._on_message("/clock", "rosgraph_msgs/msg/Clock", bytes(serialize_message(Clock(clock=stamp(ms * 10**6)))))
+
+    def ps0(ms):
+        msg = Range(range=0.05)
+        msg.header.stamp = stamp(ms * 10**6)
+        rec._on_message("/ps0", "sensor_msgs/msg/Range", bytes(serialize_message(msg)))
+    for ms in (0, 64, 128):
+        clock(ms)
+        ps0(ms)
+    clock(192)
+    clock(256)                         # the end is passed (0.256 - 0 >= 0.2) ...
+    assert rec.end_ns == 200_000_000 and not rec.finished
+    ps0(192)                           # ... with the frame before it still on its way: kept
+    ps0(256)                           # after the end: not kept
+    clock(320)
+    wall[0] += recorder.DRAIN_S
+    assert rec.finished
+    rec.close()
+    assert stamps_of(tmp_path / "drain", "/ps0") == [0, 64_000_000, 128_000_000, 192_000_000]
+    assert stamps_of(tmp_path / "drain", "/clock") == [0, 64_000_000, 128_000_000, 192_000_000, 256_000_000]

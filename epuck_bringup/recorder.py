@@ -93,7 +93,8 @@ class Recorder(Node):
         if (self.end_ns is None and self.duration_ns is not None and self.first_ns is not None
                 and now - self.first_ns >= self.duration_ns):
             self.end_ns = self.first_ns + self.duration_ns
-            self._drain_until = time.monotonic() + DRAIN_S
+            # (on wall time the stamps are the simulator's, not the recorder's clock: no drain)
+            self._drain_until = time.monotonic() + (DRAIN_S if self.sim_time else 0.0)
 
     def _before_end(self, type_name: str, raw: bytes) -> bool:
         """After the end: a message stamped at or before it (one of the last frames, still on

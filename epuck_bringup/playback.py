@@ -6,8 +6,11 @@ odometry, ...), as the recorded bytes.  A frame sent twice (a paused or lockstep
 repeats it) is played once.  The recorded *answer* to a frame is the cmd_vel that
 followed it.  TwistStamped carries the frame's stamp: matched exactly.  A plain Twist has
 only the time the recorder received it, the last /clock it had seen; the simulator may send
-the next frame's /clock before the recorder has the command (about one command in thirty
-at full lockstep speed), so a plain Twist stamped t answers the frame at t or the one before.
+the next frame's /clock before the recorder has the command (3 to 22 commands in 94 came one
+frame late in runs at full lockstep speed on two cores, and a loaded machine makes it two
+now and then), so a plain Twist stamped t answers one of the frames from LATE_FRAMES before
+t up to t, and not one before the frame the command ahead of it answered (commands come in
+the order of their frames; a frame sent again is answered again).
 """
 from __future__ import annotations
 
@@ -18,6 +21,9 @@ from epuck_common import topics
 from safeio.errors import InputError
 
 from . import bag
+
+# A plain Twist answers a frame at most this many frames before the recorder's time of it.
+LATE_FRAMES = 2
 
 # Topics the controllers publish (compared, never played) and topics that are not sensor data.
 OUTPUTS = (topics.CMD_VEL, topics.AVOID_SUGGESTION, topics.SEEK_SUGGESTION, topics.WANDER_SUGGESTION)
@@ -116,22 +122,25 @@ class Comparison:
 def compare(recorded: list[tuple[int, tuple[float, float]]], replayed: dict[int, tuple[float, float]],
             played: list[int], tolerance: float, exact: bool = True) -> Comparison:
     """Each recorded command against the replayed answer to its frame; `tolerance` in m/s
-    and rad/s.  exact=False (plain Twist, see above): the frame at the command's time or
-    the one before, whichever answer is nearer."""
+    and rad/s.  exact=False (plain Twist, see above): of the frames the command can answer
+    (LATE_FRAMES before its time up to it, none before the previous command's), the one
+    whose answer is nearest."""
     import bisect
     frames = sorted(played)
     max_dv = max_dw = 0.0
     bad, compared, missing = [], 0, 0
+    previous = 0                                            # index of the frame the last command answered
     for t, (v0, w0) in recorded:
         j = bisect.bisect_right(frames, t) - 1              # the latest frame at or before t
         if j < 0 or (exact and frames[j] != t):
             continue                                        # not about a played frame
-        candidates = [frames[j]] + ([] if exact or j == 0 else [frames[j - 1]])
-        answers = [(k, replayed[k]) for k in candidates if k in replayed]
+        first = j if exact else max(j - LATE_FRAMES, min(previous, j))
+        answers = [(i, replayed[frames[i]]) for i in range(first, j + 1) if frames[i] in replayed]
         if not answers:
             missing += 1
             continue
-        k, (v1, w1) = min(answers, key=lambda a: max(abs(a[1][0] - v0), abs(a[1][1] - w0)))
+        i, (v1, w1) = min(answers, key=lambda a: max(abs(a[1][0] - v0), abs(a[1][1] - w0)))
+        previous, k = i, frames[i]
         dv, dw = abs(v1 - v0), abs(w1 - w0)
         compared += 1
         max_dv, max_dw = max(max_dv, dv), max(max_dw, dw)

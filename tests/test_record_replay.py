@@ -197,6 +197,23 @@ def test_replay_with_another_avoidance_network_reports_where_it_differs(recorded
     assert report["disagreements"] and "frame t = " in capsys.readouterr().out
 
 
+def test_a_plain_twist_two_frames_late_is_matched_but_not_to_a_frame_before_the_last_answered():
+    frames_ns = [0, 64, 128, 192, 256]
+    replayed = {0: (0.1, 0.0), 64: (0.1, 0.5), 128: (0.2, 0.0), 192: (0.3, 0.1), 256: (0.3, 0.0)}
+    # frame 64's answer reached the recorder after frame 192's clock: two frames late, matched
+    c = playback.compare([(0, (0.1, 0.0)), (192, (0.1, 0.5)), (192, (0.2, 0.0)), (256, (0.3, 0.1))],
+                         replayed, frames_ns, 1e-9, exact=False)
+    assert (c.compared, c.agree, c.missing) == (4, 4, 0)
+    # once frame 128 is answered, a command at 192 that only frame 64's answer would fit is a
+    # disagreement (commands come in the order of their frames)
+    c = playback.compare([(0, (0.1, 0.0)), (128, (0.2, 0.0)), (192, (0.1, 0.5))], replayed, frames_ns, 1e-9,
+                         exact=False)
+    assert (c.compared, c.agree) == (3, 2) and c.disagreements[0][1] == (0.1, 0.5)
+    # three frames late is beyond LATE_FRAMES: a disagreement too
+    c = playback.compare([(0, (0.1, 0.0)), (256, (0.1, 0.5))], replayed, frames_ns, 1e-9, exact=False)
+    assert (c.compared, c.agree) == (2, 1) and playback.LATE_FRAMES == 2
+
+
 def test_plain_twist_commands_are_matched_to_their_frame_or_the_one_before():
     frames_ns = [0, 64, 128, 192]
     replayed = {0: (0.1, 0.0), 64: (0.1, 0.5), 128: (0.2, 0.0), 192: (0.3, 0.1)}

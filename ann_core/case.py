@@ -225,8 +225,8 @@ def parse_case(src: Source, script: ScriptSpec | None = None, options: dict | No
                 if key in body:
                     raise src.error(f"{path}.{key}", f"'{key}' belongs to modes {' and '.join(FROM_REWARD)} only")
         else:
-            for key in REINFORCE_KEYS if mode != "training-reinforce" else ():
-                if key in body:
+            for key in REINFORCE_KEYS:
+                if mode != "training-reinforce" and key in body:
                     raise src.error(f"{path}.{key}", f"'{key}' belongs to mode training-reinforce only "
                                                      "(CMA-ES's step is sigma)")
             task, script = _evolution_task(src, path, body, i, script, d, options or {}, mode)

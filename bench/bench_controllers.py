@@ -24,7 +24,7 @@ from ann_core import serialize  # noqa: E402
 from arbiter_node.arbiter_node import ArbiterNode  # noqa: E402
 from avoid_node.avoid_node import AvoidNode  # noqa: E402
 from epuck_common import epuck, suggestion  # noqa: E402
-from epuck_common.cdr import Reader  # noqa: E402
+from epuck_common.cdr import reader  # noqa: E402
 from epuck_common.networks import packaged  # noqa: E402
 from seek_node.seek_node import SeekNode  # noqa: E402
 
@@ -66,7 +66,7 @@ def main() -> None:
 
         # What each subscription hands its callback: the message as bytes (the nodes take
         # them raw), read here as in the node (epuck_common/cdr.py); N frames made up front.
-        read_range, read_image, read_odom, read_js = Reader(Range), Reader(Image), Reader(Odometry), Reader(JointState)
+        read_range, read_image, read_odom, read_js = (reader(t) for t in (Range, Image, Odometry, JointState))
         range_raw, odom_raw, image_raw, suggestion_raw = [], [], [], []
         rgb = np.full((epuck.CAMERA_HEIGHT, epuck.CAMERA_WIDTH, 3), 200, dtype=np.uint8)
         rgb[14:26, 12:31] = (26, 204, 26)                     # a green block, sectors 1 and 2

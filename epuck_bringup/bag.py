@@ -23,9 +23,9 @@ TF_TYPE = "tf2_msgs/msg/TFMessage"
 
 
 def typestore():
-    """The message definitions of ROS 2 Jazzy, as rosbags ships them."""
-    from rosbags.typesys import Stores, get_typestore
-    return get_typestore(Stores.ROS2_JAZZY)
+    """The message definitions of ROS 2 Jazzy, as rosbags ships them (one per process)."""
+    from epuck_common.cdr import typestore
+    return typestore()
 
 
 def check_new_bag(path: str | Path, what: str = "bag") -> Path:

@@ -362,8 +362,7 @@ def run_tasks(tasks: list[dict], workers: int, desc: str) -> list[dict]:
     try:
         if workers <= 1 or len(tasks) <= 1:
             from .inprocess import session
-            with contextlib.ExitStack() as stack:
-                context = stack.enter_context(session()) if any(t.get("ros") for t in tasks) else None
+            with session() if any(t.get("ros") for t in tasks) else contextlib.nullcontext() as context:
                 for t in tasks:
                     rows.append(run_episode(t, context))
                     bar.update()

@@ -18,16 +18,14 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
     """Run the real nodes until the budget of sim time is spent (or the target is reached);
     the seek node seeks `target_color`, by default the world's target block's colour;
     `reflex`: the arbiter's safety reflex; `seek_weight`: the arbiter's (defaults: the full controller's)."""
-    import rclpy
-    from rclpy.context import Context
+    if context is None:
+        with session() as context:
+            return run_ros(world_file, seed, budget_s, until_target, context, executor, wall_limit_s, target_color,
+                           reflex, seek_weight)
     from rclpy.parameter import Parameter
 
     from epuck_common.node_main import make_executor
 
-    own = context is None
-    if own:
-        context = Context()
-        rclpy.init(context=context)
     # A fresh executor per run unless one is given: the events executor can still hold
     # events of the nodes of the run before (a context is fine to share: `session`).
     own_executor = executor is None
@@ -70,8 +68,6 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
             node.destroy_node()
         if own_executor:
             ex.shutdown()
-        if own:
-            rclpy.try_shutdown(context=context)
     return out
 
 

@@ -22,7 +22,7 @@ from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 
 from epuck_common import tf_tree, topics
-from epuck_common.cdr import Reader
+from epuck_common.cdr import reader
 from epuck_common.conversions import planar_pose, stamp_ns
 
 from . import bag
@@ -46,7 +46,6 @@ class Recorder(Node):
         self.first_ns: int | None = None
         self.end_ns: int | None = None           # --duration: the clock passed this
         self._drain_until: float | None = None   # wall time the recorder stops, once ended
-        self._readers: dict[str, Reader] = {}
         self._seen: set[str] = set()
         self.tap = TopicTap(self, self._on_message, self._on_topic, topic_names)
         # per robot (its topic prefix: "" or "/epuck1"): the newest odometry and truth poses
@@ -100,9 +99,7 @@ class Recorder(Node):
         """After the end: a message stamped at or before it (one of the last frames, still on
         its way when the clock passed the end) is written; one without a stamp is not."""
         try:
-            if type_name not in self._readers:
-                self._readers[type_name] = Reader(type_name)
-            header = getattr(self._readers[type_name](raw), "header", None)
+            header = getattr(reader(type_name)(raw), "header", None)
         except ValueError:
             return False
         return header is not None and stamp_ns(header.stamp) <= self.end_ns

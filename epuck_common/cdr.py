@@ -19,7 +19,7 @@ import struct
 from functools import lru_cache
 from typing import Any, Callable
 
-WARN_EVERY = 2.0     # s between warnings about undecodable messages on one topic
+WARN_EVERY = 2.0     # s between warnings about undecodable messages (rclpy throttles per call site)
 
 
 @lru_cache(maxsize=1)
@@ -68,10 +68,16 @@ class Reader:
         return msg
 
 
+@lru_cache(maxsize=None)
+def reader(msg_type: type | str) -> Reader:
+    """The Reader of a type (rclpy's class or its name), built once per process."""
+    return Reader(msg_type)
+
+
 def raw_subscription(node, msg_type: type, topic: str, callback: Callable[[Any], None], qos, **kwargs):
     """`node.create_subscription(msg_type, topic, ...)` taking the bytes and handing
     `callback` the message rosbags reads from them; `kwargs` as create_subscription's."""
-    read = Reader(msg_type)
+    read = reader(msg_type)
 
     def on_raw(raw: bytes) -> None:
         try:

@@ -45,17 +45,6 @@ def make_executor(context=None, kind: str | None = None):
     return SingleThreadedExecutor(context=context)
 
 
-def _devnull():
-    # kept open for the life of the process: faulthandler writes to its file descriptor
-    global _DEVNULL
-    if _DEVNULL is None:
-        _DEVNULL = open(os.devnull, "w")
-    return _DEVNULL
-
-
-_DEVNULL = None
-
-
 def run_node(make_node: Callable[[], object], args=None) -> int:
     """Start a node and spin it until Ctrl-C, SIGTERM, shutdown or its `finished` turns true.
 
@@ -89,7 +78,7 @@ def run_node(make_node: Callable[[], object], args=None) -> int:
             # That thread needs the GIL, and a call stuck in C++ can hold it (a node's DDS
             # endpoints being torn down): faulthandler's watchdog is a C thread that exits
             # (code 1) without it, a second later; its thread dump is not wanted.
-            faulthandler.dump_traceback_later(STOP_GRACE + 1.0, exit=True, file=_devnull())
+            faulthandler.dump_traceback_later(STOP_GRACE + 1.0, exit=True, file=open(os.devnull, "w"))
 
     def force_exit() -> None:
         # A callback that never returns (a bug, a huge input) must not keep the node alive.

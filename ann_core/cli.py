@@ -5,7 +5,10 @@ Exit codes: 0 success, 1 a testing task failed, 2 bad input (one line on stderr)
 from __future__ import annotations
 
 import argparse
+import contextlib
+import signal
 import sys
+import threading
 from pathlib import Path
 from typing import Sequence
 
@@ -67,6 +70,36 @@ def _run(net: Ann, case: Case, testing_only: bool, quiet: bool, evolution=None) 
         close()
 
 
+class Interrupt:
+    """Ctrl-C during an evolution, made sure to stop it.  Python raises KeyboardInterrupt
+    wherever the main thread is when the signal comes, and one raised inside a finalizer
+    (a progress bar's or a pool's `__del__`) is printed and dropped: the run went on past
+    the signal.  So the signal is also remembered, and `check()`, called after every
+    episode and generation, raises it again until it is handled."""
+
+    def __init__(self) -> None:
+        self.requested = False
+
+    def check(self) -> None:
+        if self.requested:
+            raise KeyboardInterrupt
+
+    @contextlib.contextmanager
+    def installed(self):
+        if threading.current_thread() is not threading.main_thread():
+            yield self                              # only the main thread may set handlers
+            return
+
+        def on_sigint(signum, frame):
+            self.requested = True
+            raise KeyboardInterrupt
+        before = signal.signal(signal.SIGINT, on_sigint)
+        try:
+            yield self
+        finally:
+            signal.signal(signal.SIGINT, before)
+
+
 class Evolution:
     """How `train` runs a case's training-evolution/-reinforce tasks: on the chosen backend, with a
     progress bar per generation, the best network saved (and the curve drawn) after every
@@ -92,17 +125,19 @@ class Evolution:
         step = "update" if evo.method == "reinforce" else "generation"
         bar = None
 
+        interrupt = Interrupt()
+
         def start(g: int):
             nonlocal bar
             if self.args.quiet:
-                return lambda: None
+                return interrupt.check
             from tqdm import tqdm
             # reinforce: the rollouts, then the new weights without noise on the training episodes
             extra = evo.episodes if g and evo.method == "reinforce" else 0
             bar = tqdm(total=(evo.population if g else 1) * evo.episodes + extra + evo.validation,
                        desc=f"{step} {g}/{evo.generations}" if g else "the starting network",
                        unit="episode", leave=False, file=sys.stderr, mininterval=0.2)
-            return lambda: bar.update(1)
+            return lambda: (interrupt.check(), bar.update(1))
 
         def saved(net: Ann, state) -> None:
             nonlocal bar
@@ -120,10 +155,12 @@ class Evolution:
                 best = "fitness" if evo.method == "reinforce" else "best"    # reinforce: the new weights, no noise
                 print(f"{step} {g.index}/{evo.generations}: {best} {g.best:.4f}  mean {g.mean:.4f}  "
                       f"best so far {g.best_so_far:.4f}{validated}", flush=True)
+            interrupt.check()                # after the save: the generation is whole
 
         resume, self.resume = self.resume, None
         try:
-            state = evolve(net, task, self.backend, resume=resume, on_generation=saved, start_generation=start)
+            with interrupt.installed():
+                state = evolve(net, task, self.backend, resume=resume, on_generation=saved, start_generation=start)
         finally:
             if bar is not None:
                 bar.close()

@@ -214,3 +214,21 @@ def test_with_validation_the_network_kept_is_the_best_on_the_validation_episodes
     resumed = evolve(net7, task, LocalBackend(1), resume=state7)
     assert resumed.fitness == state.fitness and resumed.validation == state.validation
     assert np.array_equal(genome(net7), genome(net))
+
+
+def test_a_ctrl_c_dropped_where_it_came_stops_the_evolution_at_the_next_episode():
+    """Python drops a KeyboardInterrupt raised inside a finalizer; the run must stop anyway."""
+    import time
+
+    from ann_core.cli import Interrupt
+    before = signal.getsignal(signal.SIGINT)
+    with Interrupt().installed() as interrupt:
+        interrupt.check()                                  # nothing asked yet
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(1.0)
+        except KeyboardInterrupt:
+            pass                                           # dropped, as in a __del__
+        with pytest.raises(KeyboardInterrupt):
+            interrupt.check()
+    assert signal.getsignal(signal.SIGINT) is before

@@ -19,8 +19,9 @@ Safety beyond the report: when no avoidance suggestion has arrived for `avoid_ti
 stop, and the arbiter drives on as soon as the layer is back.
 
 The safety reflex (reflex.py, off unless `reflex.enabled`): the avoidance suggestion may
-carry a third value, the caution C (avoid_node/sweep.py); the fused command then loses
-forward speed as an obstacle comes into the robot's way, and turns one held way.
+carry a third value, the caution C, and a fourth, C_out, its part outside the camera's view
+(avoid_node/sweep.py); the fused command then loses forward speed as an obstacle comes into
+the robot's way, and turns one held way.
 """
 from __future__ import annotations
 
@@ -72,7 +73,8 @@ class Arbiter:
 
     # ---- inputs: each returns the frame's (v, omega) when it is due, else None -------
     def avoid(self, t: int, values: tuple, now: int) -> tuple[float, float] | None:
-        """values: (A1, A2) or (A1, A2, C), C the caution (reflex.py)."""
+        """values: (A1, A2), (A1, A2, C) or (A1, A2, C, C_out): C the caution, C_out its part
+        out of the camera's view (reflex.py)."""
         if self._last_sent_ns is not None and t < self._last_sent_ns:
             self.log("info", f"stamps went back from {self._last_sent_ns * 1e-9:.3f} s to {t * 1e-9:.3f} s: "
                      f"a new run, pairing starts over")
@@ -137,8 +139,10 @@ class Arbiter:
         fusion = self.config.fusion
         wheels = fusion.unit_wheels(avoid, seek, frame.get(WANDER, NO_WANDER))
         if self.config.reflex.enabled:
+            # the target holds back the caution of what the camera sees, not of what it cannot
             caution = float(avoid[2]) if len(avoid) > 2 else 0.0
-            wheels = self._reflex(t, wheels, (1.0 - inhibition(seek)) * caution)
+            out_of_view = float(avoid[3]) if len(avoid) > 3 else 0.0
+            wheels = self._reflex(t, wheels, max((1.0 - inhibition(seek)) * caution, out_of_view))
         return epuck.twist_from_wheels(wheels[0] * fusion.max_wheel_speed, wheels[1] * fusion.max_wheel_speed)
 
     def _limited(self, t: int, seek: tuple) -> tuple:

@@ -120,7 +120,8 @@ class ArbiterNode(Node):
     def _on_avoid(self, msg) -> None:
         values = self._read(msg, topics.AVOID_SUGGESTION)
         if values is not None:
-            values = (*values, suggestion.read_share(msg, suggestion.CAUTION))
+            values = (*values, suggestion.read_share(msg, suggestion.CAUTION),
+                      suggestion.read_share(msg, suggestion.CAUTION_OUT_OF_VIEW))
             t = stamp_ns(msg.header.stamp)
             command = self.arbiter.avoid(t, values, self.get_clock().now().nanoseconds)
             if command is None and self._answer is not None and self._answer[0] == t:

@@ -55,7 +55,7 @@ class AvoidNode(Node):
         # a frame: the six ranges of one stamp, and with memory the odometry of that stamp
         self.odom = sweep.memory > 0.0
         self.frames = RangeFrame(self, INPUTS, (ODOM,) if self.odom else (), self._on_frame)
-        self.writer = suggestion.Writer(caution=True)
+        self.writer = suggestion.Writer(caution=True, out_of_view=True)
         self.pub = self.create_publisher(JointState, topics.AVOID_SUGGESTION, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
         if self.odom:
@@ -75,11 +75,11 @@ class AvoidNode(Node):
     def _on_frame(self, stamp, t: int, ranges: np.ndarray, parts: dict) -> None:
         try:
             left, right = self.layer.suggest(ranges)
-            caution = self.layer.caution(ranges, t, parts.get(ODOM))
+            caution, out_of_view = self.layer.caution.both(ranges, t, parts.get(ODOM))
         except ValueError as err:
             self.get_logger().warn(f"no suggestion for this frame: {err}", throttle_duration_sec=2.0)
             return
-        self.pub.publish(self.writer.serialized(stamp, left, right, caution))
+        self.pub.publish(self.writer.serialized(stamp, left, right, caution, out_of_view))
 
 
 def main(args=None) -> int:

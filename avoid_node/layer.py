@@ -40,9 +40,10 @@ class AvoidanceLayer:
 
     def suggest_all(self, ranges8: np.ndarray, t: int | None = None,
                     odom: tuple[float, float, float] | None = None, with_caution: bool = True) -> tuple:
-        """(left, right, caution) from all eight ranges in ps0..ps7 order: the avoidance
-        suggestion as the arbiter takes it (the caution with memory needs the frame's stamp
-        and odometry pose, sweep.py); (left, right) without `with_caution`, for an arbiter
-        without the reflex (it costs about as much as the network)."""
+        """(left, right, caution, caution out of view) from all eight ranges in ps0..ps7
+        order: the avoidance suggestion as the arbiter takes it (the cautions with memory
+        need the frame's stamp and odometry pose, sweep.py); (left, right) without
+        `with_caution`, for an arbiter without the reflex (it costs about as much as the
+        network)."""
         front = np.asarray(ranges8)[FRONT]
-        return (*self.suggest(front), self.caution(front, t, odom)) if with_caution else self.suggest(front)
+        return (*self.suggest(front), *self.caution.both(front, t, odom)) if with_caution else self.suggest(front)

@@ -31,6 +31,17 @@ wheel-odometry frame (where the robot moved by its own reckoning; no map, nothin
 what the robot measured) and moved back into the body frame with the frame's odometry
 pose; C is then taken over them all.  A point is dropped once it is older than `memory`.
 1 s of memory is 16 frames, 13 cm of driving at full speed.
+
+Out of view.  The seek layer holds the caution back when the target fills the view ahead
+(the target is no obstacle: arbiter_node/fusion.py).  It can only know that of what the
+camera sees; a wall end beside the target, seen by ps1 at 45 degrees, is outside the
+camera's 48 degrees and is an obstacle whatever the camera sees.  So the layer also gives
+C_out, the same caution over the points outside the directions the camera looks in (their
+bearing from the robot's centre beyond half the camera's field of view: ps1, ps2, ps5 and
+ps6 always, ps0 and ps7 never), which the target does not hold back: the reflex takes
+max((1 - I) C, C_out).  C_out <= C, and with I = 0 nothing changes.  (The bearing from the
+camera itself, 3 cm ahead of the centre, would put the points of ps0 and ps7 on a target
+face 3 cm ahead outside the view, though the target fills it.)
 """
 from __future__ import annotations
 
@@ -85,6 +96,7 @@ class Caution:
         self._x, self._y = x, y
         self._cos, self._sin = np.cos(heading), np.sin(heading)
         self._band = epuck.BODY_RADIUS + sweep.margin
+        self._tan_half_fov = np.tan(epuck.CAMERA_FOV / 2)
         self.restart()
 
     def restart(self) -> None:
@@ -133,14 +145,31 @@ class Caution:
         back = np.stack([c * dx + s * dy, -s * dx + c * dy], axis=1)    # odometry -> body frame
         return np.concatenate([body, back])
 
-    def __call__(self, ranges: np.ndarray, t: int | None = None,
-                 pose: tuple[float, float, float] | None = None) -> float:
-        """C of this frame: from its rays alone, or, with memory and the frame's stamp `t`
-        and odometry `pose` (x, y, yaw), from the remembered points too."""
+    def in_view(self, p: np.ndarray) -> np.ndarray:
+        """(k,) True where a body-frame point (k, 2) lies in the directions the camera looks
+        in: its bearing from the robot's centre within half the camera's field of view."""
+        return (p[:, 0] > 0.0) & (np.abs(p[:, 1]) <= p[:, 0] * self._tan_half_fov)
+
+    def _of_gap(self, gap: float) -> float:
+        s = self.sweep
+        return min(max((s.far - gap) / (s.far - s.near), 0.0), 1.0) if np.isfinite(gap) else 0.0
+
+    def both(self, ranges: np.ndarray, t: int | None = None,
+             pose: tuple[float, float, float] | None = None) -> tuple[float, float]:
+        """(C, C_out) of this frame: from its rays alone, or, with memory and the frame's
+        stamp `t` and odometry `pose` (x, y, yaw), from the remembered points too; C_out
+        over the points outside the camera's view only.  With memory, call once a frame."""
         if self.sweep.memory > 0.0 and t is not None and pose is not None:
             p = self.remembered(t, ranges, pose)
         else:
             p = self.points(ranges)
-        gap = float(self.gaps_of(p).min()) if len(p) else np.inf
-        s = self.sweep
-        return min(max((s.far - gap) / (s.far - s.near), 0.0), 1.0) if np.isfinite(gap) else 0.0
+        if not len(p):
+            return 0.0, 0.0
+        gaps = self.gaps_of(p)
+        out = gaps[~self.in_view(p)]
+        return self._of_gap(float(gaps.min())), self._of_gap(float(out.min()) if len(out) else np.inf)
+
+    def __call__(self, ranges: np.ndarray, t: int | None = None,
+                 pose: tuple[float, float, float] | None = None) -> float:
+        """C of this frame (see `both`)."""
+        return self.both(ranges, t, pose)[0]

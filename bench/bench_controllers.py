@@ -87,7 +87,7 @@ def main() -> None:
             image_raw.append(serialize_message(img))
             suggestion_raw.append([serialize_message(m) for m in (suggestion.make(t, 1.0, 0.9, inhibition=0.0),
                                                                    suggestion.make(t, 0.0, 0.0),
-                                                                   suggestion.make(t, 0.0, 0.0, caution=0.2))])
+                                                                   suggestion.make(t, 0.0, 0.0, caution=0.2, out_of_view=0.1))])
 
         def avoid_frame(k):
             avoid._on_odom(read_odom(odom_raw[k]))

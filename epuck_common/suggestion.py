@@ -10,7 +10,9 @@ The seek layer's suggestion carries a third named value, `avoidance_inhibition` 
 how much the avoidance layer is to be held back because what is near and ahead is the
 target itself (the arbiter's fusion rule).  A suggestion without it inhibits nothing.
 The avoidance layer's carries `caution` (0..1): how near the nearest obstacle in the
-robot's way is (avoid_node/sweep.py), for the arbiter's safety reflex.  Without it, 0.
+robot's way is (avoid_node/sweep.py), for the arbiter's safety reflex, and
+`caution_out_of_view` (0..1), the same over what lies outside the camera's view, which the
+seek layer's inhibition does not hold back.  Without them, 0.
 """
 from __future__ import annotations
 
@@ -23,13 +25,15 @@ from .wire import WireMessage
 WHEEL_NAMES = ("left_wheel_joint", "right_wheel_joint")
 INHIBITION = "avoidance_inhibition"
 CAUTION = "caution"
+CAUTION_OUT_OF_VIEW = "caution_out_of_view"
 
 
 def make(stamp, left: float, right: float, inhibition: float | None = None,
-         caution: float | None = None) -> JointState:
+         caution: float | None = None, out_of_view: float | None = None) -> JointState:
     msg = JointState()
     msg.header.stamp = stamp
-    extra = [(n, x) for n, x in ((INHIBITION, inhibition), (CAUTION, caution)) if x is not None]
+    extra = [(n, x) for n, x in ((INHIBITION, inhibition), (CAUTION, caution), (CAUTION_OUT_OF_VIEW, out_of_view))
+             if x is not None]
     msg.name = list(WHEEL_NAMES) + [n for n, _ in extra]
     msg.velocity = [float(left), float(right)] + [float(x) for _, x in extra]
     return msg
@@ -40,8 +44,9 @@ class Writer:
     stamp and the values are packed in place (`wire.WireMessage`); `serialized(...)` is what
     `publish` takes, the message `make` builds, to the byte but for CDR padding."""
 
-    def __init__(self, inhibition: bool = False, caution: bool = False) -> None:
-        self.names = list(WHEEL_NAMES) + [n for n, on in ((INHIBITION, inhibition), (CAUTION, caution)) if on]
+    def __init__(self, inhibition: bool = False, caution: bool = False, out_of_view: bool = False) -> None:
+        shares = ((INHIBITION, inhibition), (CAUTION, caution), (CAUTION_OUT_OF_VIEW, out_of_view))
+        self.names = list(WHEEL_NAMES) + [n for n, on in shares if on]
         msg = JointState(name=self.names, velocity=[0.0] * len(self.names))
         self._wire = WireMessage(msg, {"stamp": ("header.stamp", "iI"),
                                        "values": ("velocity.0", "d" * len(self.names))})
@@ -56,7 +61,7 @@ class Writer:
 
 
 def read_share(msg: JointState, name: str) -> float:
-    """A suggestion's named value in 0..1 (INHIBITION, CAUTION), clipped; 0 when absent or
+    """A suggestion's named value in 0..1 (INHIBITION, CAUTION, ...), clipped; 0 when absent or
     not finite."""
     values = dict(zip(msg.name, msg.velocity))
     x = values.get(name, 0.0)

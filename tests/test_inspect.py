@@ -56,8 +56,8 @@ def test_nodes_topics_info_echo_and_hz(running):
     echo = inspect("echo", "/avoid/wheels", "--once")
     assert echo.returncode == 0 and echo.stdout.rstrip().endswith("---")
     msg = yaml.safe_load(echo.stdout.rstrip()[:-3])
-    assert msg["name"] == ["left_wheel_joint", "right_wheel_joint", "caution"] and len(msg["velocity"]) == 3
-    assert 0.0 <= msg["velocity"][2] <= 1.0
+    assert msg["name"] == ["left_wheel_joint", "right_wheel_joint", "caution", "caution_out_of_view"]
+    assert len(msg["velocity"]) == 4 and 0.0 <= msg["velocity"][3] <= msg["velocity"][2] <= 1.0
     assert set(msg["header"]["stamp"]) == {"sec", "nanosec"}
 
     hz = inspect("hz", "/clock", "--duration", "3")

@@ -157,7 +157,7 @@ def test_avoidance_layer_is_the_network_on_thresholded_ranges():
     eight = np.full(8, np.inf)
     eight[5] = 0.03
     # ... with the caution of the same ranges: a wall alongside (ps5, 90 degrees) is not in the way
-    assert layer.suggest_all(eight) == pytest.approx((*net.run(np.array([1, 0, 0, 0, 0, 0.0])), 0.0))
+    assert layer.suggest_all(eight) == pytest.approx((*net.run(np.array([1, 0, 0, 0, 0, 0.0])), 0.0, 0.0))
 
 
 def test_seek_layer_sees_its_colour_in_the_right_sector():

@@ -78,6 +78,30 @@ def test_a_wall_alongside_is_not_in_the_way():
     assert Caution(INPUTS)(side) == 1.0
 
 
+def test_the_caution_out_of_view_is_that_of_the_points_the_camera_cannot_see():
+    caution = Caution(INPUTS)
+    half_fov = epuck.CAMERA_FOV / 2
+    for d in (0.0, 0.005, 0.03, epuck.IR_MAX_RANGE):
+        p = caution.points(np.full(6, d))
+        # the oracle: each point's bearing from the centre against half the field of view
+        bearing = [abs(math.degrees(math.atan2(y, x))) for x, y in p]
+        assert list(caution.in_view(p)) == [b <= math.degrees(half_fov) for b in bearing]
+        # ps0 and ps7 (17 deg) look where the camera looks, the others (45, 90 deg) beside it
+        assert [n for n, seen in zip(INPUTS, caution.in_view(p)) if seen] == ["ps7", "ps0"]
+    r = np.full(6, np.inf)
+    r[INPUTS.index("ps0")] = r[INPUTS.index("ps7")] = 0.005           # a wall 5 mm ahead
+    assert caution.both(r) == (1.0, 0.0)                  # all of it in view: nothing out of it
+    r = np.full(6, np.inf)
+    r[INPUTS.index("ps1")] = 0.006                        # a wall end 6 mm off ps1 (45 deg right)
+    (x, y), = caution.points(r)
+    assert abs(math.atan2(y, x)) > half_fov               # beside the camera's view ...
+    c, out = caution.both(r)
+    assert c == out > 0.9                                 # ... and in the way: all of C is out of view
+    r[INPUTS.index("ps0")] = 0.05                         # a far point in view changes nothing
+    assert caution.both(r) == (c, out)
+    assert caution(r) == c
+
+
 def test_bad_sweeps_and_nan_ranges_are_refused():
     with pytest.raises(ValueError, match="near"):
         Caution(INPUTS, Sweep(far=0.01, near=0.02))
@@ -171,6 +195,42 @@ def test_the_arbiter_turns_on_the_spot_at_full_caution_unless_the_target_is_what
     assert off.avoid(0, (1.0, 0.7, 1.0), now=0)[0] > 0     # off: the report's rule
 
 
+def test_the_target_holds_back_the_caution_of_what_the_camera_sees_and_not_of_what_it_cannot():
+    def command(caution, out_of_view, inhibition):
+        arb = Arbiter(ArbiterConfig(wander=False, reflex=ON))
+        arb.seek(0, (0.0, 0.0, inhibition))
+        return arb.avoid(0, (1.0, 0.7, caution, out_of_view), now=0)
+    full_speed = epuck.MAX_WHEEL_SPEED * epuck.WHEEL_RADIUS
+    assert command(1.0, 0.0, 1.0)[0] == pytest.approx(full_speed)        # in view, the target: on to it
+    assert command(1.0, 1.0, 1.0)[0] == pytest.approx(0.0, abs=1e-12)    # a wall end beside it: stop, turn
+    # the fused command is straight on (avoidance held back, f = 1): C' = 0.5 halves f
+    assert command(1.0, 0.5, 1.0)[0] == pytest.approx(0.5 * full_speed)
+    assert command(1.0, 0.5, 0.0) == command(1.0, 0.0, 0.0)             # no target: C as before
+
+
+def test_the_reflex_keeps_a_robot_turning_to_the_target_off_the_corridor_end_beside_it(monkeypatch):
+    """The evolved networks turn towards a target past a corridor's end as soon as they
+    leave it; with the target filling the view, the caution of the wall end at 45 degrees
+    right was held back too, and the robot scraped it (hit wall4 at 6.66 s)."""
+    from avoid_node.layer import AvoidanceLayer
+    from epuck_bringup import controllers
+    from epuck_bringup.episode import run_fast
+    from epuck_bringup.families import generate, to_yaml
+    from epuck_common.networks import packaged
+
+    def episode():
+        nets = {"avoid_network": packaged("evolved/avoidance"), "seek_network": packaged("evolved/seek")}
+        with tempfile.TemporaryDirectory() as tmp:
+            world = Path(tmp) / "corridor.yml"
+            world.write_text(to_yaml(generate("corridor", 77, 6)))
+            return run_fast(str(world), 0, controllers.make("ann", **nets), 30.0)
+    safe = episode()
+    assert safe.reached_target and safe.collisions == 0
+    both = AvoidanceLayer.suggest_all
+    monkeypatch.setattr(AvoidanceLayer, "suggest_all", lambda *a, **kw: both(*a, **kw)[:3])
+    assert episode().collisions == 1                       # without the caution out of view
+
+
 def test_avoid_node_sends_the_caution_and_the_arbiter_node_acts_on_it(add_node, spin_until):
     add_node(AvoidNode)
     arbiter(add_node, reflex=True)
@@ -191,6 +251,7 @@ def test_avoid_node_sends_the_caution_and_the_arbiter_node_acts_on_it(add_node, 
         seek.publish(suggestion.make(t, 0.0, 0.0, inhibition=0.0))
     [msg] = spin_until(wheels, timeout=10.0, on_tick=repeat_until(wheels, send))
     assert suggestion.read_share(msg, suggestion.CAUTION) == 1.0
+    assert suggestion.read_share(msg, suggestion.CAUTION_OUT_OF_VIEW) == 0.0    # the wall is in view
     [twist] = spin_until(cmd, timeout=10.0, on_tick=repeat_until(cmd, send))
     assert twist.linear.x == pytest.approx(0.0, abs=1e-12) and twist.angular.z != 0.0
 

@@ -111,13 +111,14 @@ def test_one_stamp_into_several_messages():
         shared_slot([WireMessage(Float64(), {"x": ("data", "d")}), WireMessage(UInt32(), {"x": ("data", "I")})], "x")
 
 
-@pytest.mark.parametrize("shares", [{}, {"inhibition": 0.25}, {"caution": 1.0}, {"inhibition": 0.5, "caution": 0.0}])
+@pytest.mark.parametrize("shares", [{}, {"inhibition": 0.25}, {"caution": 1.0}, {"inhibition": 0.5, "caution": 0.0},
+                                    {"caution": 0.75, "out_of_view": 0.5}])
 def test_a_serialized_suggestion_is_the_one_make_builds(shares):
     from builtin_interfaces.msg import Time
     from sensor_msgs.msg import JointState
 
     from epuck_common import suggestion
-    writer = suggestion.Writer(inhibition="inhibition" in shares, caution="caution" in shares)
+    writer = suggestion.Writer(**{k: True for k in shares})
     for k, (left, right) in enumerate([(0.5, -0.25), (1e-9, 3.0), (-1.0, 0.0)]):
         t = Time(sec=k, nanosec=64_000_000 * k)
         data = writer.serialized(t, left, right, *shares.values())

@@ -11,7 +11,9 @@ The peer, measured in the same run the same way: `minimal_chain.py`, four proces
 like the report's two-layer frame with no computation, and the same chain with a third
 layer (five processes, the shape of today's system with its wander layer).  The project's
 nodes are started as the launcher starts them (a process each, five), without the
-launcher's own process.  Prints ratios; writes out/bench/system.json.
+launcher's own process; and also as the report's two layers (no wander node, the arbiter
+with `wander_layer:=false`: four processes, the minimal chain's shape).  Prints ratios;
+writes out/bench/system.json.
 Run with `make bench`.
 """
 from __future__ import annotations
@@ -103,16 +105,19 @@ def latency(commands: list[list[str]], seconds: float = 30.0, busy: bool = False
     return np.array([answered[s] - seen[s] for s in both]) * 1e3
 
 
-def project_nodes(run) -> list[list[str]]:
+def project_nodes(run, layers: int = 3) -> list[list[str]]:
     """The nodes of the system table, a process each, as the launcher starts them (without
-    the launcher's own monitor process)."""
+    the launcher's own monitor process); `layers` 2: the report's two, without the wander node."""
     from epuck_bringup.system import SYSTEM, ros_args
-    return [[sys.executable, "-m", spec.package] + ros_args(spec, run) for spec in SYSTEM]
+    specs = [s for s in SYSTEM if layers == 3 or s.name != "wander_node"]
+    return [[sys.executable, "-m", spec.package]
+            + ros_args(spec, run, extra={"wander_layer": False} if layers == 2 and spec.name == "arbiter_node" else None)
+            for spec in specs]
 
 
-def project_latency(seconds: float, busy: bool) -> np.ndarray:
+def project_latency(seconds: float, busy: bool, layers: int = 3) -> np.ndarray:
     from epuck_bringup.system import RunOptions
-    return latency(project_nodes(RunOptions(rtf=1.0, cmd_vel_stamped=True)), seconds, busy)
+    return latency(project_nodes(RunOptions(rtf=1.0, cmd_vel_stamped=True), layers), seconds, busy)
 
 
 def chain_latency(seconds: float, busy: bool, chain=CHAIN) -> np.ndarray:
@@ -142,15 +147,17 @@ def clock_rate(commands: list[list[str]], seconds: float = 20.0, warmup: float =
     return (t1 - t0) * 1e-9 / (w1 - w0)
 
 
-def project_lockstep(duration: float = 60.0) -> tuple[float, float]:
+def project_lockstep(duration: float = 60.0) -> tuple[float, float, float]:
+    """Lockstep rates: a process per node (three layers, then two), and one process."""
     from epuck_bringup.inprocess import run_ros
     from epuck_bringup.system import RunOptions
     each = clock_rate(project_nodes(RunOptions(rtf=0.0, lockstep=True)))
+    each_2 = clock_rate(project_nodes(RunOptions(rtf=0.0, lockstep=True), layers=2))
     # as clock_rate skips its first seconds: a short run first takes the process's one-off
     # set-up (imports, the message definitions rosbags builds on first use, ~0.3 s)
     run_ros(None, 0, budget_s=2.0, until_target=False)
     one = run_ros(None, 0, budget_s=duration, until_target=False)
-    return each, one.sim_time_s / one.wall_time_s
+    return each, each_2, one.sim_time_s / one.wall_time_s
 
 
 def chain_lockstep(seconds: float = 20.0, chain=CHAIN) -> float:
@@ -235,27 +242,33 @@ def pct(ms: np.ndarray) -> dict:
 def main() -> None:
     from epuck_bringup.system import SYSTEM
     n = len(SYSTEM)
-    r: dict = {"project_processes": n, "minimal_chain_processes": len(CHAIN),
+    r: dict = {"project_processes": n, "project_2_layers_processes": n - 1, "minimal_chain_processes": len(CHAIN),
                "minimal_chain_3_layers_processes": len(CHAIN_3)}
     for busy in (False, True):
         key = "latency_busy_core" if busy else "latency"
-        r[key] = {"project": pct(project_latency(30.0, busy))}
+        r[key] = {"project": pct(project_latency(30.0, busy)), "project_2_layers": pct(project_latency(30.0, busy, 2))}
         for name, chain in CHAINS.items():
             r[key][name] = pct(chain_latency(30.0, busy, chain))
-        r[key]["p99_ratio"] = round(r[key]["project"]["p99_ms"] / r[key]["minimal_chain"]["p99_ms"], 3)
-        r[key]["p99_ratio_3_layers"] = round(r[key]["project"]["p99_ms"] / r[key]["minimal_chain_3_layers"]["p99_ms"], 3)
-        p, c, c3 = r[key]["project"], r[key]["minimal_chain"], r[key]["minimal_chain_3_layers"]
+        p, p2 = r[key]["project"], r[key]["project_2_layers"]
+        c, c3 = r[key]["minimal_chain"], r[key]["minimal_chain_3_layers"]
+        r[key]["p99_ratio"] = round(p["p99_ms"] / c["p99_ms"], 3)
+        r[key]["p99_ratio_3_layers"] = round(p["p99_ms"] / c3["p99_ms"], 3)
+        r[key]["p99_ratio_2_layers"] = round(p2["p99_ms"] / c["p99_ms"], 3)
         print(f"{key}: project ({n} processes) p50 {p['p50_ms']:.2f} / p99 {p['p99_ms']:.2f} ms; minimal chain "
               f"p50 {c['p50_ms']:.2f} / p99 {c['p99_ms']:.2f} ms: p99 {r[key]['p99_ratio']:.2f}x (target <= 1.25x); "
               f"its 3-layer shape p50 {c3['p50_ms']:.2f} / p99 {c3['p99_ms']:.2f} ms: "
-              f"p99 {r[key]['p99_ratio_3_layers']:.2f}x")
-    each, one = project_lockstep()
+              f"p99 {r[key]['p99_ratio_3_layers']:.2f}x; the project's two layers ({n - 1} processes, the chain's "
+              f"shape) p50 {p2['p50_ms']:.2f} / p99 {p2['p99_ms']:.2f} ms: p99 {r[key]['p99_ratio_2_layers']:.2f}x")
+    each, each_2, one = project_lockstep()
     chain, chain3 = chain_lockstep(), chain_lockstep(chain=CHAIN_3)
-    r["lockstep"] = {"project_processes_rtf": round(each, 2), "project_one_process_rtf": round(one, 2),
+    r["lockstep"] = {"project_processes_rtf": round(each, 2), "project_2_layers_processes_rtf": round(each_2, 2),
+                     "project_one_process_rtf": round(one, 2),
                      "minimal_chain_rtf": round(chain, 2), "ratio_to_chain": round(each / chain, 3),
+                     "ratio_2_layers_to_chain": round(each_2 / chain, 3),
                      "minimal_chain_3_layers_rtf": round(chain3, 2), "ratio_to_chain_3_layers": round(each / chain3, 3)}
     print(f"lockstep at full speed: project ({n} processes) {each:.1f}x real time, minimal chain {chain:.1f}x "
           f"({each / chain:.2f} of it; target >= 0.8), its 3-layer shape {chain3:.1f}x ({each / chain3:.2f}); "
+          f"the project's two layers ({n - 1} processes) {each_2:.1f}x ({each_2 / chain:.2f} of the chain); "
           f"one process {one:.1f}x (target >= 60x)")
     fast, ros = evaluation_speed()
     r["evaluate"] = {"fast_episodes_per_s": round(fast, 3), "ros_episodes_per_s": round(ros, 3),

@@ -137,7 +137,11 @@ class Evolution:
             bar = tqdm(total=(evo.population if g else 1) * evo.episodes + extra + evo.validation,
                        desc=f"{step} {g}/{evo.generations}" if g else "the starting network",
                        unit="episode", leave=False, file=sys.stderr, mininterval=0.2)
-            return lambda: (interrupt.check(), bar.update(1))
+
+            def tick() -> None:
+                interrupt.check()
+                bar.update(1)
+            return tick
 
         def saved(net: Ann, state) -> None:
             nonlocal bar

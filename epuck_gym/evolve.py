@@ -5,9 +5,10 @@ seek networks in the simulator, then measure them against the report's networks.
    avoidance network, inside the full controller (fitness epuck-avoid);
 2. layer 2: evolve_seek.yml, from the report's seek network, with the network of step 1
    as layer 1 (fitness epuck-seek);
-3. `evaluate` on held-out family worlds (`--family all`, seed 0: the training worlds come
-   from seed 1000) of the full controller, with and without the reflex, with the report's
-   networks and with the evolved ones: OUT/comparison.json and a table.
+3. `evaluate` on held-out family worlds (`--family all`, seed 0, or the sets of
+   `--held-out-seeds`, pooled: the training worlds come from seed 1000) of the full
+   controller, with and without the reflex, with the report's networks and with the
+   evolved ones: OUT/comparison.json and a table.
 
 Each step is `python -m ann_core train ...` as a user would type it (printed first), so
 `--backend ray [--address ...]`, `--workers` and `--resume` go straight to it.  OUT gets the
@@ -22,6 +23,7 @@ import sys
 import time
 from importlib import resources
 from pathlib import Path
+from typing import Sequence
 
 
 def _packaged(*parts: str) -> str:
@@ -50,6 +52,9 @@ def main(argv: list[str] | None = None) -> int:
                         "to the controller)")
     p.add_argument("--episodes", type=int, default=10, help="held-out worlds per family in the comparison (10)")
     p.add_argument("--seeds", type=int, default=3, help="noise seeds per held-out world (3)")
+    p.add_argument("--held-out-seeds", type=int, nargs="+", default=[0], metavar="S",
+                   help="world seeds of the held-out sets compared on, pooled (default 0: one set of 270 episodes; "
+                        "the networks' differences in success and collisions need several)")
     args = p.parse_args(argv)
     from ann_core.cli import main as ann_core_main
 
@@ -59,7 +64,7 @@ def main(argv: list[str] | None = None) -> int:
         if missing:
             print(f"error: {out}: no {' and no '.join(missing)} to compare (evolve them first)", file=sys.stderr)
             return 2
-        return compare(out, args.episodes, args.seeds, args.workers)
+        return compare(out, args.episodes, args.seeds, args.workers, args.held_out_seeds)
     out.mkdir(parents=True, exist_ok=True)
     extra = ["--backend", args.backend] + (["--address", args.address] if args.address else [])
     extra += (["--workers", str(args.workers)] if args.workers else []) + (["--resume"] if args.resume else [])
@@ -88,7 +93,7 @@ def main(argv: list[str] | None = None) -> int:
           f"{out / 'evolve.json'}")
     if args.no_compare:
         return 0
-    return compare(out, args.episodes, args.seeds, args.workers)
+    return compare(out, args.episodes, args.seeds, args.workers, args.held_out_seeds)
 
 
 def summarize(out: Path, wall: float, backend: str) -> dict:
@@ -124,25 +129,32 @@ def _changed(case: str, changes: dict, out: Path) -> str:
 COMPARED = {"full": [], "no-reflex": ["--no-reflex"]}
 
 
-def compare(out: Path, episodes: int, seeds: int, workers: int | None) -> int:
+def compare(out: Path, episodes: int, seeds: int, workers: int | None, world_seeds: Sequence[int] = (0,)) -> int:
     """The full controller, with and without the reflex, with the report's networks and with
-    the evolved ones, on the same held-out worlds."""
+    the evolved ones, on the same held-out worlds: each set of `world_seeds`, pooled (each
+    row weighted by its episodes; the sets' own rows under `per_set`)."""
     from epuck_bringup.evaluate import main as evaluate_main
-    common = ["--family", "all", "--episodes", str(episodes), "--seeds", str(seeds), "--seed", "0",
-              "--controller", "ann"] + (["--workers", str(workers)] if workers else [])
+    common = ["--family", "all", "--episodes", str(episodes), "--seeds", str(seeds), "--controller", "ann"] + (
+        ["--workers", str(workers)] if workers else [])
     keys = ("success_rate", "spl", "collisions_per_episode", "mean_time_with_failures_s")
     table: dict[str, dict] = {}
     for controller, switch in COMPARED.items():
         for label, nets in (("report", []), ("evolved", ["--avoid-network", str(out / "avoidance.net.yml"),
                                                          "--seek-network", str(out / "seek.net.yml")])):
-            path = out / f"evaluate_{label}_{controller}.json"
-            args = common + switch + nets
-            print(f"$ python -m epuck_bringup.evaluate {' '.join(args)} --json {path}", flush=True)
-            code = evaluate_main(args + ["--json", str(path)])
-            if code != 0:
-                return code
-            r = json.loads(path.read_text())
-            table.setdefault(controller, {})[label] = {k: r[k] for k in keys} | {"episodes": r["episodes"]}
+            per_set = {}
+            for world_seed in world_seeds:
+                tail = f"_seed{world_seed}" if len(world_seeds) > 1 else ""
+                path = out / f"evaluate_{label}_{controller}{tail}.json"
+                args = common + ["--seed", str(world_seed)] + switch + nets
+                print(f"$ python -m epuck_bringup.evaluate {' '.join(args)} --json {path}", flush=True)
+                code = evaluate_main(args + ["--json", str(path)])
+                if code != 0:
+                    return code
+                r = json.loads(path.read_text())
+                per_set[str(world_seed)] = {k: r[k] for k in keys} | {"episodes": r["episodes"]}
+            n = sum(r["episodes"] for r in per_set.values())
+            pooled = {k: round(sum(r[k] * r["episodes"] for r in per_set.values()) / n, 4) for k in keys}
+            table.setdefault(controller, {})[label] = pooled | {"episodes": n, "per_set": per_set}
     (out / "comparison.json").write_text(json.dumps(table, indent=2) + "\n")
     print(f"\n{'controller':<10} {'networks':<10} {'episodes':>8} {'success':>8} {'SPL':>6} {'coll/ep':>8} "
           f"{'time (fail=budget)':>19}")

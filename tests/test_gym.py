@@ -275,3 +275,27 @@ def test_compare_only_needs_the_networks_it_compares(tmp_path):
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
     assert "avoidance.net.yml" in p.stderr and "Traceback" not in p.stderr
     assert not (tmp_path / "empty").exists()
+
+
+def test_compare_pools_several_held_out_sets_weighted_by_their_episodes(tmp_path):
+    import json
+    import shutil
+    from importlib import resources
+    out = tmp_path / "nets"
+    out.mkdir()
+    folder = resources.files("ann_core").joinpath("networks", "evolved")
+    for name in ("avoidance.net.yml", "seek.net.yml"):
+        shutil.copyfile(str(folder.joinpath(name)), out / name)
+    p = subprocess.run([sys.executable, "-m", "epuck_gym.evolve", str(out), "--compare-only", "--episodes", "1",
+                        "--seeds", "1", "--held-out-seeds", "0", "5", "--workers", "2"],
+                       capture_output=True, text=True, timeout=600, env=dict(__import__("os").environ, MPLBACKEND="Agg"))
+    assert p.returncode == 0, p.stderr[-2000:]
+    table = json.loads((out / "comparison.json").read_text())
+    for controller, rows in table.items():
+        for label, row in rows.items():
+            assert set(row["per_set"]) == {"0", "5"} and row["episodes"] == 18
+            for k in ("success_rate", "spl", "collisions_per_episode"):
+                # the oracle: each set's own evaluate output, 9 episodes each
+                sets = [json.loads((out / f"evaluate_{label}_{controller}_seed{s}.json").read_text()) for s in (0, 5)]
+                assert row[k] == pytest.approx(sum(r[k] for r in sets) / 2, abs=1e-4)
+                assert [row["per_set"][str(s)][k] for s in (0, 5)] == [r[k] for r in sets]

@@ -5,10 +5,10 @@ seek networks in the simulator, then measure them against the report's networks.
    avoidance network, inside the full controller (fitness epuck-avoid);
 2. layer 2: evolve_seek.yml, from the report's seek network, with the network of step 1
    as layer 1 (fitness epuck-seek);
-3. `evaluate` on held-out family worlds (`--family all`, seed 0, or the sets of
-   `--held-out-seeds`, pooled: the training worlds come from seed 1000) of the full
-   controller, with and without the reflex, with the report's networks and with the
-   evolved ones: OUT/comparison.json and a table.
+3. `evaluate` on eight held-out sets of family worlds (`--family all`, seeds
+   HELD_OUT_SEEDS or `--held-out-seeds`, pooled: the training worlds come from seed 1000)
+   of the full controller, with and without the reflex, with the report's networks and
+   with the evolved ones: OUT/comparison.json and a table.
 
 Each step is `python -m ann_core train ...` as a user would type it (printed first), so
 `--backend ray [--address ...]`, `--workers` and `--resume` go straight to it.  OUT gets the
@@ -52,9 +52,10 @@ def main(argv: list[str] | None = None) -> int:
                         "to the controller)")
     p.add_argument("--episodes", type=int, default=10, help="held-out worlds per family in the comparison (10)")
     p.add_argument("--seeds", type=int, default=3, help="noise seeds per held-out world (3)")
-    p.add_argument("--held-out-seeds", type=int, nargs="+", default=[0], metavar="S",
-                   help="world seeds of the held-out sets compared on, pooled (default 0: one set of 270 episodes; "
-                        "the networks' differences in success and collisions need several)")
+    p.add_argument("--held-out-seeds", type=int, nargs="+", default=list(HELD_OUT_SEEDS), metavar="S",
+                   help="world seeds of the held-out sets compared on, pooled (default: "
+                        f"{' '.join(map(str, HELD_OUT_SEEDS))}; one set of 270 episodes cannot tell the networks' "
+                        "success and collisions apart)")
     args = p.parse_args(argv)
     from ann_core.cli import main as ann_core_main
 
@@ -124,12 +125,17 @@ def _changed(case: str, changes: dict, out: Path) -> str:
     return str(copy)
 
 
+# the held-out world sets of the comparison (their worlds from these seeds; the training
+# worlds come from seed 1000, the validation worlds from 1001)
+HELD_OUT_SEEDS = (0, 7, 21, 33, 41, 55, 63, 77)
+
 # where the networks are compared: the launcher's controller, and the same without the
 # arbiter's reflex (there the collisions are the networks' own doing)
 COMPARED = {"full": [], "no-reflex": ["--no-reflex"]}
 
 
-def compare(out: Path, episodes: int, seeds: int, workers: int | None, world_seeds: Sequence[int] = (0,)) -> int:
+def compare(out: Path, episodes: int, seeds: int, workers: int | None,
+            world_seeds: Sequence[int] = HELD_OUT_SEEDS) -> int:
     """The full controller, with and without the reflex, with the report's networks and with
     the evolved ones, on the same held-out worlds: each set of `world_seeds`, pooled (each
     row weighted by its episodes; the sets' own rows under `per_set`)."""

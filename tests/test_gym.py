@@ -224,7 +224,8 @@ def test_the_shipped_evolved_networks_load_in_the_nodes_layers():
 def test_make_evolves_driver_evolves_both_networks_and_compares_them(tmp_path):
     out = tmp_path / "evolve"
     p = subprocess.run([sys.executable, "-m", "epuck_gym.evolve", str(out), "--generations", "1", "--population", "2",
-                        "--candidate-episodes", "2", "--validation", "2", "--workers", "2", "--episodes", "1", "--seeds", "1"],
+                        "--candidate-episodes", "2", "--validation", "2", "--workers", "2", "--episodes", "1", "--seeds", "1",
+                        "--held-out-seeds", "0"],
                        capture_output=True, text=True, timeout=900, env=dict(__import__("os").environ, MPLBACKEND="Agg"))
     assert p.returncode == 0, p.stderr[-2000:]
     import json

@@ -149,8 +149,7 @@ def compare(out: Path, episodes: int, seeds: int, workers: int | None,
                                                          "--seek-network", str(out / "seek.net.yml")])):
             per_set = {}
             for world_seed in world_seeds:
-                tail = f"_seed{world_seed}" if len(world_seeds) > 1 else ""
-                path = out / f"evaluate_{label}_{controller}{tail}.json"
+                path = out / f"evaluate_{label}_{controller}_seed{world_seed}.json"
                 args = common + ["--seed", str(world_seed)] + switch + nets
                 print(f"$ python -m epuck_bringup.evaluate {' '.join(args)} --json {path}", flush=True)
                 code = evaluate_main(args + ["--json", str(path)])

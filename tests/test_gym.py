@@ -295,8 +295,8 @@ def test_compare_pools_several_held_out_sets_weighted_by_their_episodes(tmp_path
     for controller, rows in table.items():
         for label, row in rows.items():
             assert set(row["per_set"]) == {"0", "5"} and row["episodes"] == 18
+            # the oracle: each set's own evaluate output, 9 episodes each
+            sets = [json.loads((out / f"evaluate_{label}_{controller}_seed{s}.json").read_text()) for s in (0, 5)]
             for k in ("success_rate", "spl", "collisions_per_episode"):
-                # the oracle: each set's own evaluate output, 9 episodes each
-                sets = [json.loads((out / f"evaluate_{label}_{controller}_seed{s}.json").read_text()) for s in (0, 5)]
                 assert row[k] == pytest.approx(sum(r[k] for r in sets) / 2, abs=1e-4)
                 assert [row["per_set"][str(s)][k] for s in (0, 5)] == [r[k] for r in sets]

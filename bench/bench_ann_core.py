@@ -2,7 +2,9 @@
 
 Both sides train the same topology (script's layers, logistic hidden layer, bias nodes,
 linear output) with the same per-sample gradient steps and the same number of epochs;
-the figure is wall time per epoch, and the ratio torch / ann_core.  Also: one forward
+the figure is wall time per epoch, and the ratio torch / ann_core.  ann_core's epoch is
+the compiled one (ann_core/chain_epoch.py); its numpy per-sample steps are measured too,
+and the first call's cost (numba's cache load, or the compilation on a first run).  Also: one forward
 pass of the avoidance network.  Run with `make bench` (installs torch==2.13.0 in .venv).
 """
 from __future__ import annotations
@@ -30,14 +32,32 @@ def best_of(fn, repeats: int = 3) -> float:
     return best
 
 
-def ann_core_epoch_cost(name: str) -> float:
+def ann_core_epoch_cost(name: str) -> tuple[float, float]:
+    """(train_epoch, its first call): the compiled epoch, and what its first use costs
+    in a fresh network (numba's cache load, or the compilation on a first run)."""
+    case = load_case(PKG / "cases" / f"{name}.yml")
+    task = case.tasks[0]
+    net = generate(case.script, seed=0)
+    t0 = time.perf_counter()
+    net.train_epoch(task.inputs, task.outputs)
+    first = time.perf_counter() - t0
+
+    def train():
+        for _ in range(EPOCHS):
+            net.train_epoch(task.inputs, task.outputs)
+    return best_of(train) / EPOCHS, first
+
+
+def numpy_epoch_cost(name: str) -> float:
+    """The same epoch as numpy per-sample steps (backprop_step, row by row)."""
     case = load_case(PKG / "cases" / f"{name}.yml")
     task = case.tasks[0]
     net = generate(case.script, seed=0)
 
     def train():
         for _ in range(EPOCHS):
-            net.train_epoch(task.inputs, task.outputs)
+            for x, t in zip(task.inputs, task.outputs):
+                net.backprop_step(x, t)
     return best_of(train) / EPOCHS
 
 
@@ -87,13 +107,16 @@ def main() -> None:
     import torch
     torch.set_num_threads(1)
     print(f"numpy {np.__version__}, torch {torch.__version__} (CPU, 1 thread), {EPOCHS} epochs, best of 3")
-    print(f"{'task':<10} {'ann_core us/epoch':>18} {'torch us/epoch':>15} {'torch/ann_core':>15}")
+    print(f"{'task':<10} {'ann_core us/epoch':>18} {'numpy steps':>12} {'torch us/epoch':>15} "
+          f"{'torch/ann_core':>15} {'first call':>11}")
     figures: dict = {"epoch_us": {}}
     for name in ("learn_xor", "avoidance", "seek"):
-        a, t = ann_core_epoch_cost(name), torch_epoch_cost(name)
-        print(f"{name:<10} {a * 1e6:>18.1f} {t * 1e6:>15.1f} {t / a:>14.1f}x")
-        figures["epoch_us"][name] = {"ann_core": round(a * 1e6, 2), "torch": round(t * 1e6, 2),
-                                     "torch_to_ann_core": round(t / a, 2)}
+        (a, first), n, t = ann_core_epoch_cost(name), numpy_epoch_cost(name), torch_epoch_cost(name)
+        print(f"{name:<10} {a * 1e6:>18.1f} {n * 1e6:>12.1f} {t * 1e6:>15.1f} {t / a:>14.1f}x "
+              f"{first * 1e3:>9.1f}ms")
+        figures["epoch_us"][name] = {"ann_core": round(a * 1e6, 2), "numpy_steps": round(n * 1e6, 2),
+                                     "torch": round(t * 1e6, 2), "torch_to_ann_core": round(t / a, 2),
+                                     "first_call_ms": round(first * 1e3, 2)}
     fa, ft = forward_cost_us()
     fn = numpy_forward_us()
     print(f"avoidance forward pass: ann_core {fa:.1f} us, a plain numpy loop {fn:.1f} us, torch {ft:.1f} us "

@@ -98,6 +98,58 @@ def test_the_chain_fast_path_trains_to_the_same_weights_as_the_general_one(name)
     general._chain = None                     # the bookkeeping path, as for any other topology
     task = case.tasks[0]
     for _ in range(20):
-        assert fast.train_epoch(task.inputs, task.outputs) == general.train_epoch(task.inputs, task.outputs)
+        for x, t in zip(task.inputs, task.outputs):
+            assert fast.backprop_step(x, t) == general.backprop_step(x, t)
     for k in fast.links:
         assert np.array_equal(fast.links[k].W, general.links[k].W)
+
+
+def _chain_script(activations: list[str], sizes: list[int], bias: list[bool], gains, thresholds) -> str:
+    layers = "\n".join(
+        f"  l{i}: {{size: {n}, activation_function: {a}, bias_node: {str(b).lower()}, gain: {g}, threshold: {th}}}"
+        for i, (a, n, b, g, th) in enumerate(zip(activations, sizes, bias, gains, thresholds)))
+    links = "\n".join(f"  k{i}: {{pre: l{i}, post: l{i + 1}, learning_rate: {0.05 + 0.1 * i}, weights: [-1, 1]}}"
+                      for i in range(len(sizes) - 1))
+    order = ", ".join(f"l{i}" for i in range(len(sizes)))
+    return f"layers:\n{layers}\nlinks:\n{links}\norder: [{order}]\n"
+
+
+CHAINS = {
+    # the report's shape
+    "logistic hidden, linear out": (["linear", "logistic", "linear"], [2, 3, 1], [True, True, False], [1, 1, 1], [0, 0, 0]),
+    # every activation, gains and thresholds, bias nodes on and off, four links
+    "every activation, gains": (["tanh", "relu", "logistic", "step", "tanh"], [3, 4, 3, 2, 2],
+                                [True, False, True, True, False], [0.9, 1.3, 0.7, 1.0, 1.6],
+                                [0.1, -0.2, 0.3, 0.0, 0.05]),
+    "one link, logistic out": (["linear", "logistic"], [4, 3], [False, False], [1, 2.0], [0, 0.4]),
+}
+
+
+@pytest.mark.parametrize("name", CHAINS)
+def test_the_compiled_epoch_agrees_with_the_per_sample_numpy_steps(name):
+    """chain_epoch.py's compiled epoch against backprop_step row by row (the numpy oracle):
+    the same errors and weights to rounding, over many epochs and every activation."""
+    from ann_core.chain_epoch import CODES
+    from ann_core.activations import REGISTRY
+    assert set(CODES) == set(REGISTRY)         # a new activation needs its compiled code too
+    spec = script(_chain_script(*CHAINS[name]))
+    compiled, oracle = Ann(spec, seed=5), Ann(spec, seed=5)
+    assert compiled._chain is not None
+    rng = np.random.default_rng(1)
+    X = rng.uniform(-1, 1, (7, compiled.input.size))
+    T = rng.uniform(0, 1, (7, compiled.output.size))
+    for _ in range(50):
+        err = compiled.train_epoch(X, T)
+        oracle_err = sum(oracle.backprop_step(x, t) for x, t in zip(X, T))
+        assert err == pytest.approx(oracle_err, rel=1e-12, abs=1e-15)
+    assert compiled._compiled                  # it did run compiled
+    activations = CHAINS[name][0]
+    for i, k in enumerate(compiled.links):
+        assert np.allclose(compiled.links[k].W, oracle.links[k].W, rtol=1e-12, atol=1e-14), k
+        # it learned, except behind a step layer (whose derivative is zero)
+        learned = not np.array_equal(compiled.links[k].W, Ann(spec, seed=5).links[k].W)
+        assert learned == ("step" not in activations[i + 1:-1]), k
+    # the activations are left as after the last row, as the numpy path leaves them
+    for layer in compiled.layers:
+        assert np.allclose(compiled.layers[layer].out, oracle.layers[layer].out, rtol=1e-12, atol=1e-14)
+        assert np.allclose(compiled.layers[layer].u, oracle.layers[layer].u, rtol=1e-12, atol=1e-14)

@@ -25,6 +25,7 @@ import numpy as np
 import yaml
 
 from safeio import atomic
+from safeio import fields as F
 from safeio.errors import InputError
 from .network import Ann
 from .script import parse_script
@@ -116,7 +117,8 @@ def _parse(path: str | Path) -> Ann:
         if layer.size is None:
             raise src.error(f"layers.{name}.size", "missing 'size'")
     meta = data.get("meta") or {}
-    seed = meta.get("seed", 0) if isinstance(meta.get("seed", 0), int) else 0
+    # provenance, and the generator's seed of the rebuilt network (numpy takes none below 0)
+    seed = F.positive_int(src, "meta.seed", meta["seed"], minimum=0) if "seed" in meta else 0
     net = Ann(spec, seed=seed)
     net.meta = dict(meta)
     return net

@@ -152,7 +152,26 @@ def open_bag(path: str | Path):
         raise InputError(f"cannot read the bag: {err}", file=str(path)) from None
     except Exception as err:       # a damaged file: any error of the decoder is bad input
         raise InputError(f"cannot read the bag: {type(err).__name__}: {err}", file=str(path)) from None
+    # metadata.yaml is read as it stands: a topic's name and type must be text for anything
+    # after this to hold
+    for i, conn in enumerate(reader.connections):
+        for field, value in (("name", conn.topic), ("type", conn.msgtype)):
+            if not isinstance(value, str) or not value:
+                reader.close()
+                raise InputError(f"topic {i + 1}'s {field} is {value!r}, not a name", file=str(path / "metadata.yaml"),
+                                 path=f"rosbag2_bagfile_information.topics_with_message_count.{i}.topic_metadata.{field}")
     return reader
+
+
+def topic_types(path: str | Path) -> dict[str, str]:
+    """{topic: message type} of a rosbag2 folder, or InputError naming it."""
+    reader = open_bag(path)
+    try:
+        types = {c.topic: c.msgtype for c in reader.connections}
+        reader.close()
+    except Exception as err:       # a metadata.yaml that rosbags opened but cannot hold to
+        raise InputError(f"cannot read the bag: {type(err).__name__}: {err}", file=str(path)) from None
+    return types
 
 
 def read_bag(path: str | Path, topics: Iterable[str] | None = None) -> Iterator[BagMessage]:
@@ -169,4 +188,7 @@ def read_bag(path: str | Path, topics: Iterable[str] | None = None) -> Iterator[
         except Exception as err:
             raise InputError(f"cannot read the bag: {type(err).__name__}: {err}", file=str(path)) from None
     finally:
-        reader.close()
+        try:
+            reader.close()
+        except Exception:          # a damaged bag's own close: what went wrong is raised above
+            pass

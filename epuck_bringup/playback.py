@@ -51,9 +51,7 @@ class Recording:
 def load(path: str | Path) -> Recording:
     """Read a bag into frames and recorded commands (InputError if it has no run in it)."""
     path = Path(path)
-    reader = bag.open_bag(path)
-    types = {c.topic: c.msgtype for c in reader.connections}
-    reader.close()
+    types = bag.topic_types(path)
     cmd = [t for t in types if t == "/" + topics.CMD_VEL or t.endswith("/" + topics.CMD_VEL)]
     if len(cmd) != 1:
         raise InputError(f"expected one cmd_vel topic, found {len(cmd)} ({', '.join(cmd) or 'none'})",
@@ -70,13 +68,29 @@ def load(path: str | Path) -> Recording:
         raise InputError(f"no {', '.join(missing)} in the bag: nothing to play into the controllers",
                          file=str(path))
 
+    from .topic_tap import message_class
+    for topic, msgtype in played.items():   # they are published again: ROS names, known types
+        problem = topic_name_problem(topic)
+        if problem:
+            raise InputError(f"topic {topic!r} is not a ROS topic name: {problem}",
+                             file=str(path / "metadata.yaml"))
+        try:
+            message_class(msgtype)
+        except (ValueError, ImportError, AttributeError):
+            raise InputError(f"topic {topic}: {msgtype!r} is not a message type of this install",
+                             file=str(path / "metadata.yaml")) from None
+
     store = bag.typestore()
     frames: dict[int, Frame] = {}
     seen: set[tuple[str, int]] = set()
     commands: list[tuple[int, tuple[float, float]]] = []
     stamped = types[cmd_topic].endswith("TwistStamped")
     for m in bag.read_bag(path, list(played) + [cmd_topic]):
-        msg = store.deserialize_cdr(m.raw, m.msgtype)
+        try:
+            msg = store.deserialize_cdr(m.raw, m.msgtype)
+        except Exception as err:     # rosbags' SerdeError and whatever a damaged buffer trips
+            raise InputError(f"a damaged {m.topic} message ({m.msgtype}) recorded at {m.t_ns * 1e-9:.3f} s: "
+                             f"{type(err).__name__}: {err}", file=str(path)) from None
         if m.topic == cmd_topic:
             twist = msg.twist if stamped else msg
             key = _ns(msg.header.stamp) if stamped else m.t_ns
@@ -98,6 +112,17 @@ def load(path: str | Path) -> Recording:
     if not ordered:
         raise InputError("no sensor frames with a /clock in the bag", file=str(path))
     return Recording(path, ns, types[cmd_topic], ordered, commands, played)
+
+
+def topic_name_problem(name: str) -> str:
+    """Why `name` is not a fully qualified ROS topic name ("" when it is one), in rclpy's words."""
+    from rclpy.exceptions import InvalidTopicNameException
+    from rclpy.validate_full_topic_name import validate_full_topic_name
+    try:
+        validate_full_topic_name(name)
+    except InvalidTopicNameException as err:
+        return str(err).splitlines()[0].rstrip(":")
+    return ""
 
 
 def _ns(stamp) -> int:

@@ -94,6 +94,8 @@ NETWORK_SECTIONS = [
     ("weights as a number", lambda: re.sub(r"    weights:\n(    - .*\n|      .*\n)+", "    weights: 3\n", NETWORK, count=1),
      "weights"),
     ("a layer as a list", lambda: net_with("  hidden: {size: 6,", "  hidden: [6]\n  x_hidden: {size: 6,"), "hidden"),
+    ("a negative seed", lambda: net_with("script: avoidance, seed: 0,", "script: avoidance, seed: -1,"), "meta.seed"),
+    ("a seed as text", lambda: net_with("script: avoidance, seed: 0,", "script: avoidance, seed: one,"), "meta.seed"),
 ]
 
 

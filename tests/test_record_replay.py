@@ -228,9 +228,24 @@ def test_plain_twist_commands_are_matched_to_their_frame_or_the_one_before():
     assert (exact.compared, exact.agree) == (5, 3)          # stamped: no slack
 
 
-@pytest.mark.parametrize("make", ["missing", "file", "no_metadata", "garbage_mcap", "no_cmd_vel"])
+def _metadata_changed(recorded: Path, target: Path, change) -> None:
+    """A copy of the recorded bag whose metadata.yaml has `change(topic_metadata list)` applied."""
+    import shutil
+    shutil.copytree(recorded, target)
+    meta = yaml.safe_load((target / "metadata.yaml").read_text())
+    change([t["topic_metadata"] for t in meta["rosbag2_bagfile_information"]["topics_with_message_count"]])
+    (target / "metadata.yaml").write_text(yaml.safe_dump(meta))
+
+
+def _of(topic: str):
+    return lambda metas: next(m for m in metas if m["name"] == topic)
+
+
+@pytest.mark.parametrize("make", ["missing", "file", "no_metadata", "garbage_mcap", "no_cmd_vel", "damaged_message",
+                                  "topic_name_a_number", "not_a_topic_name", "unknown_type"])
 def test_replay_of_a_bad_bag_is_one_line_and_exit_2(make, recorded, tmp_path, capsys):
     target = tmp_path / "bad"
+    words = ""
     if make == "file":
         target.write_text("not a bag\n")
     elif make == "no_metadata":
@@ -245,10 +260,28 @@ def test_replay_of_a_bad_bag_is_one_line_and_exit_2(make, recorded, tmp_path, ca
         recorder = bag.BagWriter(target)
         recorder.add_topic("/ps0", "sensor_msgs/msg/Range")
         recorder.close()
+    elif make == "damaged_message":
+        # every topic replay needs, and one Range whose string length runs past its end
+        recorder = bag.BagWriter(target)
+        for topic in ("/cmd_vel", "/ps0", "/camera/image_raw", "/clock"):
+            recorder.add_topic(topic, TYPES[topic])
+        recorder.write("/ps0", 64_000_000, bytes([0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0xFF, 0xFF, 0, 0]))
+        recorder.close()
+        words = "a damaged /ps0 message (sensor_msgs/msg/Range) recorded at 0.064 s"
+    elif make == "topic_name_a_number":
+        _metadata_changed(recorded, target, lambda metas: _of("/odom")(metas).update(name=7))
+        words = "metadata.yaml"
+    elif make == "not_a_topic_name":
+        _metadata_changed(recorded, target, lambda metas: _of("/odom")(metas).update(name="odom.yml"))
+        words = "'odom.yml' is not a ROS topic name"
+    elif make == "unknown_type":
+        _metadata_changed(recorded, target, lambda metas: _of("/odom")(metas).update(type="no_msgs/msg/Odometry"))
+        words = "'no_msgs/msg/Odometry' is not a message type of this install"
     rc = replay.main([str(target)])
     err = capsys.readouterr().err
     assert rc == 2
     assert err.startswith(f"error: {target}") and err.count("\n") == 1 and "Traceback" not in err
+    assert words in err, err
 
 
 def test_recording_into_an_existing_folder_is_refused_before_anything_starts(tmp_path):

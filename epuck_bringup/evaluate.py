@@ -321,8 +321,11 @@ def check(args) -> None:
     if args.wander_network:
         from wander_node.layer import WanderLayer
         WanderLayer.from_file(args.wander_network)
+    from .system import check_targets
     for path in world_paths(args.worlds) if args.worlds else []:
-        load_world(path)
+        config = load_world(path)
+        if not args.target_color:
+            check_targets(path, config)
     if args.json:
         atomic.check_target(args.json, "--json")
     if args.plot:

@@ -351,8 +351,10 @@ def check_args(args: argparse.Namespace) -> str | None:
         from epuck_sim_node.world import World
         from epuck_sim_node.world_config import load_world
         from safeio.errors import InputError
+        from .system import check_targets
         try:
-            World(load_world(args.world), seed=args.seed)       # as the simulator will build it
+            world = World(load_world(args.world), seed=args.seed)       # as the simulator will build it
+            check_targets(args.world, world.config)
         except InputError as err:
             return str(err)
     return None

@@ -104,6 +104,20 @@ def target_color(config, robot) -> str | None:
     return name if name in TARGET_COLORS else ",".join(f"{c:g}" for c in block.color)
 
 
+def check_targets(path, config) -> None:
+    """InputError naming the world file when a robot's target block has a colour that the
+    seek layer cannot seek (black, white or grey: it needs channels it has and channels it
+    lacks; seek_node's own check)."""
+    from safeio.errors import InputError
+    from seek_node.preprocess import color_problem
+    for robot in config.robots:
+        color = target_color(config, robot)
+        problem = color_problem(color) if color else None
+        if problem:
+            raise InputError(f"{robot.target!r} is coloured {color}, which the seek layer cannot seek: {problem}",
+                             file=str(path), path="target")
+
+
 def yaml_value(value: Any) -> str:
     """A parameter value as `-p name:=VALUE` wants it: rcl reads VALUE as YAML, so a string
     is single-quoted (any file name then stays a string: `123`, `a b`, `x#y`, `it's`)."""

@@ -71,8 +71,9 @@ def world_set(families=None, seed: int = TRAINING_SEED, files=None) -> WorldSet:
     if files:
         from epuck_bringup.evaluate import world_paths
         paths = tuple(str(p) for p in world_paths(list(files)))
-        for p in paths:
-            load_world(p)                # refuse a bad file now, with its one-line error
+        from epuck_bringup.system import check_targets
+        for p in paths:                  # refuse a bad file now, with its one-line error
+            check_targets(p, load_world(p))
         return WorldSet(families=(), seed=seed, files=paths)
     return WorldSet(families=tuple(families or TRAINING_FAMILIES), seed=seed)
 

@@ -41,12 +41,19 @@ def parse_color(text: str) -> np.ndarray:
     return rgb
 
 
-def color_problem(text: str) -> str | None:
-    """Why `text` cannot be sought (a parameter check), or None."""
+def color_problem(text: str, threshold: float = DEFAULT_THRESHOLD) -> str | None:
+    """Why `text` cannot be sought (a parameter check), or None.  Beside a malformed colour:
+    one whose V can never exceed the threshold (a pixel's V is at most 255 times the sum of
+    the positive weights: grey gives none, a pale colour too little), so the target would
+    never be in view."""
     try:
-        color_weights(parse_color(text))
+        w = color_weights(parse_color(text))
     except ValueError as err:
         return str(err)
+    v_max = 255.0 * float(w[w > 0].sum())
+    if v_max <= threshold:
+        return (f"target colour '{text}': no pixel's V can exceed the threshold {threshold:g} "
+                f"(at most {v_max:.0f}): the target would never be in view")
     return None
 
 

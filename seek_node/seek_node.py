@@ -23,10 +23,11 @@ class SeekNode(Node):
         params = Params(self)
         path = params.declare("network", packaged("seek"),
                               "trained seek network (5 inputs, 2 outputs); default: the shipped one")
-        color = params.declare("target_color", "green", "colour to drive to: a name (green, red, blue, "
-                               "yellow, cyan, magenta) or 'r,g,b' in 0..1", check=color_problem)
         threshold = params.declare("threshold", DEFAULT_THRESHOLD, "relative colour value V (0..255) above "
                                    "which an image sector counts as 1", low=0.0, high=255.0)
+        color = params.declare("target_color", "green", "colour to drive to: a name (green, red, blue, "
+                               "yellow, cyan, magenta) or 'r,g,b' in 0..1",
+                               check=lambda text: color_problem(text, threshold))
         params.done()
         self.layer = SeekLayer.from_file(path, color, threshold)
         self.writer = suggestion.Writer(inhibition=True)

@@ -104,6 +104,18 @@ def test_colour_weights_generalise_the_reports_formula():
             color_weights(parse_color(bad))
 
 
+def test_a_colour_whose_v_never_reaches_the_threshold_is_refused():
+    from seek_node.preprocess import DEFAULT_THRESHOLD, color_problem
+    assert color_problem("green") is None and color_problem("magenta") is None
+    # grey: every weight 0, V = 0 for every pixel
+    assert "never be in view" in color_problem("0.5,0.5,0.5")
+    # pale red (0.6, 0.4, 0.4): w = (0.6/1.4 - 0.4/1.6, 0.4/1.4 - 0.6/1.6, ...) = (0.1786, -0.0893, -0.0893),
+    # so V <= 255 * 0.1786 = 45.5: never above 100, above 30 on a pure red pixel
+    assert "at most 46" in color_problem("0.6,0.4,0.4") and DEFAULT_THRESHOLD == 100.0
+    assert color_problem("0.6,0.4,0.4", threshold=30.0) is None
+    assert "white" in color_problem("1,1,1")
+
+
 def test_sector_values_by_hand():
     rgb = np.zeros((2, 10, 3), dtype=np.uint8)
     rgb[1, 0] = (0, 100, 0)          # sector 0 (columns 0-1): V = 100

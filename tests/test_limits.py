@@ -217,6 +217,8 @@ WORLDS = [
      "random.blocks", "at most"),
     ("too many blocks to place", ("width: 1.0, height: 1.0", "width: 0.4, height: 0.4"),
      "", "outside"),
+    ("a white target", ("size: [0.08, 0.08], color: green}", "size: [0.08, 0.08], color: [1, 1, 1]}"),
+     "target", "cannot seek"),
 ]
 
 
@@ -226,6 +228,14 @@ def test_bad_worlds(name, change, field, words, tmp_path):
     f = tmp_path / "w.yml"
     f.write_text(WORLD.replace(*change, 1))
     refused(run("-m", "epuck_bringup", "--world", f), "w.yml", field, words)
+
+
+def test_a_target_the_seek_layer_cannot_seek_is_refused_by_the_evaluation_unless_another_is_given(tmp_path):
+    f = tmp_path / "w.yml"
+    f.write_text(WORLD.replace("size: [0.08, 0.08], color: green}", "size: [0.08, 0.08], color: [0.5, 0.5, 0.5]}", 1))
+    refused(run("-m", "epuck_bringup.evaluate", "--worlds", f, "--budget", "1"), "w.yml", "target", "0.5,0.5,0.5")
+    r = run("-m", "epuck_bringup.evaluate", "--worlds", f, "--budget", "1", "--target-color", "red")
+    assert r.code == 0, r.err[-2000:]
 
 
 def test_thirty_thousand_blocks_are_refused_at_once(tmp_path):

@@ -32,10 +32,10 @@ class WanderNode(Node):
         d = WanderTiming()
         path = p.declare("network", packaged("wander"),
                          f"trained wander network ({len(INPUTS)} inputs, 2 outputs); default: the shipped one")
-        color = p.declare("target_color", "green", "the colour that counts as the target in view (as seek_node's)",
-                          check=color_problem)
         threshold = p.declare("threshold", DEFAULT_THRESHOLD, "relative colour value V (0..255) above which "
                               "the target is in view", low=0.0, high=255.0)
+        color = p.declare("target_color", "green", "the colour that counts as the target in view (as seek_node's)",
+                          check=lambda text: color_problem(text, threshold))
         ir_threshold = p.declare("ir_threshold", IR_THRESHOLD, "raw IR value above which a sensor sees a wall "
                                  "(as avoid_node's threshold)", above=0.0, high=4095.0)
         look = p.declare("look_time", d.look, "sim s of turning on the spot each time it looks around "

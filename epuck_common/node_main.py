@@ -58,6 +58,7 @@ def run_node(make_node: Callable[[], object], args=None) -> int:
     """
     keep_dds_local(DEFAULT_DOMAIN)
     import rclpy
+    from rclpy.exceptions import ParameterException
     from rclpy.executors import ExternalShutdownException
     from rclpy.signals import SignalHandlerOptions
 
@@ -94,6 +95,14 @@ def run_node(make_node: Callable[[], object], args=None) -> int:
         node = make_node()
     except InputError as err:
         print(f"error: {err}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    except ParameterException as err:
+        # rclpy's own parameters (use_sim_time) are declared inside Node.__init__, before
+        # any of ours: a wrong type there is bad input too ("...: use_sim_time")
+        message, _, name = str(err).rpartition(": ")
+        package = getattr(make_node, "__module__", "node").split(".")[0]       # what `python -m` started
+        print(f"error: {package} parameters: {name}: {message}", file=sys.stderr)
         rclpy.try_shutdown()
         return 2
     executor = make_executor(kind=kind)

@@ -86,6 +86,21 @@ def test_a_node_stops_cleanly_on_sigint_and_sigterm(kind):
         assert proc.returncode == 0 and "Traceback" not in out
 
 
+@pytest.mark.parametrize("node", ["epuck_sim_node", "avoid_node", "seek_node", "wander_node", "arbiter_node"])
+def test_a_sigint_while_the_node_is_still_importing_is_quiet(node):
+    # the launcher stops every node when one refuses its input, often before the others
+    # are through their imports: that must not print a KeyboardInterrupt traceback
+    proc = subprocess.Popen([sys.executable, "-m", node], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        time.sleep(0.12)      # inside its imports (past Python's own start-up, ~0.04 s; at run_node by ~0.25 s)
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=20)
+    finally:
+        proc.kill()
+    assert "Traceback" not in out and "KeyboardInterrupt" not in out, out
+    assert proc.returncode in (0, 130), (proc.returncode, out)
+
+
 def test_an_unknown_executor_is_one_line_and_exit_2():
     proc = subprocess.run([sys.executable, "-m", "seek_node"], capture_output=True, text=True, timeout=30,
                           env={**os.environ, "EPUCK_EXECUTOR": "multi"})

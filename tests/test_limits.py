@@ -110,6 +110,12 @@ def test_network_file_sections_of_the_wrong_type(name, make, field, tmp_path):
     refused(run("-m", "seek_node", "--ros-args", "-p", f"network:={f}"), "bad.net.yml")
 
 
+@pytest.mark.parametrize("node", ["epuck_sim_node", "avoid_node", "seek_node", "wander_node", "arbiter_node"])
+def test_rclpys_own_parameter_of_the_wrong_type_is_one_line(node):
+    # use_sim_time is declared by rclpy's Node itself, before any of the node's parameters
+    refused(run("-m", node, "--ros-args", "-p", "use_sim_time:=7"), f"{node} parameters: use_sim_time:", "BOOL")
+
+
 # ---- 3. upper bounds --------------------------------------------------------------------
 BOUNDS = [
     ("a huge layer", "script", ("size: 6\n    activation_function: logistic", "size: 1000000000000\n    activation_function: logistic"),

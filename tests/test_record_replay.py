@@ -284,6 +284,30 @@ def test_replay_of_a_bad_bag_is_one_line_and_exit_2(make, recorded, tmp_path, ca
     assert words in err, err
 
 
+@pytest.mark.parametrize("damage", [f"cut {k}" for k in range(4)] + [f"flip {k}" for k in range(6)])
+def test_a_damaged_recording_replays_or_is_one_line(damage, recorded, tmp_path, capsys):
+    """The recorded bag cut short or with bytes changed (a fixed pseudo-random choice per
+    case): replay either plays what it can read or refuses in one line; never a traceback."""
+    import random
+    import shutil
+    rng = random.Random(damage)
+    target = tmp_path / "damaged"
+    shutil.copytree(recorded, target)
+    mcap = next(target.glob("*.mcap"))
+    data = bytearray(mcap.read_bytes())
+    if damage.startswith("cut"):
+        data = data[: rng.randrange(len(data))]
+    else:
+        for _ in range(rng.choice([1, 5, 50])):
+            data[rng.randrange(len(data))] = rng.randrange(256)
+    mcap.write_bytes(bytes(data))
+    rc = replay.main([str(target)])
+    err = capsys.readouterr().err
+    assert rc in (0, 1, 2) and "Traceback" not in err
+    if rc == 2:
+        assert err.startswith(f"error: {target}") and err.count("\n") == 1, err
+
+
 def test_recording_into_an_existing_folder_is_refused_before_anything_starts(tmp_path):
     env = dict(os.environ)
     for argv in (["-m", "epuck_bringup.record", str(tmp_path)],

@@ -22,9 +22,12 @@ whose activation has no code here trains on the numpy path.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
+
+from .activations import canonical
 
 # canonical activation name -> code in _f / _dfdz below
 CODES = {"linear": 0, "logistic": 1, "tanh": 2, "step": 3, "relu": 4}
@@ -114,3 +117,42 @@ def epoch(Ws, outs, us, size, code, gain, threshold, rate, X, T):
                 for k in range(n_pre):
                     delta[k] = back[k]
     return err
+
+
+@dataclass(frozen=True, eq=False)
+class CompiledEpoch:
+    """`epoch`'s fixed arguments for one network's chain: its layers from the input on, and
+    their links' weight matrices (the links' own arrays, so the steps land in the network)."""
+    layers: tuple                     # the network's Layer objects, input first
+    Ws: tuple                         # L weight matrices, link i from layer i to layer i + 1
+    outs: tuple                       # the layers' own `out` vectors (kept: reset() writes in place)
+    us: tuple                         # L + 1 scratch potential vectors
+    size: np.ndarray                  # (L + 1,) int64
+    code: np.ndarray                  # (L + 1,) int64, CODES
+    gain: np.ndarray                  # (L + 1,)
+    threshold: np.ndarray             # (L + 1,)
+    rate: np.ndarray                  # (L,) learning rates
+
+    @classmethod
+    def of(cls, layers: list, links: list) -> "CompiledEpoch | None":
+        """For a plain chain's layers (input first) and links (in order); None when some
+        layer's activation has no compiled code."""
+        codes = [CODES.get(canonical(layer.act.name)) for layer in layers]
+        if None in codes:
+            return None
+        return cls(tuple(layers), tuple(link.W for link in links), tuple(layer.out for layer in layers),
+                   tuple(np.zeros(layer.size) for layer in layers),
+                   np.array([layer.size for layer in layers], dtype=np.int64), np.array(codes, dtype=np.int64),
+                   np.array([layer.spec.gain for layer in layers], dtype=float),
+                   np.array([layer.spec.threshold for layer in layers], dtype=float),
+                   np.array([link.spec.learning_rate for link in links], dtype=float))
+
+    def __call__(self, inputs: np.ndarray, targets: np.ndarray) -> float:
+        """One epoch over (rows, n_in) inputs and (rows, n_out) targets: the total squared
+        error seen; the layers' activations and potentials left as after the last row."""
+        X = np.ascontiguousarray(inputs, dtype=float)      # no copy when it is already
+        T = np.ascontiguousarray(targets, dtype=float)
+        err = epoch(self.Ws, self.outs, self.us, self.size, self.code, self.gain, self.threshold, self.rate, X, T)
+        for layer, u in zip(self.layers, self.us):
+            layer.u = u
+        return float(err)

@@ -116,7 +116,7 @@ class Ann:
             for prev, layer in zip([self.input] + self._run_order, self._run_order))
         self._chain = [(layer.incoming[0], layer.incoming[0].pre, layer.incoming[0].pre is self.input)
                        for layer in reversed(self._run_order)] if chain else None
-        self._compiled: tuple | None = None        # train_epoch's compiled-epoch arguments, built on first use
+        self._compiled = None                      # train_epoch's CompiledEpoch (False: none), made on first use
         self.reset()
 
     # ---- running -------------------------------------------------------------------
@@ -230,30 +230,12 @@ class Ann:
                 delta = back
         return float(e @ e)
 
-    def _compile_chain(self) -> tuple:
-        """The compiled epoch's fixed arguments for this chain (see chain_epoch.py), or ()
-        when a layer's activation has no compiled code (then train_epoch stays on numpy)."""
-        from . import chain_epoch                      # numba: imported only to train
-        layers = [self.input] + self._run_order
-        codes = [chain_epoch.CODES.get(activations.canonical(layer.act.name)) for layer in layers]
-        if None in codes:
-            return ()
-        links = tuple(link for link, _, _ in reversed(self._chain))
-        return (chain_epoch.epoch, tuple(link.W for link in links), tuple(layer.out for layer in layers),
-                tuple(np.zeros(layer.size) for layer in layers), layers,
-                np.array([layer.size for layer in layers], dtype=np.int64), np.array(codes, dtype=np.int64),
-                np.array([layer.spec.gain for layer in layers], dtype=float),
-                np.array([layer.spec.threshold for layer in layers], dtype=float),
-                np.array([link.spec.learning_rate for link in links], dtype=float))
-
-    def _compiled_epoch(self, inputs: np.ndarray, targets: np.ndarray) -> float:
-        run, Ws, outs, us, layers, size, code, gain, threshold, rate = self._compiled
-        X = np.ascontiguousarray(inputs, dtype=float)      # (rows, n_in), no copy when it is already
-        T = np.ascontiguousarray(targets, dtype=float)     # (rows, n_out)
-        err = run(Ws, outs, us, size, code, gain, threshold, rate, X, T)
-        for layer, u in zip(layers, us):
-            layer.u = u                                    # the last row's potentials, as the numpy path leaves them
-        return float(err)
+    def _compile_chain(self):
+        """The compiled epoch of this chain (chain_epoch.py), or False when a layer's
+        activation has none (then train_epoch stays on numpy)."""
+        from .chain_epoch import CompiledEpoch         # numba: imported only to train
+        links = [link for link, _, _ in reversed(self._chain)]
+        return CompiledEpoch.of([self.input] + self._run_order, links) or False
 
     @staticmethod
     def _descend(link: Link, dl: np.ndarray) -> None:
@@ -267,7 +249,7 @@ class Ann:
             if self._compiled is None:
                 self._compiled = self._compile_chain()
             if self._compiled:
-                return self._compiled_epoch(inputs, targets)
+                return self._compiled(inputs, targets)
         err = 0.0
         for x, t in zip(inputs, targets):
             err += self.backprop_step(x, t)

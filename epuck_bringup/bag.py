@@ -157,7 +157,7 @@ def open_bag(path: str | Path):
     for i, conn in enumerate(reader.connections):
         for field, value in (("name", conn.topic), ("type", conn.msgtype)):
             if not isinstance(value, str) or not value:
-                reader.close()
+                _close(reader)
                 raise InputError(f"topic {i + 1}'s {field} is {value!r}, not a name", file=str(path / "metadata.yaml"),
                                  path=f"rosbag2_bagfile_information.topics_with_message_count.{i}.topic_metadata.{field}")
     return reader
@@ -166,12 +166,16 @@ def open_bag(path: str | Path):
 def topic_types(path: str | Path) -> dict[str, str]:
     """{topic: message type} of a rosbag2 folder, or InputError naming it."""
     reader = open_bag(path)
-    try:
-        types = {c.topic: c.msgtype for c in reader.connections}
-        reader.close()
-    except Exception as err:       # a metadata.yaml that rosbags opened but cannot hold to
-        raise InputError(f"cannot read the bag: {type(err).__name__}: {err}", file=str(path)) from None
+    types = {c.topic: c.msgtype for c in reader.connections}
+    _close(reader)
     return types
+
+
+def _close(reader) -> None:
+    try:
+        reader.close()
+    except Exception:              # a damaged bag's own close (rosbags trusts metadata.yaml's
+        pass                       # `files`): whatever is wrong with it is raised where it is read
 
 
 def read_bag(path: str | Path, topics: Iterable[str] | None = None) -> Iterator[BagMessage]:
@@ -188,7 +192,4 @@ def read_bag(path: str | Path, topics: Iterable[str] | None = None) -> Iterator[
         except Exception as err:
             raise InputError(f"cannot read the bag: {type(err).__name__}: {err}", file=str(path)) from None
     finally:
-        try:
-            reader.close()
-        except Exception:          # a damaged bag's own close: what went wrong is raised above
-            pass
+        _close(reader)

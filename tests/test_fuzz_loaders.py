@@ -118,3 +118,46 @@ def test_the_shipped_files_all_load():
             load(kind, f)
     assert re.search(r"format: ann_core-network", FILES["network"])
     assert parse_world(parse_yaml(FILES["world"], "w.yml")).target == "green"
+
+
+def plausible_world() -> st.SearchStrategy[str]:
+    """The default world with one to three of its numbers or colours changed to values a
+    user might write (most still load): poses, sizes and colours, the target's among them."""
+    base = yaml.safe_load(FILES["world"])
+    spots = [p for p, v in paths(base) if p and (isinstance(v, (int, float)) and not isinstance(v, bool)
+                                                 or str(p[-1]) == "color" or str(p[-1]).endswith("_color"))]
+    numbers = st.floats(-0.6, 0.6) | st.sampled_from([0.0, 0.001, 0.02, 0.3, 1.0, 2.0])
+    colors = st.lists(st.sampled_from([0.0, 0.3, 0.5, 0.6, 1.0]), min_size=3, max_size=3) | st.sampled_from(
+        ["green", "red", "gray", "white", "black", "blue"])
+
+    @st.composite
+    def build(draw):
+        doc = yaml.safe_load(FILES["world"])
+        for where in draw(st.lists(st.sampled_from(spots), min_size=1, max_size=3, unique=True)):
+            node = doc
+            for key in where[:-1]:
+                node = node[key]
+            color = where[-1] == "color" or str(where[-1]).endswith("_color")
+            node[where[-1]] = draw(colors if color else numbers)
+        return yaml.safe_dump(doc)
+    return build()
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(text=plausible_world())
+def test_any_world_that_loads_is_evaluated_or_refused_in_one_line(tmp_path, capsys, text):
+    """Past the loader: a world that loads runs through `evaluate` (a second of sim time) or
+    is refused in one line (a target the seek layer cannot seek was a traceback here)."""
+    from epuck_bringup import evaluate
+    f = tmp_path / "world.yml"
+    f.write_text(text)
+    try:
+        World(load_world(f))
+    except InputError:
+        return
+    capsys.readouterr()
+    rc = evaluate.main(["--worlds", str(f), "--budget", "1", "--workers", "1"])
+    err = capsys.readouterr().err
+    assert rc in (0, 2) and "Traceback" not in err, err
+    if rc == 2:
+        assert err.startswith(f"error: {f}") and err.count("\n") == 1, err

@@ -18,6 +18,15 @@ EXECUTORS = ("events", "single")
 STOP_GRACE = 3.0             # wall s a node gets to stop after Ctrl-C or SIGTERM
 
 
+def quiet_start() -> None:
+    """Called first by every node's `__main__`: a SIGINT while the node is still importing
+    (Ctrl-C, or the launcher stopping a run that another node refused to start) exits at
+    once and quietly (130).  Nothing is open yet, and an exception raised there could
+    surface inside a C extension's import as that import's own traceback.  `run_node`
+    installs the handler that stops the spin loop."""
+    signal.signal(signal.SIGINT, lambda signum, frame: os._exit(130))
+
+
 def executor_kind() -> str:
     kind = os.environ.get(EXECUTOR_ENV, "events") or "events"
     if kind not in EXECUTORS:

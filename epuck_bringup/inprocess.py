@@ -23,6 +23,7 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
             return run_ros(world_file, seed, budget_s, until_target, context, executor, wall_limit_s, target_color,
                            reflex, seek_weight)
     from rclpy.parameter import Parameter
+    from rclpy.task import Future
 
     from epuck_common.node_main import make_executor
 
@@ -53,14 +54,17 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
         sim = nodes[-1]
         out = Outcome(world=str(world_file or sim.config.file), seed=seed)
         steps = round(budget_s / sim.world.settings.control_period)
-        recorded = -1
-        while time.perf_counter() - t0 < wall_limit_s:
-            w = sim.world
-            if w.steps != recorded:                  # a new frame went out
-                recorded = w.steps
-                if out.observe(w, steps, until_target):
-                    break
-            ex.spin_once(timeout_sec=0.05)
+        # Each frame is recorded as it goes out, and the executor spins until the run is
+        # over: one spin call for the run, not a Python round trip per message.
+        over = Future()
+
+        def observe() -> None:
+            if not over.done() and out.observe(sim.world, steps, until_target):
+                over.set_result(True)
+        observe()                                   # the first frame went out as the simulator was built
+        sim.frame_observer = observe
+        ex.spin_until_future_complete(over, timeout_sec=max(0.0, wall_limit_s - (time.perf_counter() - t0)))
+        sim.frame_observer = None
         out.finish(sim.world, t0)
     finally:
         for node in reversed(nodes):

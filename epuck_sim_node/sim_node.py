@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import time
+from typing import Callable
 
 from geometry_msgs.msg import Twist, TwistStamped
 from nav_msgs.msg import Odometry
@@ -79,6 +80,9 @@ class EpuckSimNode(Node):
         self._make_endpoints(stamped)
         self._last_topdown_ns = -10**18
         self.paused = start_paused
+        # called after each frame went out (the in-process runner records the run with it,
+        # without polling the executor between messages)
+        self.frame_observer: Callable[[], None] | None = None
         self._publish_frame()
         self._start_stepping()
         self.get_logger().info(
@@ -198,6 +202,8 @@ class EpuckSimNode(Node):
             self._last_topdown_ns = self.world.time_ns
             self.pub_topdown.publish(self._topdown(stamp(self.world.time_ns)))
         self.sim.stepper.frame_sent(time.monotonic())
+        if self.frame_observer is not None:
+            self.frame_observer()
 
     # ---- messages --------------------------------------------------------------------
     def _topdown(self, now) -> Image:

@@ -166,27 +166,27 @@ def chain_lockstep(seconds: float = 20.0, chain=CHAIN) -> float:
 
 def evaluation_speed(episodes: int = 8) -> tuple[float, float]:
     """Episodes per second of the evaluation's two paths, run as `evaluate` runs them (the
-    target colour known, the --ros path's episodes on one rclpy context), on the same
-    generated worlds and noise seeds; one episode of each path first, not timed (imports,
-    first-time set-up)."""
+    target colour known, the --ros path's episodes on one Runner: its nodes go on from one
+    episode to the next), on the same generated worlds and noise seeds; one episode of each
+    path first, not timed (imports, first-time set-up, the Runner's nodes)."""
     import tempfile
 
     from epuck_bringup.controllers import AnnController
     from epuck_bringup.episode import run_fast
     from epuck_bringup.evaluate import episode_seed, shortest_for, write_worlds
-    from epuck_bringup.inprocess import run_ros, session
+    from epuck_bringup.inprocess import Runners
     with tempfile.TemporaryDirectory() as tmp:
         worlds = write_worlds(Path(tmp), 0, episodes + 1)
         runs = [(w, episode_seed(0, i), shortest_for(w, episode_seed(0, i))[1] or "green")
                 for i, w in enumerate(worlds)]
         rates = []
-        for one in (lambda w, seed, color, ctx: run_fast(w, seed, AnnController(target_color=color)),
-                    lambda w, seed, color, ctx: run_ros(w, seed, target_color=color, context=ctx)):
-            with session() as ctx:
-                one(*runs[0], ctx)
+        for one in (lambda w, seed, color, runners: run_fast(w, seed, AnnController(target_color=color)),
+                    lambda w, seed, color, runners: runners.get().run(w, seed, target_color=color)):
+            with Runners() as runners:
+                one(*runs[0], runners)
                 t0 = time.perf_counter()
                 for run in runs[1:]:
-                    one(*run, ctx)
+                    one(*run, runners)
                 rates.append(episodes / (time.perf_counter() - t0))
     return rates[0], rates[1]
 

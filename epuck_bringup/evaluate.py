@@ -142,15 +142,19 @@ def shortest_for(world_file: str, seed: int) -> tuple[float, str | None]:
     return _SHORTEST[key]
 
 
-def run_episode(task: dict, context=None) -> dict:
+def run_episode(task: dict, runners=None) -> dict:
     """One episode: the task's world, noise seed and controller; its result row
-    (`context`: the rclpy context of the --ros runs, inprocess.session)."""
+    (`runners`: the --ros runs' `inprocess.Runners`, whose nodes go on from one episode to
+    the next; without it each --ros episode gets a system of its own)."""
     L, color = shortest_for(task["world"], task["seed"])
     color = task.get("target_color") or color or "green"
     arbiter = {"reflex": task["reflex"], "seek_weight": task["seek_weight"]}
     if task.get("ros"):
         from .inprocess import run_ros
-        out = run_ros(task["world"], task["seed"], task["budget"], target_color=color, context=context, **arbiter)
+        if runners is None:
+            out = run_ros(task["world"], task["seed"], task["budget"], target_color=color, **arbiter)
+        else:
+            out = runners.get(**arbiter).run(task["world"], task["seed"], task["budget"], target_color=color)
     else:
         controller = make(task["controller"], color, task.get("avoid_network"), task.get("seek_network"),
                           task.get("wander_network"), **arbiter)
@@ -364,10 +368,10 @@ def run_tasks(tasks: list[dict], workers: int, desc: str) -> list[dict]:
     rows: list[dict] = []
     try:
         if workers <= 1 or len(tasks) <= 1:
-            from .inprocess import session
-            with session() if any(t.get("ros") for t in tasks) else contextlib.nullcontext() as context:
+            from .inprocess import Runners
+            with Runners() if any(t.get("ros") for t in tasks) else contextlib.nullcontext() as runners:
                 for t in tasks:
-                    rows.append(run_episode(t, context))
+                    rows.append(run_episode(t, runners))
                     bar.update()
         else:
             import multiprocessing as mp

@@ -1,7 +1,14 @@
 """The system in one process, on one executor, in lockstep: the `--ros` evaluation path
 and the end-to-end tests.  Built from the same table as the launcher (`system.SYSTEM`).
 Needs ROS_AUTOMATIC_DISCOVERY_RANGE / ROS_DOMAIN_ID set before rclpy is first initialised
-(the launcher, the evaluation and the tests all do that)."""
+(the launcher, the evaluation and the tests all do that).
+
+`Runner` keeps the nodes from one run to the next, as a user keeps a running system and
+calls `sim/reset`: each run after the first sets the world, the seed and the target colour
+as parameters (`ros2 param set` would do the same) and resets the simulator.  Building the
+five nodes costs more than a short episode (some 100-150 ms: their parameter services,
+publishers, subscriptions and executor); `run_ros` is one run on a system of its own.
+"""
 from __future__ import annotations
 
 import contextlib
@@ -11,47 +18,56 @@ from pathlib import Path
 from .episode import DEFAULT_BUDGET, Outcome
 from .system import REFLEX, SEEK_WEIGHT, SYSTEM, RunOptions
 
+# After a run, with the simulator paused, the executor spins until the last frame's
+# command is in (at most DRAIN_S wall s), then DRAIN_TAIL_S more: every message of the run
+# arrives in it, none in the next
+DRAIN_S = 0.1
+DRAIN_TAIL_S = 0.002
+COLOR_NODES = ("seek_node", "wander_node")      # the nodes with a target_color parameter
 
-def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_BUDGET,
-            until_target: bool = True, context=None, executor=None, wall_limit_s: float = 600.0,
-            target_color: str | None = None, reflex: bool = REFLEX, seek_weight: float = SEEK_WEIGHT) -> Outcome:
-    """Run the real nodes until the budget of sim time is spent (or the target is reached);
-    the seek node seeks `target_color`, by default the world's target block's colour;
-    `reflex`: the arbiter's safety reflex; `seek_weight`: the arbiter's (defaults: the full controller's)."""
-    if context is None:
-        with session() as context:
-            return run_ros(world_file, seed, budget_s, until_target, context, executor, wall_limit_s, target_color,
-                           reflex, seek_weight)
-    from rclpy.parameter import Parameter
-    from rclpy.task import Future
 
-    from epuck_common.node_main import make_executor
+def world_target_color(world_file: str | Path | None, seed: int) -> str | None:
+    """The colour of the world's target block, as the launcher gives it to seek_node."""
+    from epuck_sim_node.world import World
+    from epuck_sim_node.world_config import load_world
 
-    # A fresh executor per run unless one is given: the events executor can still hold
-    # events of the nodes of the run before (a context is fine to share: `session`).
-    own_executor = executor is None
-    ex = executor or make_executor(context)
-    t0 = time.perf_counter()
-    run = RunOptions(world=str(world_file) if world_file else None, seed=seed, rtf=0.0, lockstep=True, reflex=reflex,
-                     seek_weight=seek_weight)
-    if target_color is None:
-        from epuck_sim_node.world import World
-        from epuck_sim_node.world_config import load_world
+    from .system import target_color
+    config = World(load_world(world_file), seed=seed).config
+    return target_color(config, config.robots[0])
 
-        from .system import target_color as color_of
-        config = World(load_world(world_file), seed=seed).config
-        target_color = color_of(config, config.robots[0])
-    nodes = []
-    try:
-        # The controllers first, the simulator last: its first frame goes out as it is built
-        # and then reaches every layer at once (built first, it would wait for its resend,
-        # 0.2 s of wall time per episode).
-        for spec in reversed(SYSTEM):
-            params = {**spec.parameters(run), **(spec.robot_params(target_color) if spec.per_robot else {})}
-            overrides = [Parameter(k, value=v) for k, v in params.items()]
-            nodes.append(spec.load()(context=context, parameter_overrides=overrides))
-            ex.add_node(nodes[-1])
-        sim = nodes[-1]
+
+class Runner:
+    """The nodes of one system, built at the first run and kept for the next ones (see the
+    module's notes); `close()` destroys them."""
+
+    def __init__(self, context, reflex: bool = REFLEX, seek_weight: float = SEEK_WEIGHT, executor=None) -> None:
+        """`executor`: spin on this one (left running by `close()`); default: one of the
+        runner's own for each set of nodes."""
+        self.context, self.reflex, self.seek_weight = context, reflex, seek_weight
+        self.nodes: list = []            # SYSTEM in reverse: the simulator last
+        self._given = executor
+        self.executor = executor
+        # True when the last run ended after its first frame: then the next run's first
+        # frame goes back in time for every layer, and each starts afresh by itself
+        self._reusable = False
+
+    @property
+    def sim(self):
+        return self.nodes[-1]
+
+    def run(self, world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_BUDGET,
+            until_target: bool = True, wall_limit_s: float = 600.0, target_color: str | None = None) -> Outcome:
+        """One run until the budget of sim time is spent (or the target is reached); the
+        seek node seeks `target_color`, by default the world's target block's colour."""
+        from rclpy.task import Future
+        t0 = time.perf_counter()
+        if target_color is None:
+            target_color = world_target_color(world_file, seed)
+        reuse = self._reusable and self._set(world_file, seed, target_color)
+        if not reuse:
+            self.close()
+            self._build(world_file, seed, target_color)
+        sim = self.sim
         out = Outcome(world=str(world_file or sim.config.file), seed=seed)
         steps = round(budget_s / sim.world.settings.control_period)
         # Each frame is recorded as it goes out, and the executor spins until the run is
@@ -61,25 +77,111 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
         def observe() -> None:
             if not over.done() and out.observe(sim.world, steps, until_target):
                 over.set_result(True)
-        observe()                                   # the first frame went out as the simulator was built
         sim.frame_observer = observe
-        ex.spin_until_future_complete(over, timeout_sec=max(0.0, wall_limit_s - (time.perf_counter() - t0)))
-        sim.frame_observer = None
-        out.finish(sim.world, t0)
-    finally:
-        for node in reversed(nodes):
-            ex.remove_node(node)
+        if reuse:
+            sim.paused = False
+            sim.reset()                              # the run's first frame goes out
+        else:
+            observe()                                # it went out as the simulator was built
+        try:
+            self.executor.spin_until_future_complete(over, timeout_sec=max(0.0, wall_limit_s - (time.perf_counter() - t0)))
+            out.finish(sim.world, t0)
+            sim.frame_observer = None
+            sim.paused = True
+            deadline = time.perf_counter() + DRAIN_S
+            while sim.sim.stepper.awaiting and time.perf_counter() < deadline:
+                self.executor.spin_once(timeout_sec=DRAIN_TAIL_S)
+            self.executor.spin_until_future_complete(Future(), timeout_sec=DRAIN_TAIL_S)
+            self._reusable = sim.world.steps > 0
+        except BaseException:
+            self.close()
+            raise
+        return out
+
+    def _set(self, world_file, seed: int, target_color: str | None) -> bool:
+        """The next run's world, seed and colour, set as parameters; False when a node
+        refuses one (a world with other robots than these nodes were built for)."""
+        from rclpy.parameter import Parameter
+        results = self.sim.set_parameters([Parameter("world", value=str(world_file or "")),
+                                           Parameter("seed", value=int(seed))])
+        for node in self.nodes:
+            if node.get_name() in COLOR_NODES and target_color:
+                results += node.set_parameters([Parameter("target_color", value=target_color)])
+        return all(r.successful for r in results)
+
+    def _build(self, world_file, seed: int, target_color: str | None) -> None:
+        from rclpy.parameter import Parameter
+
+        from epuck_common.node_main import make_executor
+        # A fresh executor for fresh nodes unless one is given: the events executor can
+        # still hold events of nodes destroyed before (a context is fine to share: `session`).
+        self.executor = self._given or make_executor(self.context)
+        run = RunOptions(world=str(world_file) if world_file else None, seed=seed, rtf=0.0, lockstep=True,
+                         reflex=self.reflex, seek_weight=self.seek_weight)
+        # The controllers first, the simulator last: its first frame goes out as it is built
+        # and then reaches every layer at once (built first, it would wait for its resend,
+        # 0.2 s of wall time per episode).
+        for spec in reversed(SYSTEM):
+            params = {**spec.parameters(run), **(spec.robot_params(target_color) if spec.per_robot else {})}
+            overrides = [Parameter(k, value=v) for k, v in params.items()]
+            self.nodes.append(spec.load()(context=self.context, parameter_overrides=overrides))
+            self.executor.add_node(self.nodes[-1])
+
+    def close(self) -> None:
+        for node in reversed(self.nodes):
+            self.executor.remove_node(node)
             node.destroy_node()
-        if own_executor:
-            ex.shutdown()
-    return out
+        self.nodes = []
+        if self.executor is not None and self.executor is not self._given:
+            self.executor.shutdown()
+        self.executor = self._given
+        self._reusable = False
+
+
+def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_BUDGET,
+            until_target: bool = True, context=None, executor=None, wall_limit_s: float = 600.0,
+            target_color: str | None = None, reflex: bool = REFLEX, seek_weight: float = SEEK_WEIGHT) -> Outcome:
+    """One run on nodes of its own (see `Runner.run`); `reflex`: the arbiter's safety
+    reflex; `seek_weight`: the arbiter's (defaults: the full controller's)."""
+    if context is None:
+        with session() as context:
+            return run_ros(world_file, seed, budget_s, until_target, context, executor, wall_limit_s, target_color,
+                           reflex, seek_weight)
+    runner = Runner(context, reflex, seek_weight, executor)
+    try:
+        return runner.run(world_file, seed, budget_s, until_target, wall_limit_s, target_color)
+    finally:
+        runner.close()
+
+
+class Runners:
+    """`with Runners() as runners:` one rclpy context (`session`) and a Runner per arbiter
+    configuration asked for (`runners.get(reflex=..., seek_weight=...)`), all closed at the end."""
+
+    def __enter__(self) -> "Runners":
+        self._session = session()
+        self.context = self._session.__enter__()
+        self._runners: dict[tuple[bool, float], Runner] = {}
+        return self
+
+    def get(self, reflex: bool = REFLEX, seek_weight: float = SEEK_WEIGHT) -> Runner:
+        key = (bool(reflex), float(seek_weight))
+        if key not in self._runners:
+            self._runners[key] = Runner(self.context, *key)
+        return self._runners[key]
+
+    def __exit__(self, *exc) -> None:
+        try:
+            for runner in self._runners.values():
+                runner.close()
+        finally:
+            self._session.__exit__(*exc)
 
 
 @contextlib.contextmanager
 def session():
-    """One rclpy context for many runs (`run_ros(..., context=ctx)`): each run still builds
-    its own nodes and executor, but the context's start and shutdown (some 25 ms) are paid
-    once, not per episode."""
+    """One rclpy context for many runs (`run_ros(..., context=ctx)`, `Runner(ctx)`): the
+    context's start and shutdown (some 25 ms) are paid once, not per episode."""
     import rclpy
     from rclpy.context import Context
     context = Context()

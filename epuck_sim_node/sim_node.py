@@ -26,11 +26,12 @@ from epuck_common.conversions import stamp, stamp_ns, yaw_zw
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
 from epuck_common.wire import WireMessage, shared_slot
+from safeio.errors import InputError
 
 from . import topdown
 from .simulation import Simulation
 from .stepper import Action, StepperConfig
-from .world import MAX_SEED, SimSettings
+from .world import MAX_SEED, SimSettings, World
 from .world_config import load_world
 
 
@@ -44,7 +45,9 @@ class EpuckSimNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("epuck_sim", **kwargs)
         p = Params(self)
-        self.world_file = p.declare("world", "", "world file (YAML); empty: the packaged default world")
+        self.world_file = p.declare("world", "", "world file (YAML); empty: the packaged default world; a new "
+                                    "value takes effect at the next sim/reset (same robot names)",
+                                    check=self._world_problem, live=self._set_world)
         self.seed = p.declare("seed", 0, "seed of all randomness (sensor noise, generated worlds); "
                               "a new value takes effect at the next sim/reset", low=0, high=MAX_SEED,
                               live=self._set_seed)
@@ -74,6 +77,7 @@ class EpuckSimNode(Node):
         p.done()
         self.settings = SimSettings(control_period=self.control_period, ir_noise=noise, camera_noise=noise)
         self.config = load_world(self.world_file or None)
+        self._next_config = None          # a world set at run time, for the next reset
         self.sim = Simulation(self.config, self.seed, self.settings, StepperConfig(
             lockstep=self.lockstep, lockstep_timeout=self.lockstep_timeout, resend_period=LOCKSTEP_RESEND,
             cmd_timeout=self.cmd_timeout))
@@ -123,6 +127,47 @@ class EpuckSimNode(Node):
     def _set_seed(self, seed: int) -> None:
         self.seed = seed
 
+    def _world_problem(self, path: str) -> str | None:
+        """Why the world file cannot replace the current world at the next reset, or None
+        (then it is kept for that reset).  At start the file is read after the parameters."""
+        if not hasattr(self, "sim"):
+            return None
+        try:
+            config = load_world(path or None)
+            names = [r.name for r in World(config, seed=self.seed).robots]
+        except InputError as err:
+            return str(err)
+        if names != [io.name for io in self.robots]:
+            return (f"{config.file} has the robots {names or ['(one, unnamed)']}, this simulator "
+                    f"{[io.name for io in self.robots]}: their topics are made at start, restart the node")
+        self._next_config = config
+        return None
+
+    def _set_world(self, path: str) -> None:
+        self.world_file = path
+        self.get_logger().info(f"world {self._next_config.file} from the next sim/reset on")
+
+    def reset(self) -> str:
+        """Back to the start of the world (the one set last), with the noise of `seed`; the
+        first frame goes out at once."""
+        config, self._next_config = self._next_config, None
+        if config is not None:
+            self.config = config
+        self.sim.reset(self.seed, config)
+        self._last_topdown_ns = -10**18
+        self._publish_frame()
+        return f"reset to the start of {self.config.file} with seed {self.seed}"
+
+    def pause(self, paused: bool) -> str:
+        """Hold the simulation at the current frame (True) or go on (False)."""
+        was_paused, self.paused = self.paused, paused
+        if was_paused and not self.paused:
+            # Whoever joined during the pause missed the current frame: send it again, and
+            # give the lockstep answer its full time from now.
+            self._resend()
+            self.sim.stepper.resumed(time.monotonic())
+        return "paused" if self.paused else "running"
+
     # ---- inputs ----------------------------------------------------------------------
     def _on_cmd(self, msg, robot: int = 0) -> None:
         twist = msg.twist if self.stamped else msg
@@ -137,23 +182,12 @@ class EpuckSimNode(Node):
             self.tick()             # as fast as possible: step the moment the answer is in
 
     def _on_reset(self, request, response):
-        self.sim.reset(self.seed)
-        self._last_topdown_ns = -10**18
-        self._publish_frame()
-        response.success = True
-        response.message = f"reset to the start of {self.config.file} with seed {self.seed}"
+        response.success, response.message = True, self.reset()
         self.get_logger().info(response.message)
         return response
 
     def _on_pause(self, request, response):
-        was_paused, self.paused = self.paused, bool(request.data)
-        if was_paused and not self.paused:
-            # Whoever joined during the pause missed the current frame: send it again, and
-            # give the lockstep answer its full time from now.
-            self._resend()
-            self.sim.stepper.resumed(time.monotonic())
-        response.success = True
-        response.message = "paused" if self.paused else "running"
+        response.success, response.message = True, self.pause(bool(request.data))
         self.get_logger().info(f"simulation {response.message} at t = {self.world.time:.3f} s")
         return response
 

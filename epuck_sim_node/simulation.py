@@ -42,8 +42,11 @@ class Simulation:
         self.stepper: Steppers | None = None
         self.reset(seed)
 
-    def reset(self, seed: int) -> None:
-        """Back to the start of the world, with new noise from `seed`."""
+    def reset(self, seed: int, config: WorldConfig | None = None) -> None:
+        """Back to the start of the world (or of `config`, which replaces it), with new
+        noise from `seed`."""
+        if config is not None:
+            self.config = config
         self.seed = seed
         self.world = World(self.config, seed=seed, settings=self.settings)
         if self.stepper is None or len(self.stepper.each) != len(self.world.robots):

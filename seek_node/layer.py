@@ -27,6 +27,11 @@ class SeekLayer:
         ValueError for a colour that cannot be sought."""
         return cls(load_layer_network(path or packaged("seek"), SECTORS, 2, "seek"), target_color, threshold)
 
+    def set_target(self, target_color: str) -> None:
+        """Seek another colour from the next image on (ValueError for one that cannot be sought)."""
+        self.weights = color_weights(parse_color(target_color))
+        self.target_color = target_color
+
     def suggest(self, rgb: np.ndarray) -> tuple[float, float]:
         """(H, W, 3) uint8 RGB -> (left, right), the network's outputs."""
         return self._suggest_of(target_value(rgb, self.weights))

@@ -26,8 +26,8 @@ class SeekNode(Node):
         threshold = params.declare("threshold", DEFAULT_THRESHOLD, "relative colour value V (0..255) above "
                                    "which an image sector counts as 1", low=0.0, high=255.0)
         color = params.declare("target_color", "green", "colour to drive to: a name (green, red, blue, "
-                               "yellow, cyan, magenta) or 'r,g,b' in 0..1",
-                               check=lambda text: color_problem(text, threshold))
+                               "yellow, cyan, magenta) or 'r,g,b' in 0..1; a change takes effect at the next image",
+                               check=lambda text: color_problem(text, threshold), live=self._set_color)
         params.done()
         self.layer = SeekLayer.from_file(path, color, threshold)
         self.writer = suggestion.Writer(inhibition=True)
@@ -37,6 +37,10 @@ class SeekNode(Node):
                          event_callbacks=qos.no_event_handlers_sub())
         self.get_logger().info(f"network {path}; seeking {color} "
                                f"(V = rgb . {self.layer.weights.round(3).tolist()} > {threshold:g})")
+
+    def _set_color(self, color: str) -> None:
+        self.layer.set_target(color)
+        self.get_logger().info(f"seeking {color} (V = rgb . {self.layer.weights.round(3).tolist()})")
 
     def _warn(self, text: str) -> None:
         self.get_logger().warn(f"ignoring an image on {topics.CAMERA_IMAGE}: {text}", throttle_duration_sec=2.0)

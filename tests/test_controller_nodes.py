@@ -330,3 +330,22 @@ def test_bad_target_colour_stops_seek_node(tmp_path):
     r = subprocess.run([sys.executable, "-m", "seek_node", "--ros-args", "-p", "target_color:=white"],
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and r.stderr.strip().startswith("error: seek_node parameters: target_color: ")
+
+
+def test_seek_node_takes_a_new_target_colour_at_run_time(add_node, spin_until):
+    node = add_node(SeekNode)
+    probe = add_node("probe")
+    pub = probe.create_publisher(Image, "camera/image_raw", qos.RELIABLE)
+    net = serialize.load(packaged("seek"))
+    row = [0, 0, 0, 0, 1]                                  # a green block on the right
+
+    def answer(sec):
+        out = first(probe, JointState, "seek/wheels", where=lambda m: m.header.stamp.sec == sec)
+        [msg] = spin_until(out, timeout=10.0, on_tick=repeat_until(out, lambda: send_image(pub, Time(sec=sec), row)))
+        return suggestion.read(msg)
+    assert answer(7) == pytest.approx(tuple(net.run(np.array(row, dtype=float))))
+    [bad] = node.set_parameters([Parameter("target_color", value="white")])
+    assert not bad.successful and "target_color" in bad.reason
+    [ok] = node.set_parameters([Parameter("target_color", value="red")])
+    assert ok.successful and node.get_parameter("target_color").value == "red"
+    assert answer(8) == pytest.approx(tuple(net.run(np.zeros(5))))      # green is no target any more

@@ -1,5 +1,6 @@
 """End to end: the whole system in one process and across processes, and its faults."""
 import json
+import math
 import signal
 import time
 from pathlib import Path
@@ -220,3 +221,38 @@ def test_two_identical_lockstep_runs_give_byte_identical_trajectories(tmp_path):
     assert files[0] == files[1]
     rows = json.loads(files[0])["rows"]
     assert rows[-1][0] == pytest.approx(5.056) and len(rows) == 80        # frames 0 .. 79 at 64 ms
+
+
+def test_a_runner_keeps_its_nodes_and_gives_each_run_the_fast_paths_run(ros_context, executor, tmp_path):
+    """Runs one after another on one set of nodes (world, seed and colour set as parameters,
+    the simulator reset): each is the fast path's run, to the last bit.  A run that ends at
+    its first frame (the robot starts at the target) leaves nothing for the layers to start
+    afresh from, so the runner builds new nodes for the next one."""
+    from epuck_bringup.families import generate, to_yaml
+    from epuck_bringup.inprocess import Runner, world_target_color
+    worlds = write_worlds(tmp_path, seed=4, episodes=3)
+    doc = generate("colors", 4, 0)                           # a target that is not green
+    target = next(b for b in doc["blocks"] if b["name"] == doc["target"])
+    at_target = dict(doc, robot={"pose": [target["pose"][0] + 0.09, target["pose"][1], math.pi]})
+    (tmp_path / "colors.yml").write_text(to_yaml(doc))
+    (tmp_path / "at_target.yml").write_text(to_yaml(at_target))
+    runs = [(worlds[0], 11), (tmp_path / "colors.yml", 12), (None, 3), (tmp_path / "at_target.yml", 4),
+            (worlds[1], 13), (worlds[2], 14)]
+    runner = Runner(ros_context, executor=executor)
+    built, reached_at = [], []
+    try:
+        for world, seed in runs:
+            color = world_target_color(world, seed)
+            ros = runner.run(world, seed, budget_s=20.0, target_color=color)
+            built.append(runner.sim)
+            reached_at.append(ros.time_to_target_s)
+            fast = run_fast(world, seed, AnnController(target_color=color), budget_s=20.0)
+            assert ros.trajectory == fast.trajectory, f"{world} seed {seed}"
+            assert ros.collisions == fast.collisions and ros.reached_target == fast.reached_target
+    finally:
+        runner.close()
+    assert world_target_color(tmp_path / "colors.yml", 12) != "green"
+    assert len(ros.trajectory) > 1
+    assert reached_at[3] == 0.0 and all(t is None or t > 0 for t in reached_at[:3] + reached_at[4:])
+    assert built[0] is built[1] is built[2] is built[3]    # the same nodes, world after world
+    assert built[4] is not built[3] and built[4] is built[5]   # new ones after the run at the target

@@ -6,6 +6,7 @@ import subprocess
 import sys
 import threading
 import time
+from pathlib import Path
 
 import pytest
 from geometry_msgs.msg import Twist, TwistStamped
@@ -19,6 +20,7 @@ from std_srvs.srv import SetBool, Trigger
 
 from epuck_common import epuck, qos
 from epuck_sim_node.sim_node import EpuckSimNode
+from epuck_sim_node.world_config import load_world
 
 
 def sim(add_node, **params):
@@ -340,3 +342,26 @@ def test_every_published_message_is_the_frame_built_field_by_field(add_node, wai
 def stamp_of(msg):
     t = msg.clock if isinstance(msg, Clock) else getattr(getattr(msg, "header", None), "stamp", None)
     return None if t is None else t.sec * 10**9 + t.nanosec
+
+
+def test_a_new_world_takes_effect_at_the_next_reset_and_a_bad_one_is_refused(add_node, spin_until, tmp_path):
+    s = sim(add_node)
+    probe = add_node("probe")
+    walls = Path(__file__).resolve().parents[1] / "epuck_sim_node" / "worlds" / "walls_only.yml"
+    [ok] = s.set_parameters([Parameter("world", value=str(walls))])
+    assert ok.successful
+    assert s.config.file != walls                         # the run goes on in the old world
+    client = probe.create_client(Trigger, "sim/reset")
+    assert client.wait_for_service(timeout_sec=5.0)
+    resp = spin_until(client.call_async(Trigger.Request()))
+    assert resp.success and "walls_only.yml" in resp.message
+    assert s.world.time == 0.0 and s.world.pose == tuple(map(float, load_world(walls).robot_pose))
+    bad = tmp_path / "bad.yml"
+    bad.write_text("arena: {width: -1.0}\n")
+    two = tmp_path / "two.yml"
+    two.write_text("robots:\n  - {name: epuck1, pose: [-0.2, 0.0]}\n  - {name: epuck2, pose: [0.2, 0.0]}\n")
+    for path, words in ((bad, "bad.yml"), (tmp_path / "missing.yml", "missing.yml"), (two, "restart the node")):
+        [r] = s.set_parameters([Parameter("world", value=str(path))])
+        assert not r.successful and words in r.reason
+    resp = spin_until(client.call_async(Trigger.Request()))
+    assert "walls_only.yml" in resp.message                # the refused files changed nothing

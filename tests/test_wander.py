@@ -40,6 +40,16 @@ def test_it_looks_around_at_the_start_and_again_after_exploring_and_stops_when_t
     assert list(w.inputs(0, BLANK, FREE)) == [0, 1, 0, 0]          # time went back: a new run
 
 
+def test_another_target_colour_counts_from_the_next_frame_on():
+    w = WanderLayer.from_file()
+    assert w.inputs(0, GREEN, FREE)[0] == 1
+    w.set_target("red")
+    assert w.inputs(S, GREEN, FREE)[0] == 0                        # green is no target any more
+    red = BLANK.copy()
+    red[15:25, 30:36] = (204, 25, 25)
+    assert w.inputs(2 * S, red, FREE)[0] == 1
+
+
 def test_the_default_look_is_one_whole_turn_at_full_speed():
     # the fused look (-1, 1) + bias, scaled so the larger is 1: wheels -0.98, 1 of the max speed
     left, right = Fusion().wheel_speeds((0.0, 0.0), (0.0, 0.0), (-1.0, 1.0))

@@ -70,6 +70,10 @@ class WanderLayer:
         return cls(load_layer_network(path or packaged("wander"), len(INPUTS), 2, "wander"), target_color,
                    threshold, timing, ir_threshold)
 
+    def set_target(self, target_color: str) -> None:
+        """Another colour counts as the target in view from the next frame on."""
+        self.weights = color_weights(parse_color(target_color))
+
     def restart(self) -> None:
         self._lost_ns: int | None = None           # stamp since which the target is out of view
         self._last_ns: int | None = None

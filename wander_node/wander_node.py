@@ -34,8 +34,9 @@ class WanderNode(Node):
                          f"trained wander network ({len(INPUTS)} inputs, 2 outputs); default: the shipped one")
         threshold = p.declare("threshold", DEFAULT_THRESHOLD, "relative colour value V (0..255) above which "
                               "the target is in view", low=0.0, high=255.0)
-        color = p.declare("target_color", "green", "the colour that counts as the target in view (as seek_node's)",
-                          check=lambda text: color_problem(text, threshold))
+        color = p.declare("target_color", "green", "the colour that counts as the target in view (as seek_node's; "
+                          "a change takes effect at the next frame)",
+                          check=lambda text: color_problem(text, threshold), live=self._set_color)
         ir_threshold = p.declare("ir_threshold", IR_THRESHOLD, "raw IR value above which a sensor sees a wall "
                                  "(as avoid_node's threshold)", above=0.0, high=4095.0)
         look = p.declare("look_time", d.look, "sim s of turning on the spot each time it looks around "
@@ -55,6 +56,10 @@ class WanderNode(Node):
         self.get_logger().info(f"network {path}; with {color} out of view, looks around for {look:g} s "
                                f"every {look + explore:g} s and follows a wall for {follow:g} s after it "
                                f"was last seen")
+
+    def _set_color(self, color: str) -> None:
+        self.layer.set_target(color)
+        self.get_logger().info(f"{color} now counts as the target in view")
 
     def _warn(self, text: str) -> None:
         self.get_logger().warn(f"ignoring an image on {topics.CAMERA_IMAGE}: {text}", throttle_duration_sec=2.0)

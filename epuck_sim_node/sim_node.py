@@ -134,7 +134,9 @@ class EpuckSimNode(Node):
             return None
         try:
             config = load_world(path or None)
-            names = [r.name for r in World(config, seed=self.seed).robots]
+            # `random: {robots: N}` makes its robots when the world is built
+            robots = World(config, seed=self.seed).robots if config.random else config.robots
+            names = [r.name for r in robots]
         except InputError as err:
             return str(err)
         if names != [io.name for io in self.robots]:

@@ -39,6 +39,8 @@ class SeekNode(Node):
                                f"(V = rgb . {self.layer.weights.round(3).tolist()} > {threshold:g})")
 
     def _set_color(self, color: str) -> None:
+        if color == self.layer.target_color:
+            return
         self.layer.set_target(color)
         self.get_logger().info(f"seeking {color} (V = rgb . {self.layer.weights.round(3).tolist()})")
 

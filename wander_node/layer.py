@@ -57,6 +57,7 @@ class WanderLayer:
     def __init__(self, network: Ann, target_color: str = "green", threshold: float = DEFAULT_THRESHOLD,
                  timing: WanderTiming = WanderTiming(), ir_threshold: float = IR_THRESHOLD) -> None:
         self.net = network
+        self.target_color = target_color
         self.weights = color_weights(parse_color(target_color))
         self.threshold = threshold
         self.ir_threshold = ir_threshold
@@ -73,6 +74,7 @@ class WanderLayer:
     def set_target(self, target_color: str) -> None:
         """Another colour counts as the target in view from the next frame on."""
         self.weights = color_weights(parse_color(target_color))
+        self.target_color = target_color
 
     def restart(self) -> None:
         self._lost_ns: int | None = None           # stamp since which the target is out of view

@@ -58,6 +58,8 @@ class WanderNode(Node):
                                f"was last seen")
 
     def _set_color(self, color: str) -> None:
+        if color == self.layer.target_color:
+            return
         self.layer.set_target(color)
         self.get_logger().info(f"{color} now counts as the target in view")
 

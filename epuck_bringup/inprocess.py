@@ -104,9 +104,10 @@ class Runner:
         from rclpy.parameter import Parameter
         results = self.sim.set_parameters([Parameter("world", value=str(world_file or "")),
                                            Parameter("seed", value=int(seed))])
-        for node in self.nodes:
-            if node.get_name() in COLOR_NODES and target_color:
-                results += node.set_parameters([Parameter("target_color", value=target_color)])
+        from seek_node.preprocess import DEFAULT_COLOR
+        for node in self.nodes:                     # no colour: the nodes' default, as built
+            if node.get_name() in COLOR_NODES:
+                results += node.set_parameters([Parameter("target_color", value=target_color or DEFAULT_COLOR)])
         return all(r.successful for r in results)
 
     def _build(self, world_file, seed: int, target_color: str | None) -> None:

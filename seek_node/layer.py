@@ -9,19 +9,19 @@ import numpy as np
 from ann_core.network import Ann
 from epuck_common.networks import load_layer_network, packaged, suggestion_of
 
-from .preprocess import (DEFAULT_THRESHOLD, SECTORS, binary_of, color_weights, fill_ahead, fill_ahead_of, parse_color,
-                         target_value)
+from .preprocess import (DEFAULT_COLOR, DEFAULT_THRESHOLD, SECTORS, binary_of, color_weights, fill_ahead,
+                         fill_ahead_of, parse_color, target_value)
 
 
 class SeekLayer:
-    def __init__(self, network: Ann, target_color: str = "green", threshold: float = DEFAULT_THRESHOLD) -> None:
+    def __init__(self, network: Ann, target_color: str = DEFAULT_COLOR, threshold: float = DEFAULT_THRESHOLD) -> None:
         self.net = network
         self.target_color = target_color
         self.weights = color_weights(parse_color(target_color))   # (3,): V = rgb . weights
         self.threshold = threshold
 
     @classmethod
-    def from_file(cls, path: str | None = None, target_color: str = "green",
+    def from_file(cls, path: str | None = None, target_color: str = DEFAULT_COLOR,
                   threshold: float = DEFAULT_THRESHOLD) -> "SeekLayer":
         """The network in `path` (default: the shipped one), checked to be 5-in 2-out.
         ValueError for a colour that cannot be sought."""

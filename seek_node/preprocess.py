@@ -16,6 +16,7 @@ import numpy as np
 
 SECTORS = 5
 DEFAULT_THRESHOLD = 100.0      # V in 0..255 units: the green block reads 125..180, floor and walls ~0
+DEFAULT_COLOR = "green"          # what the seek and wander layers look for unless told otherwise
 TARGET_COLORS = {
     "green": (0.0, 1.0, 0.0), "red": (1.0, 0.0, 0.0), "blue": (0.0, 0.0, 1.0),
     "yellow": (1.0, 1.0, 0.0), "cyan": (0.0, 1.0, 1.0), "magenta": (1.0, 0.0, 1.0),

@@ -14,7 +14,7 @@ from epuck_common.node_main import run_node
 from epuck_common.params import Params
 
 from .layer import SeekLayer
-from .preprocess import DEFAULT_THRESHOLD, color_problem, image_rgb
+from .preprocess import DEFAULT_COLOR, DEFAULT_THRESHOLD, color_problem, image_rgb
 
 
 class SeekNode(Node):
@@ -25,7 +25,7 @@ class SeekNode(Node):
                               "trained seek network (5 inputs, 2 outputs); default: the shipped one")
         threshold = params.declare("threshold", DEFAULT_THRESHOLD, "relative colour value V (0..255) above "
                                    "which an image sector counts as 1", low=0.0, high=255.0)
-        color = params.declare("target_color", "green", "colour to drive to: a name (green, red, blue, "
+        color = params.declare("target_color", DEFAULT_COLOR, "colour to drive to: a name (green, red, blue, "
                                "yellow, cyan, magenta) or 'r,g,b' in 0..1; a change takes effect at the next image",
                                check=lambda text: color_problem(text, threshold), live=self._set_color)
         params.done()

@@ -39,7 +39,7 @@ from ann_core.network import Ann
 from avoid_node.preprocess import DEFAULT_THRESHOLD as IR_THRESHOLD, binary_inputs as ir_inputs
 from epuck_common import epuck
 from epuck_common.networks import load_layer_network, packaged, suggestion_of
-from seek_node.preprocess import DEFAULT_THRESHOLD, color_weights, in_view, parse_color
+from seek_node.preprocess import DEFAULT_COLOR, DEFAULT_THRESHOLD, color_weights, in_view, parse_color
 
 INPUTS = ("target in view", "look around", "wall on the left", "wall on the right")
 # s: one turn on the spot with the wheels at (-max, +max)
@@ -54,7 +54,7 @@ class WanderTiming:
 
 
 class WanderLayer:
-    def __init__(self, network: Ann, target_color: str = "green", threshold: float = DEFAULT_THRESHOLD,
+    def __init__(self, network: Ann, target_color: str = DEFAULT_COLOR, threshold: float = DEFAULT_THRESHOLD,
                  timing: WanderTiming = WanderTiming(), ir_threshold: float = IR_THRESHOLD) -> None:
         self.net = network
         self.target_color = target_color
@@ -65,7 +65,7 @@ class WanderLayer:
         self.restart()
 
     @classmethod
-    def from_file(cls, path: str | None = None, target_color: str = "green", threshold: float = DEFAULT_THRESHOLD,
+    def from_file(cls, path: str | None = None, target_color: str = DEFAULT_COLOR, threshold: float = DEFAULT_THRESHOLD,
                   timing: WanderTiming = WanderTiming(), ir_threshold: float = IR_THRESHOLD) -> "WanderLayer":
         """The network in `path` (default: the shipped one), checked to be 4-in 2-out."""
         return cls(load_layer_network(path or packaged("wander"), len(INPUTS), 2, "wander"), target_color,

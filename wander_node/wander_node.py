@@ -18,7 +18,7 @@ from epuck_common.networks import packaged
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
 from epuck_common.range_frame import RangeFrame
-from seek_node.preprocess import DEFAULT_THRESHOLD, color_problem, image_rgb
+from seek_node.preprocess import DEFAULT_COLOR, DEFAULT_THRESHOLD, color_problem, image_rgb
 
 from .layer import INPUTS, WanderLayer, WanderTiming
 
@@ -34,7 +34,7 @@ class WanderNode(Node):
                          f"trained wander network ({len(INPUTS)} inputs, 2 outputs); default: the shipped one")
         threshold = p.declare("threshold", DEFAULT_THRESHOLD, "relative colour value V (0..255) above which "
                               "the target is in view", low=0.0, high=255.0)
-        color = p.declare("target_color", "green", "the colour that counts as the target in view (as seek_node's; "
+        color = p.declare("target_color", DEFAULT_COLOR, "the colour that counts as the target in view (as seek_node's; "
                           "a change takes effect at the next frame)",
                           check=lambda text: color_problem(text, threshold), live=self._set_color)
         ir_threshold = p.declare("ir_threshold", IR_THRESHOLD, "raw IR value above which a sensor sees a wall "

@@ -102,9 +102,10 @@ class Runner:
         """The next run's world, seed and colour, set as parameters; False when a node
         refuses one (a world with other robots than these nodes were built for)."""
         from rclpy.parameter import Parameter
+
+        from seek_node.preprocess import DEFAULT_COLOR
         results = self.sim.set_parameters([Parameter("world", value=str(world_file or "")),
                                            Parameter("seed", value=int(seed))])
-        from seek_node.preprocess import DEFAULT_COLOR
         for node in self.nodes:                     # no colour: the nodes' default, as built
             if node.get_name() in COLOR_NODES:
                 results += node.set_parameters([Parameter("target_color", value=target_color or DEFAULT_COLOR)])
@@ -156,25 +157,29 @@ def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_
 
 
 class Runners:
-    """`with Runners() as runners:` one rclpy context (`session`) and a Runner per arbiter
-    configuration asked for (`runners.get(reflex=..., seek_weight=...)`), all closed at the end."""
+    """`with Runners() as runners:` one rclpy context (`session`) and the Runner of the
+    arbiter configuration asked for last (`runners.get(reflex=..., seek_weight=...)`), closed
+    at the end.  One system at a time: two in one context would share every topic."""
 
     def __enter__(self) -> "Runners":
         self._session = session()
         self.context = self._session.__enter__()
-        self._runners: dict[tuple[bool, float], Runner] = {}
+        self._key: tuple[bool, float] | None = None
+        self._runner: Runner | None = None
         return self
 
     def get(self, reflex: bool = REFLEX, seek_weight: float = SEEK_WEIGHT) -> Runner:
         key = (bool(reflex), float(seek_weight))
-        if key not in self._runners:
-            self._runners[key] = Runner(self.context, *key)
-        return self._runners[key]
+        if key != self._key:
+            if self._runner is not None:
+                self._runner.close()
+            self._key, self._runner = key, Runner(self.context, *key)
+        return self._runner
 
     def __exit__(self, *exc) -> None:
         try:
-            for runner in self._runners.values():
-                runner.close()
+            if self._runner is not None:
+                self._runner.close()
         finally:
             self._session.__exit__(*exc)
 

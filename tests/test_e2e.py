@@ -256,3 +256,20 @@ def test_a_runner_keeps_its_nodes_and_gives_each_run_the_fast_paths_run(ros_cont
     assert reached_at[3] == 0.0 and all(t is None or t > 0 for t in reached_at[:3] + reached_at[4:])
     assert built[0] is built[1] is built[2] is built[3]    # the same nodes, world after world
     assert built[4] is not built[3] and built[4] is built[5]   # new ones after the run at the target
+
+
+def test_runners_keep_one_system_at_a_time(tmp_path):
+    """Another arbiter configuration closes the system before: two in one context would
+    share every topic, and each would drive the other's simulator."""
+    from epuck_bringup.inprocess import Runners
+    [world] = write_worlds(tmp_path, seed=5, episodes=1)
+    seed = episode_seed(5, 0)
+    with Runners() as runners:
+        full = runners.get()
+        full.run(world, seed, budget_s=10.0)
+        plain = runners.get(reflex=False, seek_weight=0.1)
+        assert plain is not full and full.nodes == []          # the first system is gone
+        ros = plain.run(world, seed, budget_s=10.0)
+        assert runners.get(reflex=False, seek_weight=0.1) is plain
+    fast = run_fast(world, seed, AnnController(reflex=False, seek_weight=0.1), budget_s=10.0)
+    assert ros.trajectory == fast.trajectory

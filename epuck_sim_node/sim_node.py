@@ -78,6 +78,7 @@ class EpuckSimNode(Node):
         self.settings = SimSettings(control_period=self.control_period, ir_noise=noise, camera_noise=noise)
         self.config = load_world(self.world_file or None)
         self._next_config = None          # a world set at run time, for the next reset
+        self._checked = ("", None)        # (path, config) of the last world file that passed its check
         self.sim = Simulation(self.config, self.seed, self.settings, StepperConfig(
             lockstep=self.lockstep, lockstep_timeout=self.lockstep_timeout, resend_period=LOCKSTEP_RESEND,
             cmd_timeout=self.cmd_timeout))
@@ -139,13 +140,18 @@ class EpuckSimNode(Node):
             names = [r.name for r in robots]
         except InputError as err:
             return str(err)
-        if names != [io.name for io in self.robots]:
-            return (f"{config.file} has the robots {names or ['(one, unnamed)']}, this simulator "
-                    f"{[io.name for io in self.robots]}: their topics are made at start, restart the node")
-        self._next_config = config
+        mine = [io.name for io in self.robots]
+        if names != mine:
+            def shown(ns):
+                return ", ".join(n or "(unnamed)" for n in ns)
+            return (f"{config.file} has the robots {shown(names)}, this simulator {shown(mine)}: their "
+                    f"topics are made at start, restart the node")
+        self._checked = (path, config)      # taken by _set_world unless the whole change is refused
         return None
 
     def _set_world(self, path: str) -> None:
+        checked_path, config = self._checked
+        self._next_config = config if checked_path == path else load_world(path or None)
         self.world_file = path
         self.get_logger().info(f"world {self._next_config.file} from the next sim/reset on")
 

@@ -363,5 +363,8 @@ def test_a_new_world_takes_effect_at_the_next_reset_and_a_bad_one_is_refused(add
     for path, words in ((bad, "bad.yml"), (tmp_path / "missing.yml", "missing.yml"), (two, "restart the node")):
         [r] = s.set_parameters([Parameter("world", value=str(path))])
         assert not r.successful and words in r.reason
+    default = Path(__file__).resolve().parents[1] / "epuck_sim_node" / "worlds" / "default.yml"
+    r = s.set_parameters_atomically([Parameter("world", value=str(default)), Parameter("seed", value=-1)])
+    assert not r.successful                                # a good world in a refused change is not taken
     resp = spin_until(client.call_async(Trigger.Request()))
-    assert "walls_only.yml" in resp.message                # the refused files changed nothing
+    assert "walls_only.yml" in resp.message                # the refused changes changed nothing

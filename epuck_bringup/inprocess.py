@@ -47,9 +47,6 @@ class Runner:
         self.nodes: list = []            # SYSTEM in reverse: the simulator last
         self._given = executor
         self.executor = executor
-        # True when the last run ended after its first frame: then the next run's first
-        # frame goes back in time for every layer, and each starts afresh by itself
-        self._reusable = False
 
     @property
     def sim(self):
@@ -63,7 +60,9 @@ class Runner:
         t0 = time.perf_counter()
         if target_color is None:
             target_color = world_target_color(world_file, seed)
-        reuse = self._reusable and self._set(world_file, seed, target_color)
+        # The nodes are kept when the last run ended after its first frame: then the next
+        # run's first frame goes back in time for every layer, and each starts afresh by itself
+        reuse = bool(self.nodes) and self.sim.world.steps > 0 and self._set(world_file, seed, target_color)
         if not reuse:
             self.close()
             self._build(world_file, seed, target_color)
@@ -92,7 +91,6 @@ class Runner:
             while sim.sim.stepper.awaiting and time.perf_counter() < deadline:
                 self.executor.spin_once(timeout_sec=DRAIN_TAIL_S)
             self.executor.spin_until_future_complete(Future(), timeout_sec=DRAIN_TAIL_S)
-            self._reusable = sim.world.steps > 0
         except BaseException:
             self.close()
             raise
@@ -137,7 +135,6 @@ class Runner:
         if self.executor is not None and self.executor is not self._given:
             self.executor.shutdown()
         self.executor = self._given
-        self._reusable = False
 
 
 def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_BUDGET,

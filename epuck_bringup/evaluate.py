@@ -39,6 +39,7 @@ from pathlib import Path
 from arbiter_node.fusion import Fusion
 from epuck_common.ros_env import keep_dds_local, private_domain
 from safeio import atomic
+from seek_node.preprocess import DEFAULT_COLOR
 
 from .controllers import CONTROLLER_NAMES, make
 from .episode import DEFAULT_BUDGET, Outcome, run_fast, run_fast_robots
@@ -147,7 +148,7 @@ def run_episode(task: dict, runners=None) -> dict:
     (`runners`: the --ros runs' `inprocess.Runners`, whose nodes go on from one episode to
     the next; without it each --ros episode gets a system of its own)."""
     L, color = shortest_for(task["world"], task["seed"])
-    color = task.get("target_color") or color or "green"
+    color = task.get("target_color") or color or DEFAULT_COLOR
     arbiter = {"reflex": task["reflex"], "seek_weight": task["seek_weight"]}
     if task.get("ros"):
         from .inprocess import run_ros

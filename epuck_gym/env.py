@@ -35,7 +35,7 @@ from avoid_node.layer import FRONT
 from avoid_node.preprocess import binary_inputs as ir_inputs
 from epuck_common import epuck
 from epuck_sim_node.simulation import Simulation
-from seek_node.preprocess import binary_inputs as v_inputs, color_weights, parse_color
+from seek_node.preprocess import DEFAULT_COLOR, binary_inputs as v_inputs, color_weights, parse_color
 
 from .worlds import TRAINING_SEED, world_set
 
@@ -92,7 +92,7 @@ class EpuckSeekEnv(gym.Env):
             self.distance = DistanceField(world)
         else:
             self.distance = self.worlds.distance(k)
-        color = self.target_color or target_color(world.config, world.config.robots[0]) or "green"
+        color = self.target_color or target_color(world.config, world.config.robots[0]) or DEFAULT_COLOR
         self._weights = color_weights(parse_color(color))
         self.world_label = self.worlds.label(k)
         self.steps, self.collisions = 0, 0

@@ -15,6 +15,8 @@ k of `validation_families` from `world_seed + 1`.  Each scores
 
     spl_weight * SPL + success_weight * S - collision_penalty * collisions
         + progress_weight * (1 - d_end / d_start) - near_penalty * t_near
+        - anchor_penalty * D
+
 
 S = 1 when the target was reached, SPL = S * L / max(P, L) as `evaluate` measures it,
 d the shortest collision-free path from the robot to the target (start and end of the
@@ -23,12 +25,25 @@ IR sensor read nearer than `near_m` (the last centimetre before a contact; Flore
 Mondada's evolved avoidance penalised the strongest proximity reading in the same spirit).
 Off by default: measured on the avoidance case's training worlds, the episodes that come
 that near are the ones that collide, so it is no denser a signal than the collisions.
+
+D is how far the candidate's behaviour has moved from the anchor network's (`anchor_network`,
+by default the slot's shipped network, where `make evolve` starts): the mean over every
+input pattern the layer can see (its inputs are thresholded to 0 or 1: 2^6 patterns for
+the avoidance layer, 2^5 for seek) of the squared difference of the two networks' outputs.
+Why: a handful of patterns make up most frames (no obstacle seen: 58 % of the avoidance
+layer's; one side sensor: 24 %), the rest are the wall ends, corners and gaps of 0.1-1 %
+of the frames where the rare collisions and failures happen.  Episodes select a candidate's
+outputs on the common patterns and cannot see the rare ones, on which CMA-ES's steps then
+drift freely; the anchor keeps the start's behaviour where the episodes say nothing, so a
+change has to pay for itself in episodes.  0 (off) by default.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
 from functools import lru_cache
+
+import numpy as np
 
 from epuck_bringup.system import REFLEX, SEEK_WEIGHT
 from epuck_common.epuck import CONTROL_PERIOD as CONTROL_PERIOD_S
@@ -53,6 +68,8 @@ OPTIONS = {
     "progress_weight": 0.5,
     "near_penalty": 0.0,          # per second with some IR range below near_m
     "near_m": 0.01,
+    "anchor_penalty": 0.0,        # per unit of D, the mean squared output change from the anchor
+    "anchor_network": "",         # "": the slot's shipped network
 }
 
 
@@ -99,12 +116,15 @@ class ControllerFitness:
             return "budget_s: must be positive"
         if options["near_penalty"] < 0 or options["near_m"] <= 0:
             return "near_penalty: must not be negative, near_m positive"
+        if not 0.0 <= options["anchor_penalty"] <= 1e6:
+            return "anchor_penalty: must be a number in 0..1e6"
         unknown = [c for c in options["controllers"] if c not in CONTROLLERS]
         if unknown or len(set(options["controllers"])) != len(options["controllers"]):
             return f"controllers: expected distinct names from {', '.join(CONTROLLERS)}, got {options['controllers']}"
         if not 0.0 <= options["seek_weight"] <= 10.0:
             return "seek_weight: must be between 0 and 10"
-        for key, what in (("avoid_network", "avoidance"), ("seek_network", "seek"), ("wander_network", "wander")):
+        for key, what in (("avoid_network", "avoidance"), ("seek_network", "seek"), ("wander_network", "wander"),
+                          ("anchor_network", self.slot)):
             if options[key]:
                 try:
                     _network(options[key], what)
@@ -127,6 +147,7 @@ class ControllerFitness:
         from epuck_bringup.episode import run_fast
         from epuck_bringup.evaluate import spl
         from epuck_bringup.system import target_color
+        from seek_node.preprocess import DEFAULT_COLOR
 
         from ann_core.evolution import VALIDATION
         if episode >= VALIDATION:
@@ -135,7 +156,7 @@ class ControllerFitness:
         else:
             worlds = _worlds(tuple(options["families"]), int(options["world_seed"]), tuple(options["worlds"]))
         cfg = worlds.config(episode)
-        color = target_color(cfg, cfg.robots[0]) or "green"
+        color = target_color(cfg, cfg.robots[0]) or DEFAULT_COLOR
         # the full controller as the launcher runs it (with or without the reflex), its networks
         # the cached ones but the candidate's
         controller = AnnController(
@@ -157,7 +178,22 @@ class ControllerFitness:
                  + options["success_weight"] * s - options["collision_penalty"] * out.collisions
                  + options["progress_weight"] * max(-1.0, progress)
                  - options["near_penalty"] * near_s)
+        if options["anchor_penalty"] > 0:
+            score -= options["anchor_penalty"] * behaviour_change(net, _network(options["anchor_network"], self.slot))
         return score, len(out.trajectory) - 1
+
+
+def binary_patterns(n: int) -> np.ndarray:
+    """(2^n, n): every input a layer with n thresholded inputs can see."""
+    return ((np.arange(2 ** n)[:, None] >> np.arange(n)[::-1]) & 1).astype(float)
+
+
+def behaviour_change(net, anchor) -> float:
+    """D: the mean over every binary input pattern of the squared difference of the two
+    networks' outputs (summed over the outputs)."""
+    patterns = binary_patterns(net.input.size)
+    diff = np.array([net.run(p) - anchor.run(p) for p in patterns])     # (2^n, outputs)
+    return float((diff ** 2).sum(axis=1).mean())
 
 
 class NearWatch:

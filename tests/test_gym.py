@@ -17,7 +17,7 @@ from epuck_bringup.shortest_path import DistanceField, shortest_path_length
 from epuck_common import epuck
 from epuck_common.networks import packaged
 from epuck_gym.env import EpuckSeekEnv, Reward
-from epuck_gym.fitness import AVOID, OPTIONS
+from epuck_gym.fitness import AVOID, OPTIONS, SEEK, behaviour_change, binary_patterns
 from epuck_sim_node.world import World
 from epuck_sim_node.world_config import default_world_path
 from safeio.yamlfile import read_yaml
@@ -149,6 +149,40 @@ def test_an_episode_in_both_controllers_scores_their_mean_and_the_reflex_is_what
     assert any(n < scores[k, ("no-reflex",)][0] for k, n in enumerate(near))
 
 
+def test_the_behaviour_change_is_the_mean_squared_output_difference_over_every_binary_input():
+    assert binary_patterns(2).tolist() == [[0, 0], [0, 1], [1, 0], [1, 1]]
+    report = serialize.load(packaged("seek"))
+    assert behaviour_change(report, report) == 0.0
+    # the same network with every output shifted by 0.1 on one output: D = 0.1^2 on each pattern
+    shifted = serialize.load(packaged("seek"))
+
+    class Shifted:
+        input = shifted.input
+
+        def run(self, x):
+            return shifted.run(x) + np.array([0.1, 0.0])
+    assert behaviour_change(Shifted(), report) == pytest.approx(0.01)
+    # two outputs, each 0.1 and 0.2 off: 0.01 + 0.04 per pattern
+    Shifted.run = lambda self, x: shifted.run(x) + np.array([0.1, -0.2])
+    assert behaviour_change(Shifted(), report) == pytest.approx(0.05)
+
+
+def test_the_anchor_penalty_costs_each_episode_its_weight_times_the_behaviour_change():
+    """The shipped evolved seek network against the report's, on two short episodes: the
+    episodes themselves unchanged, the score lowered by exactly anchor_penalty x D."""
+    evolved = serialize.load("ann_core/networks/evolved/seek.net.yml")
+    d = behaviour_change(evolved, serialize.load(packaged("seek")))
+    assert d > 0
+    base = dict(OPTIONS, families=["open-2"], budget_s=10.0)
+    for k in range(2):
+        free, steps = SEEK(evolved, k, base)
+        anchored, steps_anchored = SEEK(evolved, k, dict(base, anchor_penalty=3.0))
+        assert steps_anchored == steps and anchored == pytest.approx(free - 3.0 * d)
+        # anchored to itself, nothing to pay
+        own = dict(base, anchor_penalty=3.0, anchor_network="ann_core/networks/evolved/seek.net.yml")
+        assert SEEK(evolved, k, own)[0] == pytest.approx(free)
+
+
 def evolution_case(tmp_path, options="{families: [open-2, facing-wall], budget_s: 20.0}"):
     case = tmp_path / "evolve.yml"
     case.write_text(textwrap.dedent(f"""
@@ -185,6 +219,8 @@ def test_a_few_generations_in_the_simulator_improve_a_fresh_network(tmp_path):
     ("{controllers: [full, sideways]}", "tasks.0.options.controllers", "full, no-reflex"),
     ("{controllers: [full, full]}", "tasks.0.options.controllers", "distinct"),
     ("{near_penalty: -1.0}", "tasks.0.options.near_penalty", "negative"),
+    ("{anchor_penalty: -1.0}", "tasks.0.options.anchor_penalty", "0..1e6"),
+    ("{anchor_network: /nonexistent.yml}", "tasks.0.options.anchor_network", "nonexistent"),
 ])
 def test_bad_fitness_options_are_one_line_naming_the_field(tmp_path, options, field, words):
     out = tmp_path / "never.yml"

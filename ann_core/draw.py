@@ -153,6 +153,29 @@ def error_curve(results, case, path: str | Path) -> Path:
     return atomic.write_bytes(path, buf.getvalue())
 
 
+def clip_outlying_means(ax, index, means, others) -> None:
+    """One generation whose candidates mostly failed (a mean of -3 among means of 1.5)
+    would squash every other line into a band: a mean far below the others (more than six
+    median absolute deviations under their median, and under every value of `others`, the
+    other lines) is left off the axis, an arrow at its lower edge with the value."""
+    import numpy as np
+    means = np.asarray(means, dtype=float)
+    med = float(np.median(means))
+    mad = float(np.median(np.abs(means - med))) or 1e-9
+    outlying = (means < med - 6 * mad) & (means < min(others))
+    if not outlying.any():
+        return
+    shown = list(others) + means[~outlying].tolist()
+    low, top = min(shown), max(shown)
+    floor = low - 0.12 * (top - low)
+    ax.set_ylim(bottom=floor, top=top + 0.05 * (top - low))
+    for i, mean, out in zip(index, means, outlying):
+        if out:
+            ax.annotate(f"mean {mean:.3g}", (i, floor), xytext=(0, 16), textcoords="offset points",
+                        ha="center", fontsize=7, color="tab:gray",
+                        arrowprops=dict(arrowstyle="->", color="tab:gray", lw=1))
+
+
 def fitness_curve(state, task, case, path: str | Path) -> Path:
     """An evolution's learning curve: each generation's best and mean fitness and the best
     so far, against generations (and the environment steps they took)."""
@@ -161,7 +184,7 @@ def fitness_curve(state, task, case, path: str | Path) -> Path:
     gens = state.generations
     evo = task.evolution
     pg = evo.method == "reinforce"
-    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    fig, ax = plt.subplots(figsize=(6.0, 3.8))
     if gens:
         g = [x.index for x in gens]
         ax.plot(g, [x.mean for x in gens], lw=1.2, color="tab:gray", marker=".",
@@ -169,8 +192,10 @@ def fitness_curve(state, task, case, path: str | Path) -> Path:
         ax.plot(g, [x.best for x in gens], lw=1.0, color="tab:blue", marker=".",
                 label="the updated weights, no noise" if pg else "generation best")
         start = [] if state.start is None else [(0, state.start)]
+        validated = gens[0].validation is not None      # then the network kept is chosen on validation
         ax.step([0] * len(start) + g, [s for _, s in start] + [x.best_so_far for x in gens], where="post",
-                lw=2.2, color="tab:green", alpha=0.8, label="best so far (the saved network)")
+                lw=2.2, color="tab:green", alpha=0.8,
+                label="best so far, training episodes" if validated else "best so far (the saved network)")
     if state.start is not None:
         ax.axhline(state.start, color="tab:red", ls="--", lw=1, label="the starting network (generation 0)")
     if gens and gens[0].validation is not None:
@@ -179,6 +204,11 @@ def fitness_curve(state, task, case, path: str | Path) -> Path:
                 label="the updated weights, validation episodes" if pg else "generation best, validation episodes")
         ax.step([0] + g, [state.start_validation] + [x.validation_kept for x in gens], where="post",
                 color="tab:purple", lw=1.8, label="the network kept, validation episodes")
+    if gens:
+        others = [x.best for x in gens] + [x.best_so_far for x in gens]
+        others += [v for x in gens for v in (x.validation, x.validation_kept) if v is not None]
+        others += [v for v in (state.start, state.start_validation) if v is not None]
+        clip_outlying_means(ax, [x.index for x in gens], [x.mean for x in gens], others)
     from matplotlib.ticker import MaxNLocator
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     if pg:
@@ -192,7 +222,7 @@ def fitness_curve(state, task, case, path: str | Path) -> Path:
     ax.set_title(f"{'training' if pg else 'evolving'} {Path(case.file).name} (script {case.script_name}), {how}",
                  fontsize=10)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))     # beside: no line hidden
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
     plt.close(fig)

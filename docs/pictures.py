@@ -168,8 +168,11 @@ def evolve_picture(file: Path) -> Path:
     import json
 
     from ann_core import serialize
+    from matplotlib.ticker import MaxNLocator
+
+    from ann_core.draw import clip_outlying_means
     folder = ROOT / "ann_core" / "networks" / "evolved"
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2), gridspec_kw={"width_ratios": [1, 1, 1.1]})
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8), gridspec_kw={"width_ratios": [1, 1, 1.1]})
     for ax, name, title in ((axes[0], "avoidance", "layer 1: avoidance (6-6-2)"), (axes[1], "seek", "layer 2: seek (5-5-2)")):
         evo = serialize.load(folder / f"{name}.net.yml").meta["evolution"]
         curve = evo["curve"]
@@ -184,11 +187,15 @@ def evolve_picture(file: Path) -> Path:
                     lw=2.2, label="validation worlds: the network kept (shipped)")
             ax.axhline(evo["start_validation"], color="tab:red", ls="--", lw=1,
                        label="validation worlds: the report's network")
+        clip_outlying_means(ax, g, [c[2] for c in curve], [c[1] for c in curve] + [evo["start_fitness"]] + (
+            [c[5] for c in curve] + [c[6] for c in curve] + [evo["start_validation"]]
+            if evo.get("validation_episodes") else []))
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_title(title, fontsize=10)
         ax.set_xlabel(f"generation ({evo['population']} candidates x {evo['episodes']} episodes)")
         ax.set_ylabel("fitness (mean score per episode)")
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=6, loc="lower right")
+        ax.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)     # below: no line hidden
     # {controller: {"report": row, "evolved": row}}: the launcher's controller and the same
     # without its reflex (there the collisions are the networks' own)
     table = json.loads((folder / "comparison.json").read_text())

@@ -232,3 +232,30 @@ def test_a_ctrl_c_dropped_where_it_came_stops_the_evolution_at_the_next_episode(
         with pytest.raises(KeyboardInterrupt):
             interrupt.check()
     assert signal.getsignal(signal.SIGINT) is before
+
+
+def test_a_generation_mean_far_below_the_rest_is_drawn_as_an_arrow_at_the_axis_edge():
+    """One generation of mostly failed candidates (mean -3) must not squash the curves of
+    the others (means about 1.5, best values about 1.8) into a band."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ann_core.draw import clip_outlying_means
+    means = [1.4, 1.6, 1.5, -3.0, 1.55, 1.45]
+    others = [1.8, 1.82, 1.79, 1.81, 1.83, 1.8, 1.67]
+    fig, ax = plt.subplots()
+    ax.plot(range(1, 7), means)
+    clip_outlying_means(ax, range(1, 7), means, others)
+    low, high = ax.get_ylim()
+    assert 1.3 < low < 1.4 and high > 1.83                  # every other value still on the axis
+    [arrow] = [t for t in ax.texts if t.get_text().startswith("mean")]
+    assert arrow.get_text() == "mean -3" and arrow.xy == (4, low)
+    # nothing outlying: the axis is left as matplotlib chose it
+    fig2, ax2 = plt.subplots()
+    ax2.plot(range(1, 6), [1.4, 1.6, 1.5, 1.3, 1.55])
+    before = ax2.get_ylim()
+    clip_outlying_means(ax2, range(1, 6), [1.4, 1.6, 1.5, 1.3, 1.55], others)
+    assert ax2.get_ylim() == before and not ax2.texts
+    plt.close(fig)
+    plt.close(fig2)

@@ -22,6 +22,8 @@ from test_controller_nodes import arbiter, first, ranges, repeat_until
 
 S = 1_000_000_000                       # ns per s
 ON = ReflexConfig(enabled=True)
+# the evolved networks of the first `make evolve` (the shipped ones have changed since)
+EVOLVED_2026_12_13 = Path(__file__).parent / "data" / "evolved_2026_12_13"
 
 
 def brute_force_gap(px: float, py: float, band: float, step: float = 1e-5) -> float:
@@ -209,17 +211,18 @@ def test_the_target_holds_back_the_caution_of_what_the_camera_sees_and_not_of_wh
 
 
 def test_the_reflex_keeps_a_robot_turning_to_the_target_off_the_corridor_end_beside_it(monkeypatch):
-    """The evolved networks turn towards a target past a corridor's end as soon as they
-    leave it; with the target filling the view, the caution of the wall end at 45 degrees
-    right was held back too, and the robot scraped it (hit wall4 at 6.66 s)."""
+    """The networks `make evolve` made on 2026-12-13 (kept in tests/data) turn towards a
+    target past a corridor's end as soon as they leave it; with the target filling the
+    view, the caution of the wall end at 45 degrees right was held back too, and the robot
+    scraped it (hit wall4 at 6.66 s)."""
     from avoid_node.layer import AvoidanceLayer
     from epuck_bringup import controllers
     from epuck_bringup.episode import run_fast
     from epuck_bringup.families import generate, to_yaml
-    from epuck_common.networks import packaged
 
     def episode():
-        nets = {"avoid_network": packaged("evolved/avoidance"), "seek_network": packaged("evolved/seek")}
+        nets = {"avoid_network": str(EVOLVED_2026_12_13 / "avoidance.net.yml"),
+                "seek_network": str(EVOLVED_2026_12_13 / "seek.net.yml")}
         with tempfile.TemporaryDirectory() as tmp:
             world = Path(tmp) / "corridor.yml"
             world.write_text(to_yaml(generate("corridor", 77, 6)))

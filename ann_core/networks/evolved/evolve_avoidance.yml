@@ -14,6 +14,8 @@ tasks:
       families: [open-10, behind, corridor, open-6, facing-wall, open-10, movable, colors, behind, open-2, open-10, corridor]
       world_seed: 1000
       budget_s: 60.0
+      anchor_penalty: 1.0           # the behaviour change from the start costs (epuck_gym/fitness.py): episodes
+                                    # cannot see the rare inputs, so a change has to pay for itself
       collision_penalty: 1.0
     generations: 20
     population: 10

@@ -17,7 +17,6 @@ k of `validation_families` from `world_seed + 1`.  Each scores
         + progress_weight * (1 - d_end / d_start) - near_penalty * t_near
         - anchor_penalty * D
 
-
 S = 1 when the target was reached, SPL = S * L / max(P, L) as `evaluate` measures it,
 d the shortest collision-free path from the robot to the target (start and end of the
 episode), so a failed episode still tells near from far; t_near the seconds in which some
@@ -179,7 +178,7 @@ class ControllerFitness:
                  + options["progress_weight"] * max(-1.0, progress)
                  - options["near_penalty"] * near_s)
         if options["anchor_penalty"] > 0:
-            score -= options["anchor_penalty"] * behaviour_change(net, _network(options["anchor_network"], self.slot))
+            score -= options["anchor_penalty"] * behaviour_change(net, _anchor_outputs(options["anchor_network"], self.slot))
         return score, len(out.trajectory) - 1
 
 
@@ -188,11 +187,23 @@ def binary_patterns(n: int) -> np.ndarray:
     return ((np.arange(2 ** n)[:, None] >> np.arange(n)[::-1]) & 1).astype(float)
 
 
+def pattern_outputs(net) -> np.ndarray:
+    """(2^n, outputs): the network's outputs on every binary input pattern, in
+    `binary_patterns` order."""
+    return np.array([net.run(p) for p in binary_patterns(net.input.size)])
+
+
+@lru_cache(maxsize=8)
+def _anchor_outputs(path: str, slot: str) -> np.ndarray:
+    return pattern_outputs(_network(path, slot))
+
+
 def behaviour_change(net, anchor) -> float:
     """D: the mean over every binary input pattern of the squared difference of the two
-    networks' outputs (summed over the outputs)."""
-    patterns = binary_patterns(net.input.size)
-    diff = np.array([net.run(p) - anchor.run(p) for p in patterns])     # (2^n, outputs)
+    networks' outputs (summed over the outputs); `anchor` a network or its
+    `pattern_outputs` (the anchor of a run is the same for every episode)."""
+    reference = anchor if isinstance(anchor, np.ndarray) else pattern_outputs(anchor)
+    diff = pattern_outputs(net) - reference                              # (2^n, outputs)
     return float((diff ** 2).sum(axis=1).mean())
 
 

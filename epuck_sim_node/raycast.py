@@ -63,8 +63,8 @@ class PolygonCaster:
         qxe = q[:, 0] * e[:, 1] - q[:, 1] * e[:, 0]                    # (E,)
         with np.errstate(divide="ignore", invalid="ignore"):           # rays parallel to an edge
             inv = 1.0 / denom
-        t = qxe * inv
-        u = qxr * inv
+            t = qxe * inv                                              # 0 * inf there: NaN, expected
+            u = qxr * inv
         # NaN (parallel) fails every comparison, so it is never a hit.
         t = np.where((t >= 0) & (u >= 0) & (u <= 1), t, np.inf)
         first = t.argmin(axis=1)

@@ -16,8 +16,7 @@ from .preprocess import (DEFAULT_COLOR, DEFAULT_THRESHOLD, SECTORS, binary_of, c
 class SeekLayer:
     def __init__(self, network: Ann, target_color: str = DEFAULT_COLOR, threshold: float = DEFAULT_THRESHOLD) -> None:
         self.net = network
-        self.target_color = target_color
-        self.weights = color_weights(parse_color(target_color))   # (3,): V = rgb . weights
+        self.set_target(target_color)         # self.weights (3,): V = rgb . weights
         self.threshold = threshold
 
     @classmethod

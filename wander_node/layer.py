@@ -57,8 +57,7 @@ class WanderLayer:
     def __init__(self, network: Ann, target_color: str = DEFAULT_COLOR, threshold: float = DEFAULT_THRESHOLD,
                  timing: WanderTiming = WanderTiming(), ir_threshold: float = IR_THRESHOLD) -> None:
         self.net = network
-        self.target_color = target_color
-        self.weights = color_weights(parse_color(target_color))
+        self.set_target(target_color)
         self.threshold = threshold
         self.ir_threshold = ir_threshold
         self.timing = timing

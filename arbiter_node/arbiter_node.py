@@ -9,10 +9,19 @@ joined while the system started up) reached fewer readers than there are now.  W
 frame comes again (the simulator resends a frame it has no answer for), its command is
 sent again; otherwise the first command of a run could be lost for good, and a lockstep
 simulator would wait for it until its timeout.
+
+The watchdog on sim time is checked at the clock's ticks (a callback on each forward jump
+of the node's clock, at most every `watchdog_period` s of it), not by a sim-time timer:
+sim time only moves at the ticks, so a timer fires at them too, and on the events executor
+a timer on the ROS clock costs some 10 % of a frame in one process even when it is not due
+(measured: 50.6 against 45.6x real time in one process, medians of five 200 s runs).  On
+wall time (use_sim_time false) it is an ordinary timer.
 """
 from __future__ import annotations
 
 from geometry_msgs.msg import Twist, TwistStamped
+from rclpy.clock import JumpThreshold
+from rclpy.duration import Duration
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
@@ -76,7 +85,8 @@ class ArbiterNode(Node):
                 spot=p.declare("reflex_spot", DEFAULTS.reflex.spot,
                                "while the direction is held, a command whose forward part is below this "
                                "share of its turn (a turn on the spot) turns the held way", low=0.0, high=10.0)))
-        watchdog = p.declare("watchdog_period", 0.05, "sim s between watchdog checks", above=0.0, high=10.0)
+        watchdog = p.declare("watchdog_period", 0.05, "s between watchdog checks (on sim time: at the /clock "
+                             "ticks, at most this often)", above=0.0, high=10.0)
         self.stamped = p.declare("cmd_vel_stamped", False,
                                  "publish geometry_msgs/TwistStamped (the Webots e-puck driver on Jazzy)")
         p.done()
@@ -96,7 +106,7 @@ class ArbiterNode(Node):
         raw_subscription(self, JointState, topics.SEEK_SUGGESTION, self._on_seek, qos.RELIABLE)
         if config.wander:
             raw_subscription(self, JointState, topics.WANDER_SUGGESTION, self._on_wander, qos.RELIABLE)
-        self.create_timer(watchdog, self._watchdog)
+        self._watch(watchdog)
         self.get_logger().info(f"wheel = (1 - I) A + {fusion.seek_weight:g} S"
                                f"{f' + {fusion.wander_weight:g} W' if config.wander else ''} + {fusion.bias:g} "
                                f"(output 1 -> left wheel), stop after {config.avoid_timeout:g} s without "
@@ -141,8 +151,25 @@ class ArbiterNode(Node):
             t = stamp_ns(msg.header.stamp)
             self._send(t, self.arbiter.wander(t, values))
 
-    def _watchdog(self) -> None:
-        now = self.get_clock().now().nanoseconds
+    def _watch(self, period: float) -> None:
+        """The watchdog checked every `period` s of the node's clock (use_sim_time read once)."""
+        if not self.get_parameter("use_sim_time").value:
+            self.create_timer(period, self._watchdog)
+            return
+        period_ns, checked = round(period * 1e9), [None]
+
+        def on_tick(jump) -> None:
+            now = self.get_clock().now().nanoseconds
+            if checked[0] is None or now - checked[0] >= period_ns or now < checked[0]:
+                checked[0] = now
+                self._watchdog(now)
+        # every forward jump of sim time (each /clock tick); the handle keeps the callback alive
+        self._on_tick = self.get_clock().create_jump_callback(
+            JumpThreshold(min_forward=Duration(nanoseconds=1), min_backward=None, on_clock_change=False),
+            post_callback=on_tick)
+
+    def _watchdog(self, now: int | None = None) -> None:
+        now = self.get_clock().now().nanoseconds if now is None else now
         if self.arbiter.watchdog(now):
             self._send(now, (0.0, 0.0), frame=False)
 

@@ -1,5 +1,6 @@
 """avoid_node, seek_node and arbiter_node in-process on the harness's executor."""
 import itertools
+import time
 import subprocess
 import sys
 from types import SimpleNamespace
@@ -285,6 +286,48 @@ def test_watchdog_stops_the_robot_and_resumes(add_node, wait_until, capfd):
     assert all(c.linear.x > 0.1 for c in cmds[n:])
     log = capfd.readouterr().err
     assert log.count("stopping the robot") == 1 and log.count("the avoidance layer is back") == 1
+
+
+def test_watchdog_on_sim_time_checks_at_the_ticks_at_most_every_watchdog_period(add_node, wait_until):
+    """/clock ticking every 1 ms of sim time with no avoidance layer: the stop comes after
+    avoid_timeout (0.5 s) and is repeated every watchdog_period (0.05 s) of sim time, not at
+    every tick."""
+    arbiter(add_node)
+    probe = add_node("probe")
+    clock = probe.create_publisher(Clock, "/clock", qos.CLOCK)
+    stops = []
+    probe.create_subscription(Twist, "cmd_vel", lambda m: stops.append(now[0]), qos.RELIABLE)
+    now = [0]
+
+    def tick() -> None:
+        now[0] += 1_000_000
+        clock.publish(Clock(clock=Time(sec=now[0] // 10**9, nanosec=now[0] % 10**9)))
+    wait_until(lambda: now[0] >= 1_000_000_000, timeout=30.0, action=tick)
+    wait_until(lambda: True)
+    assert stops and stops[0] > 0.5e9
+    assert 8 <= len(stops) <= 11, stops                       # (1.0 - 0.5) s / 0.05 s, not 500
+
+
+def test_watchdog_on_wall_time_is_a_timer(add_node, wait_until):
+    """use_sim_time false: the watchdog is an ordinary timer on wall time (no /clock at all):
+    the robot drives while avoidance suggestions come, and stops 0.2 s after the last."""
+    add_node(ArbiterNode, parameter_overrides=[Parameter("wander_layer", value=False),
+                                              Parameter("avoid_timeout", value=0.2)])
+    probe = add_node("probe")
+    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.RELIABLE)
+    cmds = []
+    probe.create_subscription(Twist, "cmd_vel", lambda m: cmds.append((time.monotonic(), m.linear.x)),
+                              qos.RELIABLE)
+    frame = itertools.count()
+    last = [0.0]
+
+    def suggest() -> None:
+        ns = next(frame) * 64_000_000
+        avoid.publish(suggestion.make(Time(sec=ns // 10**9, nanosec=ns % 10**9), 0.0, 0.0))
+        last[0] = time.monotonic()
+    wait_until(lambda: cmds and cmds[-1][1] > 0.1, timeout=10.0, action=suggest)
+    wait_until(lambda: cmds[-1][1] == 0.0, timeout=10.0)
+    assert cmds[-1][0] - last[0] > 0.2
 
 
 def test_arbiter_ignores_malformed_suggestions(add_node, spin_until):

@@ -42,7 +42,7 @@ def kind(request):
 
 
 def test_sim_time_timers_follow_the_published_clock(ros_context, kind):
-    """The arbiter's watchdog is a sim-time timer: with /clock advancing and no avoidance
+    """The arbiter's watchdog runs on sim time: with /clock advancing and no avoidance
     layer it must fire (and command a stop) after 0.5 s of sim time."""
     ex = make_executor(ros_context, kind)
     node = ArbiterNode(context=ros_context, parameter_overrides=[Parameter("use_sim_time", value=True)])

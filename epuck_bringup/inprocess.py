@@ -8,6 +8,11 @@ calls `sim/reset`: each run after the first sets the world, the seed and the tar
 as parameters (`ros2 param set` would do the same) and resets the simulator.  Building the
 five nodes costs more than a short episode (some 100-150 ms: their parameter services,
 publishers, subscriptions and executor); `run_ros` is one run on a system of its own.
+
+The nodes on sim time share one /clock subscription (`share_clock`): each would otherwise
+take every tick through a subscription of its own, four deliveries a frame of the same
+eight bytes (in one process about 4 % of the frame rate: 55.5 against 53.3x real time,
+medians of eight interleaved 200 s runs each on 2026-12-17).
 """
 from __future__ import annotations
 
@@ -24,6 +29,28 @@ from .system import REFLEX, SEEK_WEIGHT, SYSTEM, RunOptions
 DRAIN_S = 0.1
 DRAIN_TAIL_S = 0.002
 COLOR_NODES = ("seek_node", "wander_node")      # the nodes with a target_color parameter
+CLOCK_TOPIC = "/clock"
+
+
+def share_clock(nodes: list):
+    """One /clock subscription for the nodes of one process that run on sim time: each
+    node's own (its TimeSource's) is destroyed, and one TimeSource on the first of them
+    sets every node's clock.  The nodes keep `use_sim_time` true and their clocks read sim
+    time as before; each tick is delivered once instead of once per node.  Returns that
+    TimeSource (None when fewer than two nodes are on sim time); `detach_node()` it before
+    the nodes are destroyed."""
+    from rclpy.time_source import TimeSource
+    timed = [n for n in nodes if n.get_parameter("use_sim_time").value]
+    if len(timed) < 2:
+        return None
+    for node in timed:
+        for sub in list(node.subscriptions):
+            if sub.topic_name == CLOCK_TOPIC:
+                node.destroy_subscription(sub)
+    shared = TimeSource(node=timed[0])                 # subscribes /clock: use_sim_time is true
+    for node in timed:
+        shared.attach_clock(node.get_clock())
+    return shared
 
 
 def world_target_color(world_file: str | Path | None, seed: int) -> str | None:
@@ -45,6 +72,7 @@ class Runner:
         runner's own for each set of nodes."""
         self.context, self.reflex, self.seek_weight = context, reflex, seek_weight
         self.nodes: list = []            # SYSTEM in reverse: the simulator last
+        self._clock = None               # the nodes' one /clock subscription (share_clock)
         self._given = executor
         self.executor = executor
 
@@ -122,12 +150,17 @@ class Runner:
         # and then reaches every layer at once (built first, it would wait for its resend,
         # 0.2 s of wall time per episode).
         for spec in reversed(SYSTEM):
+            if spec is SYSTEM[0]:
+                self._clock = share_clock(self.nodes)     # before the simulator's first tick
             params = {**spec.parameters(run), **(spec.robot_params(target_color) if spec.per_robot else {})}
             overrides = [Parameter(k, value=v) for k, v in params.items()]
             self.nodes.append(spec.load()(context=self.context, parameter_overrides=overrides))
             self.executor.add_node(self.nodes[-1])
 
     def close(self) -> None:
+        if self._clock is not None:
+            self._clock.detach_node()
+            self._clock = None
         for node in reversed(self.nodes):
             self.executor.remove_node(node)
             node.destroy_node()

@@ -218,6 +218,16 @@ def _check_count(value: int, option: str) -> None:
         raise InputError(f"must be 0 or more, got {value}", file="command line", path=option)
 
 
+def portable(path: str | Path) -> str:
+    """A file's name for a network's meta: a file of this package as `ann_core/...` (the
+    same on every machine it is installed on), any other as it was given."""
+    package = Path(__file__).resolve().parent
+    try:
+        return str(Path("ann_core") / Path(path).resolve().relative_to(package))
+    except ValueError:
+        return str(path)
+
+
 def _options(pairs: list[str] | None) -> dict:
     """--option KEY=VALUE ..., each VALUE read as YAML (a number, a text, a list)."""
     import yaml
@@ -250,10 +260,10 @@ def cmd_train(args: argparse.Namespace) -> int:
     if resumed is not None:
         start = resumed
         print(f"resuming from {out}: {len(state.fitness)} generation(s) done, best fitness {state.best:.6g}")
-    meta = {"case": str(args.case), "script": case.script_name,
+    meta = {"case": portable(args.case), "script": case.script_name,
             "seed": start.meta.get("seed", 0) if start else args.seed}
     if start is not None and resumed is None:
-        meta["started_from"] = str(args.net)
+        meta["started_from"] = portable(args.net)
     elif resumed is not None and "started_from" in resumed.meta:
         meta["started_from"] = resumed.meta["started_from"]
     meta.update({f"{end}_names": list(names) for end, names in case.names.items()})

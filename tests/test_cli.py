@@ -26,6 +26,20 @@ def test_train_saves_prints_the_table_and_exits_0(tmp_path):
     assert "epoch" in r.stderr                                   # the progress bar
     net = serialize.load(out)
     assert net.meta["seed"] == 1 and net.meta["trained_epochs"] > 0
+    assert net.meta["case"] == "ann_core/cases/learn_xor.yml"   # a packaged case: the same name everywhere
+
+
+def test_a_network_names_its_case_and_start_portably(tmp_path):
+    """A file of the package is `ann_core/...` in a network's meta (the shipped evolved
+    networks name no machine's folders); any other file as it was given."""
+    from ann_core.cli import portable
+    assert portable(PKG / "networks" / "evolved" / "evolve_seek.yml") == "ann_core/networks/evolved/evolve_seek.yml"
+    assert portable(tmp_path / "mine.yml") == str(tmp_path / "mine.yml")
+    assert portable("cases/mine.yml") == "cases/mine.yml"
+    for name in ("avoidance", "seek"):
+        meta = serialize.load(PKG / "networks" / "evolved" / f"{name}.net.yml").meta
+        assert meta["case"] == f"ann_core/networks/evolved/evolve_{name}.yml"
+        assert meta["started_from"] == f"ann_core/networks/{name}.net.yml"
 
 
 def test_train_default_output_is_networks_folder_of_cwd(tmp_path):

@@ -1,10 +1,10 @@
 format: ann_core-network
 version: 1
 meta:
-  case: /work/main/ann_core/networks/evolved/evolve_avoidance.yml
+  case: ann_core/networks/evolved/evolve_avoidance.yml
   script: avoidance
   seed: 0
-  started_from: /work/main/ann_core/networks/avoidance.net.yml
+  started_from: ann_core/networks/avoidance.net.yml
   input_names: [ps5, ps6, ps7, ps0, ps1, ps2]
   output_names: [left wheel, right wheel]
   trained_epochs: 911

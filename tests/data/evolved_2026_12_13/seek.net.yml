@@ -1,10 +1,10 @@
 format: ann_core-network
 version: 1
 meta:
-  case: /work/main/ann_core/networks/evolved/evolve_seek.yml
+  case: ann_core/networks/evolved/evolve_seek.yml
   script: seek
   seed: 0
-  started_from: /work/main/ann_core/networks/seek.net.yml
+  started_from: ann_core/networks/seek.net.yml
   input_names: [V bin 1 (left), V bin 2, V bin 3, V bin 4, V bin 5 (right)]
   output_names: [left wheel, right wheel]
   trained_epochs: 1135

@@ -156,17 +156,18 @@ class ArbiterNode(Node):
         if not self.get_parameter("use_sim_time").value:
             self.create_timer(period, self._watchdog)
             return
-        period_ns, checked = round(period * 1e9), [None]
-
-        def on_tick(jump) -> None:
-            now = self.get_clock().now().nanoseconds
-            if checked[0] is None or now - checked[0] >= period_ns or now < checked[0]:
-                checked[0] = now
-                self._watchdog(now)
+        self._watch_period_ns, self._checked_ns = round(period * 1e9), None
         # every forward jump of sim time (each /clock tick); the handle keeps the callback alive
-        self._on_tick = self.get_clock().create_jump_callback(
+        self._tick_handle = self.get_clock().create_jump_callback(
             JumpThreshold(min_forward=Duration(nanoseconds=1), min_backward=None, on_clock_change=False),
-            post_callback=on_tick)
+            post_callback=self._on_tick)
+
+    def _on_tick(self, jump) -> None:
+        now = self.get_clock().now().nanoseconds
+        last = self._checked_ns
+        if last is None or now - last >= self._watch_period_ns or now < last:     # (now < last: a new run)
+            self._checked_ns = now
+            self._watchdog(now)
 
     def _watchdog(self, now: int | None = None) -> None:
         now = self.get_clock().now().nanoseconds if now is None else now

@@ -29,7 +29,6 @@ from .system import REFLEX, SEEK_WEIGHT, SYSTEM, RunOptions
 DRAIN_S = 0.1
 DRAIN_TAIL_S = 0.002
 COLOR_NODES = ("seek_node", "wander_node")      # the nodes with a target_color parameter
-CLOCK_TOPIC = "/clock"
 
 
 def share_clock(nodes: list):
@@ -40,12 +39,14 @@ def share_clock(nodes: list):
     TimeSource (None when fewer than two nodes are on sim time); `detach_node()` it before
     the nodes are destroyed."""
     from rclpy.time_source import TimeSource
+
+    from epuck_common.topics import CLOCK
     timed = [n for n in nodes if n.get_parameter("use_sim_time").value]
     if len(timed) < 2:
         return None
     for node in timed:
         for sub in list(node.subscriptions):
-            if sub.topic_name == CLOCK_TOPIC:
+            if sub.topic_name == CLOCK:
                 node.destroy_subscription(sub)
     shared = TimeSource(node=timed[0])                 # subscribes /clock: use_sim_time is true
     for node in timed:

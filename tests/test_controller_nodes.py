@@ -295,14 +295,14 @@ def test_watchdog_on_sim_time_checks_at_the_ticks_at_most_every_watchdog_period(
     arbiter(add_node)
     probe = add_node("probe")
     clock = probe.create_publisher(Clock, "/clock", qos.CLOCK)
-    stops = []
-    probe.create_subscription(Twist, "cmd_vel", lambda m: stops.append(now[0]), qos.RELIABLE)
-    now = [0]
+    sim = SimpleNamespace(now=0)                              # ns
+    stops = []                                                # sim time of each stop command
+    probe.create_subscription(Twist, "cmd_vel", lambda m: stops.append(sim.now), qos.RELIABLE)
 
     def tick() -> None:
-        now[0] += 1_000_000
-        clock.publish(Clock(clock=Time(sec=now[0] // 10**9, nanosec=now[0] % 10**9)))
-    wait_until(lambda: now[0] >= 1_000_000_000, timeout=30.0, action=tick)
+        sim.now += 1_000_000
+        clock.publish(Clock(clock=Time(sec=sim.now // 10**9, nanosec=sim.now % 10**9)))
+    wait_until(lambda: sim.now >= 1_000_000_000, timeout=30.0, action=tick)
     wait_until(lambda: True)
     assert stops and stops[0] > 0.5e9
     assert 8 <= len(stops) <= 11, stops                       # (1.0 - 0.5) s / 0.05 s, not 500
@@ -315,19 +315,19 @@ def test_watchdog_on_wall_time_is_a_timer(add_node, wait_until):
                                               Parameter("avoid_timeout", value=0.2)])
     probe = add_node("probe")
     avoid = probe.create_publisher(JointState, "avoid/wheels", qos.RELIABLE)
-    cmds = []
+    cmds = []                                                 # (wall time, linear.x) of each command
     probe.create_subscription(Twist, "cmd_vel", lambda m: cmds.append((time.monotonic(), m.linear.x)),
                               qos.RELIABLE)
-    frame = itertools.count()
-    last = [0.0]
+    sent = SimpleNamespace(frame=0, at=0.0)                   # the last suggestion: its frame, wall time
 
     def suggest() -> None:
-        ns = next(frame) * 64_000_000
+        sent.frame += 1
+        ns = sent.frame * 64_000_000
         avoid.publish(suggestion.make(Time(sec=ns // 10**9, nanosec=ns % 10**9), 0.0, 0.0))
-        last[0] = time.monotonic()
+        sent.at = time.monotonic()
     wait_until(lambda: cmds and cmds[-1][1] > 0.1, timeout=10.0, action=suggest)
     wait_until(lambda: cmds[-1][1] == 0.0, timeout=10.0)
-    assert cmds[-1][0] - last[0] > 0.2
+    assert cmds[-1][0] - sent.at > 0.2
 
 
 def test_arbiter_ignores_malformed_suggestions(add_node, spin_until):

@@ -170,7 +170,7 @@ def test_the_behaviour_change_is_the_mean_squared_output_difference_over_every_b
 def test_the_anchor_penalty_costs_each_episode_its_weight_times_the_behaviour_change():
     """The shipped evolved seek network against the report's, on two short episodes: the
     episodes themselves unchanged, the score lowered by exactly anchor_penalty x D."""
-    evolved = serialize.load("ann_core/networks/evolved/seek.net.yml")
+    evolved = serialize.load(packaged("evolved/seek"))
     d = behaviour_change(evolved, serialize.load(packaged("seek")))
     assert d > 0
     base = dict(OPTIONS, families=["open-2"], budget_s=10.0)
@@ -179,7 +179,7 @@ def test_the_anchor_penalty_costs_each_episode_its_weight_times_the_behaviour_ch
         anchored, steps_anchored = SEEK(evolved, k, dict(base, anchor_penalty=3.0))
         assert steps_anchored == steps and anchored == pytest.approx(free - 3.0 * d)
         # anchored to itself, nothing to pay
-        own = dict(base, anchor_penalty=3.0, anchor_network="ann_core/networks/evolved/seek.net.yml")
+        own = dict(base, anchor_penalty=3.0, anchor_network=packaged("evolved/seek"))
         assert SEEK(evolved, k, own)[0] == pytest.approx(free)
 
 

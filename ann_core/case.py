@@ -15,10 +15,11 @@
         population: 10
         episodes: 1               per candidate
         validation: 0             episodes that choose the network kept (0: the training fitness does)
+        resample: false           true: each generation's episodes are new ones (needs validation)
         sigma: 0.3
         seed: 0
       - mode: training-reinforce  the same from the policy gradient (ann_core/policy_gradient.py)
-        fitness, options, generations, episodes, validation, seed: as above
+        fitness, options, generations, episodes, validation, resample, seed: as above
         population: 4             rollouts of each episode per update (their mean: the baseline)
         sigma: 0.05               the policy's noise on each output
         learning_rate: 0.02       how far each update moves the weights
@@ -47,7 +48,8 @@ from safeio.yamlfile import Source, read_yaml
 MODES = ("training-backpropagation", "training-hebbian", "training-evolution", "training-reinforce", "testing")
 # the modes that learn from a fitness provider's reward, and their keys
 FROM_REWARD = {"training-evolution": "cma-es", "training-reinforce": "reinforce"}
-EVOLUTION_KEYS = ("fitness", "options", "generations", "population", "episodes", "validation", "sigma", "seed")
+EVOLUTION_KEYS = ("fitness", "options", "generations", "population", "episodes", "validation", "resample", "sigma",
+                  "seed")
 REINFORCE_KEYS = ("learning_rate", "noise")
 NOISE = ("always", "nonzero-input")     # training-reinforce: on which steps the policy explores
 # Bounds of one evolution task: candidates' episodes in all, and each count
@@ -67,6 +69,7 @@ class Evolution:
     sigma: float                        # CMA-ES's initial step, or the policy's output noise
     seed: int
     validation: int = 0                 # episodes each generation's best is validated on (0: none)
+    resample: bool = False              # each generation trains on new episodes (evolution.training_episodes)
     method: str = "cma-es"              # "cma-es" or "reinforce"
     learning_rate: float = 0.0          # reinforce: the length of each update, in weight units
     noise: str = "always"               # reinforce: explore on every step, or only where the input is not all zero
@@ -297,6 +300,10 @@ def _evolution_task(src: Source, path: str, body: Any, index: int, script: Scrip
                                                f"more than {MAX_EPISODES:,}")
     validation = F.positive_int(src, f"{path}.validation", body.get("validation", d["validation"]), minimum=0,
                                 maximum=MAX_EPISODES_PER_CANDIDATE)
+    resample = F.boolean(src, f"{path}.resample", body.get("resample", d["resample"]))
+    if resample and not validation:
+        raise src.error(f"{path}.resample", "needs validation episodes: with new training episodes in every "
+                                            "generation, the generations' fitnesses cannot choose the network kept")
     sigma = F.number(src, f"{path}.sigma", body.get("sigma", d["sigma"]), 1e3)
     if sigma <= 0:
         raise src.error(f"{path}.sigma", "must be positive")
@@ -329,7 +336,7 @@ def _evolution_task(src: Source, path: str, body: Any, index: int, script: Scrip
         if outputs is None:
             raise src.error(f"{path}.output", "fitness 'rows' scores the task's input and output rows: give both")
         options = {"input": inputs.tolist(), "output": outputs.tolist()}
-    evo = Evolution(fitness=name, options=options, sigma=sigma, seed=seed, validation=validation,
+    evo = Evolution(fitness=name, options=options, sigma=sigma, seed=seed, validation=validation, resample=resample,
                     method=FROM_REWARD[mode], learning_rate=learning_rate, noise=noise, **counts)
     return Task(index=index, mode=mode, epochs=counts["generations"], error_threshold=0.0,
                 inputs=inputs, outputs=outputs, labels=("",) * len(inputs), evolution=evo), script

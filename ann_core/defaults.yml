@@ -34,6 +34,7 @@ task:
   population: 10                # candidates per generation
   episodes: 1                   # episodes per candidate (the same ones for every candidate)
   validation: 0                 # other episodes that choose the network kept (0: the training fitness chooses)
+  resample: false               # true: every generation trains on episodes of its own (needs validation)
   sigma: 0.3                    # CMA-ES's initial step size, in weight units (training-reinforce: the policy's output noise)
   seed: 0                       # of the search (the network's own seed is train's --seed)
   # training-reinforce only (REINFORCE with a baseline; see ann_core/policy_gradient.py)

@@ -15,6 +15,14 @@ from VALIDATION, so a provider can draw them from elsewhere), and it replaces th
 only when it scores better there; the starting network is scored there too.  That is
 early stopping against overfitting the training episodes.
 
+With `resample: true` every generation is trained on episodes of its own (generation g on
+episodes gE .. gE + E - 1, E = `episodes`; the start, generation 0, on 0 .. E - 1), so a
+provider that draws a new world for each episode index shows the search E new worlds a
+generation instead of the same E again: the search then follows the mean over the worlds'
+distribution instead of fitting E of them, and the rare world that goes wrong turns up now
+and then.  Fitnesses of different generations are then on different episodes, so only the
+validation episodes (the same for every generation) choose the network kept.
+
 Resuming without pickles: CMA-ES is deterministic for its seed and the fitnesses it is told,
 so the saved network's meta keeps the starting genome and every generation's fitnesses, and
 a resumed run replays them (ask, tell) to the state it stopped in, without one episode.
@@ -64,6 +72,12 @@ def run_episode(job: tuple) -> tuple[float, int]:
     return score_and_steps(provider(name)(net, episode, options))
 
 
+def training_episodes(evo, g: int) -> range:
+    """The episodes generation g (0: the start) is trained on."""
+    first = g * evo.episodes if evo.resample else 0
+    return range(first, first + evo.episodes)
+
+
 # ---- the search ----------------------------------------------------------------------
 
 @dataclass
@@ -96,7 +110,7 @@ class EvolutionState:
         reinforce = ({"theta": self.theta, "learning_rate": evo.learning_rate, "noise": evo.noise}
                      if evo.method == "reinforce" else {})
         return {"task": task.index + 1, "method": evo.method, **reinforce, "fitness_provider": evo.fitness, "seed": evo.seed,
-                "population": evo.population, "episodes": evo.episodes, "sigma": evo.sigma,
+                "population": evo.population, "episodes": evo.episodes, "resample": evo.resample, "sigma": evo.sigma,
                 "generations_done": len(self.fitness), "generations": evo.generations,
                 "best_fitness": self.best, "env_steps": self.env_steps, "x0": list(self.x0),
                 "start_fitness": self.start, "validation_episodes": evo.validation,
@@ -111,11 +125,11 @@ class EvolutionState:
         evo = task.evolution
         checked = [("method", evo.method), ("fitness_provider", evo.fitness), ("seed", evo.seed),
                    ("population", evo.population), ("episodes", evo.episodes), ("sigma", evo.sigma),
-                   ("validation_episodes", evo.validation)]
+                   ("validation_episodes", evo.validation), ("resample", evo.resample)]
         if evo.method == "reinforce":
             checked += [("learning_rate", evo.learning_rate), ("noise", evo.noise)]
         for key, want in checked:
-            if meta.get(key, "cma-es" if key == "method" else None) != want:
+            if meta.get(key, {"method": "cma-es", "resample": False}.get(key)) != want:
                 raise ValueError(f"it was made with {key} {meta.get(key)!r}, the case says {want!r}")
         fitness = meta.get("fitness") or []
         if any(len(f) != evo.population for f in fitness):
@@ -160,7 +174,7 @@ def evolve(net: Ann, task: Task, backend, resume: EvolutionState | None = None,
         # Generation 0: the starting network on the same episodes, so that the network kept
         # is never worse than the one the run started from (CMA-ES samples around it only)
         tick = start_generation(0)
-        state.start, steps = score(state.x0, range(evo.episodes), tick)
+        state.start, steps = score(state.x0, training_episodes(evo, 0), tick)
         state.best = state.start
         state.env_steps += steps
         if validate:
@@ -195,7 +209,7 @@ def evolve(net: Ann, task: Task, backend, resume: EvolutionState | None = None,
     for g in range(len(state.fitness) + 1, evo.generations + 1):
         X = es.ask()
         tick = start_generation(g)
-        jobs = [(evo.fitness, evo.options, net.spec, x.tolist(), e) for x in X for e in range(evo.episodes)]
+        jobs = [(evo.fitness, evo.options, net.spec, x.tolist(), e) for x in X for e in training_episodes(evo, g)]
         results = backend.map(run_episode, jobs, tick)
         scores = np.array([s for s, _ in results]).reshape(evo.population, evo.episodes)
         fitness = scores.mean(axis=1).tolist()

@@ -107,14 +107,14 @@ def reinforce(net: Ann, task: Task, backend, state, score: Callable, validation_
     """The updates of a training-reinforce task, after generation 0 (evolution.evolve runs
     that and calls this): `net` is left as the network kept, `state` (EvolutionState) is
     extended in place, `score(theta, episodes, tick)` scores weights without noise."""
-    from .evolution import Generation, set_genome
+    from .evolution import Generation, set_genome, training_episodes
     evo = task.evolution
     validate = evo.validation > 0
     theta = np.asarray(state.theta if state.theta is not None else state.x0, dtype=float)
     for g in range(len(state.fitness) + 1, evo.generations + 1):
         tick = start_generation(g)
         jobs = [(evo.fitness, evo.options, net.spec, theta.tolist(), e, evo.sigma, (evo.seed, g, r, e), evo.noise)
-                for e in range(evo.episodes) for r in range(evo.population)]
+                for e in training_episodes(evo, g) for r in range(evo.population)]
         results = backend.map(run_rollout, jobs, tick)
         steps = sum(n for _, n, _ in results)
         grad = policy_gradient(results, evo.episodes, evo.population)
@@ -123,7 +123,7 @@ def reinforce(net: Ann, task: Task, backend, state, score: Callable, validation_
             theta = theta + evo.learning_rate * grad / norm
         # each rollout set's mean score (r-th rollout of every episode): the noisy policy's fitness
         noisy = np.array([s for s, _, _ in results]).reshape(evo.episodes, evo.population).mean(axis=0).tolist()
-        fitness, n = score(theta, range(evo.episodes), tick)
+        fitness, n = score(theta, training_episodes(evo, g), tick)
         steps += n
         v = None
         if validate:

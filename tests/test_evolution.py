@@ -146,6 +146,8 @@ def test_an_interrupted_run_keeps_its_best_network(tmp_path):
     ("fitness: rows\n    options: {speed: 3}", "tasks.0.options", "speed"),
     ("fitness: rows\n    generations: 100000\n    population: 10000", "tasks.0.generations", "episodes"),
     ("sigma: -1\n    fitness: rows", "tasks.0.sigma", "positive"),
+    ("fitness: rows\n    resample: true", "tasks.0.resample", "needs validation episodes"),
+    ("fitness: rows\n    validation: 2\n    resample: 1", "tasks.0.resample", "true or false"),
 ])
 def test_bad_evolution_tasks_are_one_line_naming_the_field(tmp_path, body, field, words):
     case = tmp_path / "bad.yml"
@@ -214,6 +216,51 @@ def test_with_validation_the_network_kept_is_the_best_on_the_validation_episodes
     resumed = evolve(net7, task, LocalBackend(1), resume=state7)
     assert resumed.fitness == state.fitness and resumed.validation == state.validation
     assert np.array_equal(genome(net7), genome(net))
+
+
+class Recorder:
+    """Every episode index it is asked for, in order; the score as Toy's training one."""
+    options: dict = {}
+
+    def __init__(self) -> None:
+        self.seen: list[int] = []
+
+    def __call__(self, net, episode, options):
+        self.seen.append(episode)
+        return -float(np.sum((genome(net) - 2.0) ** 2)), 1
+
+
+@pytest.mark.parametrize("resample", [False, True])
+def test_resampled_generations_train_on_episodes_of_their_own(tmp_path, monkeypatch, resample):
+    import dataclasses
+
+    from ann_core import fitness
+    from ann_core.evolution import VALIDATION, EvolutionState
+    recorder = Recorder()
+    monkeypatch.setitem(fitness.BUILTIN, "recorder", recorder)
+    fitness.provider.cache_clear()                  # looked up once per process: this test's recorder
+    case = tmp_path / "toy.yml"
+    case.write_text("script: learn_xor\ntasks:\n  - mode: training-evolution\n    fitness: recorder\n"
+                    f"    generations: 3\n    population: 4\n    episodes: 2\n    validation: 2\n"
+                    f"    resample: {'true' if resample else 'false'}\n    sigma: 0.3\n    input: ['0 0']\n")
+    c = load_case(case)
+    task = c.tasks[0]
+    assert task.evolution.resample is resample
+    state = evolve(generate(c.script, seed=0), task, LocalBackend(1))
+    training = [e for e in recorder.seen if e < VALIDATION]
+    # generation 0 (the start) once, then every candidate of generations 1-3 on the same two
+    if resample:
+        assert training == [0, 1] + [2, 3] * 4 + [4, 5] * 4 + [6, 7] * 4
+    else:
+        assert training == [0, 1] * 13
+    # validation: the same two episodes for the start and each generation's best
+    assert [e - VALIDATION for e in recorder.seen if e >= VALIDATION] == [0, 1] * 4
+    # the saved state says so, and a run of the other kind does not resume from it
+    meta = state.to_meta(task)
+    assert meta["resample"] is resample
+    other = dataclasses.replace(task, evolution=dataclasses.replace(task.evolution, resample=not resample))
+    with pytest.raises(ValueError, match="resample"):
+        EvolutionState.from_meta(meta, other)
 
 
 def test_a_ctrl_c_dropped_where_it_came_stops_the_evolution_at_the_next_episode():

@@ -8,7 +8,8 @@ seek networks in the simulator, then measure them against the report's networks.
 3. `evaluate` on eight held-out sets of family worlds (`--family all`, seeds
    HELD_OUT_SEEDS or `--held-out-seeds`, pooled: the training worlds come from seed 1000)
    of the full controller, with and without the reflex, with the report's networks and
-   with the evolved ones: OUT/comparison.json and a table.
+   with the evolved ones: OUT/comparison.json and a table, pooled and episode by episode
+   (epuck_bringup.compare: which differences are more than chance).
 
 Each step is `python -m ann_core train ...` as a user would type it (printed first), so
 `--backend ray [--address ...]`, `--workers` and `--resume` go straight to it.  OUT gets the
@@ -139,11 +140,13 @@ def compare(out: Path, episodes: int, seeds: int, workers: int | None,
     """The full controller, with and without the reflex, with the report's networks and with
     the evolved ones, on the same held-out worlds: each set of `world_seeds`, pooled (each
     row weighted by its episodes; the sets' own rows under `per_set`)."""
+    from epuck_bringup.compare import compare as paired, format_table, to_json
     from epuck_bringup.evaluate import main as evaluate_main
     common = ["--family", "all", "--episodes", str(episodes), "--seeds", str(seeds), "--controller", "ann"] + (
         ["--workers", str(workers)] if workers else [])
     keys = ("success_rate", "spl", "collisions_per_episode", "mean_time_with_failures_s")
     table: dict[str, dict] = {}
+    episodes_of: dict[tuple[str, str], list[dict]] = {}     # (controller, label) -> every episode's row
     for controller, switch in COMPARED.items():
         for label, nets in (("report", []), ("evolved", ["--avoid-network", str(out / "avoidance.net.yml"),
                                                          "--seek-network", str(out / "seek.net.yml")])):
@@ -156,17 +159,26 @@ def compare(out: Path, episodes: int, seeds: int, workers: int | None,
                 if code != 0:
                     return code
                 r = json.loads(path.read_text())
+                episodes_of.setdefault((controller, label), []).extend(r["results"])
                 per_set[str(world_seed)] = {k: r[k] for k in keys} | {"episodes": r["episodes"]}
             n = sum(r["episodes"] for r in per_set.values())
             pooled = {k: round(sum(r[k] * r["episodes"] for r in per_set.values()) / n, 4) for k in keys}
             table.setdefault(controller, {})[label] = pooled | {"episodes": n, "per_set": per_set}
+        # episode by episode (the same worlds and noise seeds): which differences are more than chance
+        table[controller]["paired"] = to_json(paired(episodes_of[(controller, "report")],
+                                                     episodes_of[(controller, "evolved")]))
     (out / "comparison.json").write_text(json.dumps(table, indent=2) + "\n")
     print(f"\n{'controller':<10} {'networks':<10} {'episodes':>8} {'success':>8} {'SPL':>6} {'coll/ep':>8} "
           f"{'time (fail=budget)':>19}")
     for controller, rows in table.items():
-        for label, r in rows.items():
+        for label in ("report", "evolved"):
+            r = rows[label]
             print(f"{controller:<10} {label:<10} {r['episodes']:>8} {r['success_rate']:>8.1%} {r['spl']:>6.3f} "
                   f"{r['collisions_per_episode']:>8.3f} {r['mean_time_with_failures_s']:>17.1f} s")
+    for controller in table:
+        print(f"\n{controller}, episode by episode (epuck_bringup.compare):")
+        print(format_table(paired(episodes_of[(controller, "report")], episodes_of[(controller, "evolved")]),
+                           ("report", "evolved")))
     print(f"{out / 'comparison.json'}")
     return 0
 

@@ -276,7 +276,11 @@ def test_make_evolves_driver_evolves_both_networks_and_compares_them(tmp_path):
     table = json.loads((out / "comparison.json").read_text())
     assert set(table) == {"full", "no-reflex"}          # the launcher's controller, and without its reflex
     for rows in table.values():
-        assert set(rows) == {"report", "evolved"} and rows["report"]["episodes"] == rows["evolved"]["episodes"] == 9
+        assert set(rows) == {"report", "evolved", "paired"}
+        assert rows["report"]["episodes"] == rows["evolved"]["episodes"] == rows["paired"]["episodes"] == 9
+        assert rows["paired"]["success"]["other"] == pytest.approx(rows["evolved"]["success_rate"], abs=1e-4)
+        assert rows["paired"]["spl"]["mean"] == pytest.approx(rows["evolved"]["spl"] - rows["report"]["spl"], abs=2e-4)
+    assert "episode by episode" in p.stdout and "McNemar" in p.stdout
 
 
 def test_a_family_named_twice_comes_up_twice_as_often_with_worlds_of_its_own():
@@ -329,7 +333,9 @@ def test_compare_pools_several_held_out_sets_weighted_by_their_episodes(tmp_path
     assert p.returncode == 0, p.stderr[-2000:]
     table = json.loads((out / "comparison.json").read_text())
     for controller, rows in table.items():
-        for label, row in rows.items():
+        assert rows["paired"]["episodes"] == 18 and rows["paired"]["unpaired"] == 0
+        for label in ("report", "evolved"):
+            row = rows[label]
             assert set(row["per_set"]) == {"0", "5"} and row["episodes"] == 18
             # the oracle: each set's own evaluate output, 9 episodes each
             sets = [json.loads((out / f"evaluate_{label}_{controller}_seed{s}.json").read_text()) for s in (0, 5)]

@@ -85,6 +85,15 @@ def _binomial_p(k: int, n: int) -> float:
     return float(stats.binomtest(k, n, 0.5).pvalue) if n else 1.0
 
 
+class PairingError(ValueError):
+    """The two runs cannot be paired; `side` is the one at fault ("baseline", "other" or
+    "both")."""
+
+    def __init__(self, message: str, side: str) -> None:
+        super().__init__(message)
+        self.side = side
+
+
 def key(row: dict) -> tuple:
     return row["world"], row["seed"], row.get("robot", "")
 
@@ -93,11 +102,13 @@ def compare(baseline: Sequence[dict], other: Sequence[dict]) -> Comparison:
     """The paired comparison of two lists of `evaluate` result rows."""
     a = {key(r): r for r in baseline}
     b = {key(r): r for r in other}
-    if len(a) != len(baseline) or len(b) != len(other):
-        raise ValueError("an episode (world, noise seed, robot) appears twice on one side")
+    for side, rows, by_key in (("baseline", baseline, a), ("other", other, b)):
+        if len(by_key) != len(rows):
+            raise PairingError("an episode (world, noise seed, robot) is there twice: pool runs of different "
+                               "worlds or seeds only", side)
     keys = [k for k in a if k in b]
     if not keys:
-        raise ValueError("no episode is on both sides: compare runs on the same worlds and noise seeds")
+        raise PairingError("no episode is on both sides: compare runs on the same worlds and noise seeds", "both")
     unpaired = len(a) + len(b) - 2 * len(keys)
     A, B = [a[k] for k in keys], [b[k] for k in keys]
     n = len(keys)
@@ -216,7 +227,7 @@ def to_json(c: Comparison) -> dict:
     return out
 
 
-def main(argv: list[str] | None = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m epuck_bringup.compare",
                                 description="Two evaluate --json runs on the same episodes, compared episode by "
                                             "episode: differences with 95 %% intervals and p values.")
@@ -226,7 +237,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--names", nargs=2, default=("baseline", "other"), metavar=("BASELINE", "OTHER"),
                    help="column names (default: baseline other)")
     p.add_argument("--json", help="also write the comparison here")
-    args = p.parse_args(argv)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
     try:
         if args.json:
             atomic.check_target(args.json, "--json")
@@ -234,8 +249,10 @@ def main(argv: list[str] | None = None) -> int:
         b = load_rows(args.other, "--other")
         try:
             c = compare(a, b)
-        except ValueError as err:
-            raise InputError(str(err), file=" ".join(args.other), path="--other") from None
+        except PairingError as err:
+            files = {"baseline": args.baseline, "other": args.other}.get(err.side, args.baseline + args.other)
+            raise InputError(str(err), file=" ".join(files),
+                             path={"baseline": "--baseline", "other": "--other"}.get(err.side, "")) from None
     except InputError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -106,8 +106,8 @@ def test_two_real_evaluate_runs_of_one_controller_show_no_difference(tmp_path):
         files.append(path)
     out = tmp_path / "paired.json"
     p = run_cli("--baseline", files[0], "--other", tmp_path, "--names", "first", "second", "--json", out)
-    # the folder holds both runs: the baseline's episodes are matched with their own copy in it
-    assert p.returncode == 2 and "twice" in p.stderr
+    # the folder holds both runs: every episode twice on that side
+    assert p.returncode == 2 and "--other: an episode" in p.stderr and "twice" in p.stderr
     p = run_cli("--baseline", files[0], "--other", files[1], "--names", "first", "second", "--json", out)
     assert p.returncode == 0, p.stderr
     doc = json.loads(out.read_text())

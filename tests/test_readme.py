@@ -264,6 +264,8 @@ def test_the_command_lines_the_readme_shows_are_the_parsers():
     assert documented_options("epuck_bringup.record") <= options(record_parser())
     assert documented_options("epuck_bringup.replay") <= options(replay_parser())
     assert documented_options("epuck_bringup.live_view") <= options(live_view_parser())
+    from epuck_bringup.compare import build_parser as compare_parser
+    assert documented_options("epuck_bringup.compare") <= options(compare_parser())
     ann_lines = [line for line in README.splitlines() if line.startswith(".venv/bin/python -m ann_core ")]
     commands = {line.split()[3] for line in ann_lines}
     assert commands == {"train", "test", "check", "show"}

@@ -205,8 +205,9 @@ def format_table(c: Comparison, names: tuple[str, str] = ("baseline", "other")) 
     def row(label: str, d: Difference, fmt: str, scale: float = 1.0) -> str:
         interval = (f"{d.mean * scale:+{fmt}} ({d.low * scale:+{fmt}} .. {d.high * scale:+{fmt}})"
                     if math.isfinite(d.low) else f"{d.mean * scale:+{fmt}}")
+        p = f"{d.p:.3f}" if d.p >= 0.001 else "<0.001"
         return (f"{label:<11} {d.baseline * scale:>{w}{fmt}} {d.other * scale:>{w}{fmt}}   {interval:<34} "
-                f"{d.p:>6.3f}  {d.verdict}")
+                f"{p:>6}  {d.verdict}")
 
     lines.append(row("success %", c.success, ".2f", 100.0))
     lines.append(row("SPL", c.spl, ".4f"))

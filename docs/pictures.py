@@ -172,7 +172,9 @@ def evolve_picture(file: Path) -> Path:
 
     from ann_core.draw import clip_outlying_means
     folder = ROOT / "ann_core" / "networks" / "evolved"
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8), gridspec_kw={"width_ratios": [1, 1, 1.1]})
+    fig = plt.figure(figsize=(15, 4.8))
+    grid = fig.add_gridspec(2, 3, width_ratios=[1, 1, 1.1])
+    axes = [fig.add_subplot(grid[:, 0]), fig.add_subplot(grid[:, 1])]
     for ax, name, title in ((axes[0], "avoidance", "layer 1: avoidance (6-6-2)"), (axes[1], "seek", "layer 2: seek (5-5-2)")):
         evo = serialize.load(folder / f"{name}.net.yml").meta["evolution"]
         curve = evo["curve"]
@@ -196,25 +198,38 @@ def evolve_picture(file: Path) -> Path:
         ax.set_ylabel("fitness (mean score per episode)")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)     # below: no line hidden
-    # {controller: {"report": row, "evolved": row}}: the launcher's controller and the same
-    # without its reflex (there the collisions are the networks' own)
+    # {controller: {"report": row, "evolved": row, "paired": epuck_bringup.compare's}}: the
+    # launcher's controller and the same without its reflex (there the collisions are the
+    # networks' own).  Drawn: the paired differences with their 95 % intervals, each measure
+    # in a unit where its difference reads as a number (rates of 99 % side by side as bars
+    # would show nothing)
     table = json.loads((folder / "comparison.json").read_text())
-    ax = axes[2]
-    metrics = [("success_rate", "success"), ("spl", "SPL"), ("collisions_per_episode", "collisions\n/ episode")]
-    groups = [(c, m, f"{label}\n{c}") for c in table for m, label in metrics]
-    width = 0.38
-    for k, (label, color) in enumerate((("report", "tab:red"), ("evolved", "tab:green"))):
-        values = [table[c][label][m] for c, m, _ in groups]
-        bars = ax.bar([i + (k - 0.5) * width for i in range(len(groups))], values, width, color=color,
-                      label=f"{label} networks")
-        for b, v in zip(bars, values):
-            ax.annotate(f"{v:.2f}", (b.get_x() + b.get_width() / 2, v), ha="center", va="bottom", fontsize=6)
-    ax.set_xticks(range(len(groups)), [g for _, _, g in groups], fontsize=7)
-    episodes = next(iter(table.values()))["report"]["episodes"]
-    ax.set_title(f"{episodes} held-out episodes, with the reflex and without", fontsize=10)
-    ax.set_ylim(0, 1.18)
-    ax.legend(fontsize=7, loc="upper center", ncol=2)
-    ax.grid(True, axis="y", alpha=0.3)
+    measures = [("success", "success, points", 100.0, +1), ("spl", "SPL x 100", 100.0, +1),
+                ("collisions", "collisions per\n100 episodes", 100.0, -1)]
+    titles = {"full": "the launcher's controller", "no-reflex": "without the reflex"}
+    for row, c in enumerate(table):          # one panel per controller: each its own scale
+        ax = fig.add_subplot(grid[row, 2])
+        paired = table[c]["paired"]
+        for i, (key, _, scale, better) in enumerate(measures):
+            d = paired[key]
+            shown = d["verdict"] != "no difference shown"
+            color = ("tab:green" if (d["mean"] > 0) == (better > 0) else "tab:red") if shown else "tab:gray"
+            x = d["mean"] * scale
+            ax.errorbar(x, i, xerr=[[x - d["low"] * scale], [d["high"] * scale - x]], fmt="o", color=color,
+                        capsize=3)
+            p = f"p = {d['p']:.2f}" if d["p"] >= 0.01 else f"p = {d['p']:.0e}"
+            ax.annotate(f"{x:+.2f}  ({p})", (d["high"] * scale, i), xytext=(4, 0), textcoords="offset points",
+                        va="center", fontsize=7, color=color)
+        ax.axvline(0, color="black", lw=0.8)
+        ax.set_yticks(range(len(measures)), [label for _, label, _, _ in measures], fontsize=7)
+        ax.set_ylim(len(measures) - 0.5, -0.5)
+        lo, hi = ax.get_xlim()
+        ax.set_xlim(lo, hi + 0.5 * (hi - lo))          # room for the numbers right of the intervals
+        ax.tick_params(axis="x", labelsize=7)
+        ax.grid(True, axis="x", alpha=0.3)
+        ax.set_title(f"evolved minus report: {titles.get(c, c)}", fontsize=9)
+    ax.set_xlabel(f"{paired['episodes']} paired held-out episodes each, 95 % intervals\n"
+                  "green: better, red: worse, grey: no difference shown", fontsize=7)
     fig.tight_layout()
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=100)

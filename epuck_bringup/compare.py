@@ -231,7 +231,7 @@ def to_json(c: Comparison) -> dict:
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m epuck_bringup.compare",
                                 description="Two evaluate --json runs on the same episodes, compared episode by "
-                                            "episode: differences with 95 %% intervals and p values.")
+                                            "episode: differences with 95 % intervals and p values.")
     p.add_argument("--baseline", nargs="+", required=True, metavar="JSON",
                    help="evaluate --json files (or folders of them) of the baseline, pooled")
     p.add_argument("--other", nargs="+", required=True, metavar="JSON", help="the same for the other")

@@ -146,8 +146,9 @@ def compare(out: Path, episodes: int, seeds: int, workers: int | None,
         ["--workers", str(workers)] if workers else [])
     keys = ("success_rate", "spl", "collisions_per_episode", "mean_time_with_failures_s")
     table: dict[str, dict] = {}
-    episodes_of: dict[tuple[str, str], list[dict]] = {}     # (controller, label) -> every episode's row
+    comparisons = {}                                        # controller -> epuck_bringup.compare.Comparison
     for controller, switch in COMPARED.items():
+        rows_of: dict[str, list[dict]] = {}                 # label -> every episode's row, all sets
         for label, nets in (("report", []), ("evolved", ["--avoid-network", str(out / "avoidance.net.yml"),
                                                          "--seek-network", str(out / "seek.net.yml")])):
             per_set = {}
@@ -159,14 +160,14 @@ def compare(out: Path, episodes: int, seeds: int, workers: int | None,
                 if code != 0:
                     return code
                 r = json.loads(path.read_text())
-                episodes_of.setdefault((controller, label), []).extend(r["results"])
+                rows_of.setdefault(label, []).extend(r["results"])
                 per_set[str(world_seed)] = {k: r[k] for k in keys} | {"episodes": r["episodes"]}
             n = sum(r["episodes"] for r in per_set.values())
             pooled = {k: round(sum(r[k] * r["episodes"] for r in per_set.values()) / n, 4) for k in keys}
             table.setdefault(controller, {})[label] = pooled | {"episodes": n, "per_set": per_set}
         # episode by episode (the same worlds and noise seeds): which differences are more than chance
-        table[controller]["paired"] = to_json(paired(episodes_of[(controller, "report")],
-                                                     episodes_of[(controller, "evolved")]))
+        comparisons[controller] = paired(rows_of["report"], rows_of["evolved"])
+        table[controller]["paired"] = to_json(comparisons[controller])
     (out / "comparison.json").write_text(json.dumps(table, indent=2) + "\n")
     print(f"\n{'controller':<10} {'networks':<10} {'episodes':>8} {'success':>8} {'SPL':>6} {'coll/ep':>8} "
           f"{'time (fail=budget)':>19}")
@@ -175,10 +176,9 @@ def compare(out: Path, episodes: int, seeds: int, workers: int | None,
             r = rows[label]
             print(f"{controller:<10} {label:<10} {r['episodes']:>8} {r['success_rate']:>8.1%} {r['spl']:>6.3f} "
                   f"{r['collisions_per_episode']:>8.3f} {r['mean_time_with_failures_s']:>17.1f} s")
-    for controller in table:
+    for controller, comparison in comparisons.items():
         print(f"\n{controller}, episode by episode (epuck_bringup.compare):")
-        print(format_table(paired(episodes_of[(controller, "report")], episodes_of[(controller, "evolved")]),
-                           ("report", "evolved")))
+        print(format_table(comparison, ("report", "evolved")))
     print(f"{out / 'comparison.json'}")
     return 0
 

@@ -117,7 +117,7 @@ def compare(baseline: Sequence[dict], other: Sequence[dict]) -> Comparison:
     reached_b = [bool(r["reached_target"]) for r in B]
     only_a = sum(x and not y for x, y in zip(reached_a, reached_b))
     only_b = sum(y and not x for x, y in zip(reached_a, reached_b))
-    mean, low, high, _ = _interval([float(y) - float(x) for x, y in zip(reached_a, reached_b)])
+    mean, low, high, _ = _interval([int(y) - int(x) for x, y in zip(reached_a, reached_b)])
     success = Difference(sum(reached_a) / n, sum(reached_b) / n, mean, low, high,
                          _binomial_p(only_b, only_a + only_b), "McNemar exact",
                          f"{only_a} reached by the baseline only, {only_b} by the other only")
@@ -126,13 +126,11 @@ def compare(baseline: Sequence[dict], other: Sequence[dict]) -> Comparison:
     spl = Difference(sum(r["spl"] for r in A) / n, sum(r["spl"] for r in B) / n, mean, low, high, p, "paired t")
 
     dc = [y["collisions"] - x["collisions"] for x, y in zip(A, B)]
-    more = sum(d > 0 for d in dc)
-    fewer = sum(d < 0 for d in dc)
-    mean, low, high, _ = _interval([float(d) for d in dc])
-    collisions = Difference(sum(r["collisions"] for r in A) / n, sum(r["collisions"] for r in B) / n, mean, low,
-                            high, _binomial_p(more, more + fewer), "sign test",
-                            f"{sum(r['collisions'] for r in A)} against {sum(r['collisions'] for r in B)}; "
-                            f"the other collided more in {more} episodes, less in {fewer}")
+    more, fewer = sum(d > 0 for d in dc), sum(d < 0 for d in dc)
+    total_a, total_b = sum(r["collisions"] for r in A), sum(r["collisions"] for r in B)
+    mean, low, high, _ = _interval(dc)
+    collisions = Difference(total_a / n, total_b / n, mean, low, high, _binomial_p(more, more + fewer), "sign test",
+                            f"{total_a} against {total_b}; the other collided more in {more} episodes, less in {fewer}")
 
     families: dict[str, dict] = {}
     for x, y in zip(A, B):

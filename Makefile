@@ -40,7 +40,7 @@ networks: $(VENV)/.installed
 # Every world family, 10 worlds each, 5 noise seeds per world: the full controller, its
 # ablations and the hand-written baseline; the README's per-family table.
 evaluate: $(VENV)/.installed
-	MPLBACKEND=Agg $(PY) -m epuck_bringup.evaluate --family all --episodes 10 --seeds 5 --seed 0 \
+	MPLBACKEND=Agg $(PY) -m epuck_eval.evaluate --family all --episodes 10 --seeds 5 --seed 0 \
 		--controller ann no-wander no-seek avoid-only braitenberg --json out/evaluate/families.json --plot out/evaluate/families.png
 
 # CMA-ES on the report's avoidance, then seek network, inside the full controller, on

@@ -40,9 +40,9 @@ from typing import Any
 import numpy as np
 
 from safeio import fields as F
-from .defaults import defaults
+from ann_core.defaults import defaults
 from safeio.errors import InputError
-from .script import ScriptSpec, parse_script, run_cost, with_input_size
+from ann_core.script import ScriptSpec, parse_script, run_cost, with_input_size
 from safeio.yamlfile import Source, read_yaml
 
 MODES = ("training-backpropagation", "training-hebbian", "training-evolution", "training-reinforce", "testing")
@@ -69,7 +69,7 @@ class Evolution:
     sigma: float                        # CMA-ES's initial step, or the policy's output noise
     seed: int
     validation: int = 0                 # episodes each generation's best is validated on (0: none)
-    resample: bool = False              # each generation trains on new episodes (evolution.training_episodes)
+    resample: bool = False              # each generation trains on new episodes (episodes.training_episodes)
     method: str = "cma-es"              # "cma-es" or "reinforce"
     learning_rate: float = 0.0          # reinforce: the length of each update, in weight units
     noise: str = "always"               # reinforce: explore on every step, or only where the input is not all zero
@@ -273,7 +273,7 @@ def parse_case(src: Source, script: ScriptSpec | None = None, options: dict | No
 
 def _evolution_task(src: Source, path: str, body: Any, index: int, script: ScriptSpec,
                     d: dict, overrides: dict, mode: str = "training-evolution") -> tuple[Task, ScriptSpec]:
-    from . import fitness as registry
+    from ann_core import fitness as registry
     for key in ("epochs", "error_threshold"):
         if key in body:
             raise src.error(f"{path}.{key}", f"mode {mode} has no '{key}' (generations, "

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from .activations import canonical
+from ann_core.activations import canonical
 
 # canonical activation name -> code in _f / _dfdz below
 CODES = {"linear": 0, "logistic": 1, "tanh": 2, "step": 3, "relu": 4}

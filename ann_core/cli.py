@@ -16,13 +16,13 @@ import numpy as np
 
 from safeio import atomic
 
-from . import serialize
-from .case import Case, load_case, parse_row
+from ann_core import serialize
+from ann_core.case import Case, load_case, parse_row
 from safeio.errors import InputError, check_each
-from .network import Ann, generate
-from .report import activations_text, testing_table, training_line, weights_text
-from .script import parse_script
-from .training import TaskResult, run_case
+from ann_core.network import Ann, generate
+from ann_core.report import activations_text, testing_table, training_line, weights_text
+from ann_core.script import parse_script
+from ann_core.training import TaskResult, run_case
 from safeio.yamlfile import Source, read_yaml
 
 
@@ -111,9 +111,9 @@ class Evolution:
         self.backend = None
 
     def __call__(self, net: Ann, task) -> TaskResult:
-        from . import backends
-        from .evolution import evolve
-        from .training import TaskResult
+        from ann_core import backends
+        from ann_core.evolution import evolve
+        from ann_core.training import TaskResult
         evo = task.evolution
         if self.backend is None:
             try:
@@ -151,7 +151,7 @@ class Evolution:
                 bar = None
             serialize.save(net, self.out, meta={**self.meta, "evolution": state.to_meta(task)})
             if self.args.plot:
-                from .draw import fitness_curve
+                from ann_core.draw import fitness_curve
                 fitness_curve(state, task, self.case, self.args.plot)
             if not self.args.quiet:
                 validated = (f"  validated {g.validation:.4f} (kept: {g.validation_kept:.4f})"
@@ -177,7 +177,7 @@ class Evolution:
 
 def _resume_state(case: Case, out: Path):
     """The saved network and evolution state to go on from (--resume)."""
-    from .evolution import EvolutionState
+    from ann_core.evolution import EvolutionState
     training = [t for t in case.tasks if t.training]
     if len(training) != 1 or training[0].evolution is None:
         raise InputError("--resume continues an evolution: the case must have one training task, of mode "
@@ -296,10 +296,10 @@ def cmd_train(args: argparse.Namespace) -> int:
     if args.plot:
         evolved = [r for r in results if r.evolution is not None]
         if evolved:
-            from .draw import fitness_curve
+            from ann_core.draw import fitness_curve
             print(f"learning curve: {fitness_curve(evolved[-1].evolution, evolved[-1].task, case, args.plot)}")
         else:
-            from .draw import error_curve
+            from ann_core.draw import error_curve
             print(f"error curve: {error_curve(results, case, args.plot)}")
     return code
 
@@ -361,13 +361,13 @@ def cmd_show(args: argparse.Namespace) -> int:
         net.run(np.zeros(net.input.size))
     print(activations_text(net))
     if args.png:
-        from .draw import draw
+        from ann_core.draw import draw
         print(f"picture: {draw(net, args.png, title=Path(args.net).name, activations=args.input is not None)}")
     return 0
 
 
 def cmd_fitnesses(args: argparse.Namespace) -> int:
-    from . import fitness
+    from ann_core import fitness
     for name in fitness.names():
         provider = fitness.resolve(name)
         summary = getattr(provider, "summary", None) or (type(provider).__doc__ or "").strip().split("\n\n")[0]

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import serialize
-from .cli import main as cli_main
-from .draw import draw
+from ann_core import serialize
+from ann_core.cli import main as cli_main
+from ann_core.draw import draw
 
 CASES = ("learn_xor", "avoidance", "seek", "wander")
 SAME_WITHIN = 1e-9           # weights this close to the shipped ones count as the same network

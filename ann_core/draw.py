@@ -19,7 +19,7 @@ matplotlib.use("Agg")  # headless: we only ever write files
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import FancyArrowPatch  # noqa: E402
 
-from .network import Ann  # noqa: E402
+from ann_core.network import Ann  # noqa: E402
 
 POS, NEG = "#1f5fbf", "#c0392b"
 

@@ -35,60 +35,11 @@ from typing import Callable
 
 import numpy as np
 
-from .case import Task
-from .fitness import provider, score_and_steps
-from .network import Ann
-
-
-def genome(net: Ann) -> np.ndarray:
-    """(arcs,) the plastic weights as one vector."""
-    parts = [link.W[link.arcs] for link in net.links.values() if link.spec.plastic]
-    return np.concatenate(parts) if parts else np.zeros(0)
-
-
-def set_genome(net: Ann, x: np.ndarray) -> None:
-    """Write a vector of `genome`'s layout back into the plastic links."""
-    i = 0
-    for link in net.links.values():
-        if link.spec.plastic:
-            n = int(link.arcs.sum())
-            link.W[link.arcs] = x[i:i + n]
-            i += n
-    if i != len(x):
-        raise ValueError(f"a genome of {len(x)} weights for a network with {i} plastic arcs")
-
-
-# ---- one episode, wherever it runs ---------------------------------------------------
-
-VALIDATION = 1_000_000          # validation episode k is episode VALIDATION + k
-
-
-def run_episode(job: tuple) -> tuple[float, int]:
-    """(fitness name, options, script, genome, episode) -> (score, steps).  A plain
-    function of plain data: it runs in a worker process or a Ray task as well as here."""
-    name, options, spec, x, episode = job
-    net = Ann(spec)
-    set_genome(net, np.asarray(x, dtype=float))
-    return score_and_steps(provider(name)(net, episode, options))
-
-
-def training_episodes(evo, g: int) -> range:
-    """The episodes generation g (0: the start) is trained on."""
-    first = g * evo.episodes if evo.resample else 0
-    return range(first, first + evo.episodes)
-
-
-# ---- the search ----------------------------------------------------------------------
-
-@dataclass
-class Generation:
-    index: int                  # 1-based
-    best: float                 # this generation's best fitness
-    mean: float
-    best_so_far: float          # training fitness of the network kept
-    env_steps: int              # in this generation
-    validation: float | None = None        # this generation's best on the validation episodes
-    validation_kept: float | None = None   # the network kept, on the validation episodes
+from ann_core.case import Task
+from ann_core.episodes import (Generation, Tick, genome, run_episode, score, set_genome, training_episodes,
+                               validation_episodes)
+from ann_core.network import Ann
+from ann_core.policy_gradient import reinforce
 
 
 @dataclass
@@ -151,8 +102,6 @@ class EvolutionState:
         return state
 
 
-Tick = Callable[[], None]
-
 
 def evolve(net: Ann, task: Task, backend, resume: EvolutionState | None = None,
            on_generation: Callable[[Ann, EvolutionState], None] = lambda net, state: None,
@@ -165,26 +114,24 @@ def evolve(net: Ann, task: Task, backend, resume: EvolutionState | None = None,
     state = resume or EvolutionState(x0=genome(net).tolist())
     validate = evo.validation > 0
 
-    def score(x, episodes: range, tick) -> tuple[float, int]:
-        results = backend.map(run_episode, [(evo.fitness, evo.options, net.spec, list(x), e) for e in episodes], tick)
-        return float(np.mean([s for s, _ in results])), sum(n for _, n in results)
+    def scored(x, episodes: range, tick) -> tuple[float, int]:
+        return score(evo, net.spec, backend, x, episodes, tick)
 
-    validation_episodes = range(VALIDATION, VALIDATION + evo.validation)
+    validation = validation_episodes(evo)
     if state.start is None:
         # Generation 0: the starting network on the same episodes, so that the network kept
         # is never worse than the one the run started from (CMA-ES samples around it only)
         tick = start_generation(0)
-        state.start, steps = score(state.x0, training_episodes(evo, 0), tick)
+        state.start, steps = scored(state.x0, training_episodes(evo, 0), tick)
         state.best = state.start
         state.env_steps += steps
         if validate:
-            state.start_validation, steps = score(state.x0, validation_episodes, tick)
+            state.start_validation, steps = scored(state.x0, validation, tick)
             state.best_validation = state.start_validation
             state.env_steps += steps
 
     if evo.method == "reinforce":
-        from .policy_gradient import reinforce
-        return reinforce(net, task, backend, state, score, validation_episodes, on_generation, start_generation)
+        return reinforce(net, task, backend, state, on_generation, start_generation)
 
     def better(fitness_k: float, validation_k: float | None, best: float, best_validation: float | None) -> bool:
         """Does this generation's best replace the network kept (fitness `best`, validated
@@ -218,7 +165,7 @@ def evolve(net: Ann, task: Task, backend, resume: EvolutionState | None = None,
         k = int(np.argmax(fitness))
         v = None
         if validate:
-            v, n = score(X[k].tolist(), validation_episodes, tick)
+            v, n = scored(X[k].tolist(), validation, tick)
             steps += n
             state.validation.append(v)
         if better(fitness[k], v, state.best, state.best_validation):

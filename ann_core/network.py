@@ -22,10 +22,10 @@ from typing import Callable
 
 import numpy as np
 
-from . import activations
-from .learning_rules import UNSUPERVISED
-from .script import LayerSpec, LinkSpec, ScriptSpec
-from .topology import arc_mask, initial_weights
+from ann_core import activations
+from ann_core.learning_rules import UNSUPERVISED
+from ann_core.script import LayerSpec, LinkSpec, ScriptSpec
+from ann_core.topology import arc_mask, initial_weights
 
 
 @dataclass(eq=False)  # identity semantics: layers key dicts on the hot path
@@ -233,7 +233,7 @@ class Ann:
     def _compile_chain(self):
         """The compiled epoch of this chain (chain_epoch.py), or False when a layer's
         activation has none (then train_epoch stays on numpy)."""
-        from .chain_epoch import CompiledEpoch         # numba: imported only to train
+        from ann_core.chain_epoch import CompiledEpoch         # numba: imported only to train
         links = [link for link, _, _ in reversed(self._chain)]
         return CompiledEpoch.of([self.input] + self._run_order, links) or False
 

@@ -43,9 +43,10 @@ from typing import Callable
 
 import numpy as np
 
-from .case import Task
-from .fitness import provider, score_and_steps
-from .network import Ann
+from ann_core.case import Task
+from ann_core.episodes import Generation, score, set_genome, training_episodes, validation_episodes
+from ann_core.fitness import provider, score_and_steps
+from ann_core.network import Ann
 
 def plastic_gradient(net: Ann, grads: dict[str, np.ndarray]) -> np.ndarray:
     """`Ann.gradients`' per-link arrays in the genome's layout (plastic arcs, link by link,
@@ -65,7 +66,6 @@ class GaussianPolicy(Ann):
 
     def __init__(self, spec, theta: np.ndarray, sigma: float, rng: np.random.Generator,
                  only_nonzero_input: bool = False) -> None:
-        from .evolution import set_genome
         super().__init__(spec)
         set_genome(self, theta)
         self.sigma, self.rng, self.only_nonzero_input = sigma, rng, only_nonzero_input
@@ -102,12 +102,10 @@ def policy_gradient(results: list[tuple[float, int, list[float]]], episodes: int
     return np.einsum("ep,epk->k", advantage, G) / (episodes * population)
 
 
-def reinforce(net: Ann, task: Task, backend, state, score: Callable, validation_episodes: range,
-              on_generation: Callable, start_generation: Callable):
+def reinforce(net: Ann, task: Task, backend, state, on_generation: Callable, start_generation: Callable):
     """The updates of a training-reinforce task, after generation 0 (evolution.evolve runs
     that and calls this): `net` is left as the network kept, `state` (EvolutionState) is
-    extended in place, `score(theta, episodes, tick)` scores weights without noise."""
-    from .evolution import Generation, set_genome, training_episodes
+    extended in place; the weights are scored without noise after each update."""
     evo = task.evolution
     validate = evo.validation > 0
     theta = np.asarray(state.theta if state.theta is not None else state.x0, dtype=float)
@@ -123,11 +121,11 @@ def reinforce(net: Ann, task: Task, backend, state, score: Callable, validation_
             theta = theta + evo.learning_rate * grad / norm
         # each rollout set's mean score (r-th rollout of every episode): the noisy policy's fitness
         noisy = np.array([s for s, _, _ in results]).reshape(evo.episodes, evo.population).mean(axis=0).tolist()
-        fitness, n = score(theta, training_episodes(evo, g), tick)
+        fitness, n = score(evo, net.spec, backend, theta, training_episodes(evo, g), tick)
         steps += n
         v = None
         if validate:
-            v, n = score(theta, validation_episodes, tick)
+            v, n = score(evo, net.spec, backend, theta, validation_episodes(evo), tick)
             steps += n
             state.validation.append(v)
         if (v > state.best_validation) if validate else (fitness > state.best):

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .network import Ann
-from .training import TaskResult
+from ann_core.network import Ann
+from ann_core.training import TaskResult
 
 
 def fmt_row(row: np.ndarray, digits: int = 3) -> str:

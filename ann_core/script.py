@@ -35,9 +35,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from . import activations
+from ann_core import activations
 from safeio import fields as F
-from .defaults import defaults
+from ann_core.defaults import defaults
 from safeio.errors import did_you_mean
 from safeio.yamlfile import Source
 

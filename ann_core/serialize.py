@@ -27,8 +27,8 @@ import yaml
 from safeio import atomic
 from safeio import fields as F
 from safeio.errors import InputError
-from .network import Ann
-from .script import parse_script
+from ann_core.network import Ann
+from ann_core.script import parse_script
 from safeio.yamlfile import read_yaml
 
 FORMAT = "ann_core-network"

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .script import LinkSpec
+from ann_core.script import LinkSpec
 
 
 def arc_mask(link: LinkSpec, n_pre: int, bias: bool, n_post: int) -> np.ndarray:

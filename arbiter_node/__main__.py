@@ -4,6 +4,6 @@ from epuck_common.node_main import quiet_start
 
 quiet_start()                # before the imports: a Ctrl-C during them exits quietly
 
-from .arbiter_node import main  # noqa: E402
+from arbiter_node.arbiter_node import main  # noqa: E402
 
 sys.exit(main())

@@ -32,9 +32,9 @@ from epuck_common.node_main import run_node
 from epuck_common.params import Params
 from epuck_common.wire import WireMessage
 
-from .arbiter import Arbiter, ArbiterConfig
-from .fusion import MAX_SEEK_WEIGHT, Fusion
-from .reflex import ReflexConfig
+from epuck_control.arbiter import Arbiter, ArbiterConfig
+from epuck_control.fusion import MAX_SEEK_WEIGHT, Fusion
+from epuck_control.reflex import ReflexConfig
 
 DEFAULTS = ArbiterConfig()
 

@@ -15,15 +15,15 @@ from sensor_msgs.msg import JointState
 from epuck_common import qos, suggestion, topics
 from epuck_common.cdr import raw_subscription
 from epuck_common.conversions import planar_pose
-from epuck_common.networks import packaged
+from epuck_control.networks import packaged
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
 from epuck_common.range_frame import RangeFrame
 from safeio.errors import InputError
 
-from .layer import INPUTS, AvoidanceLayer
-from .preprocess import DEFAULT_THRESHOLD
-from .sweep import Sweep
+from epuck_control.avoid import INPUTS, AvoidanceLayer
+from epuck_control.ir import DEFAULT_THRESHOLD
+from epuck_control.sweep import Sweep
 
 
 ODOM = "odom"                 # the frame's odometry pose, a part of the join beside the six ranges

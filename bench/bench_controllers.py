@@ -25,7 +25,7 @@ from arbiter_node.arbiter_node import ArbiterNode  # noqa: E402
 from avoid_node.avoid_node import AvoidNode  # noqa: E402
 from epuck_common import epuck, suggestion  # noqa: E402
 from epuck_common.cdr import reader  # noqa: E402
-from epuck_common.networks import packaged  # noqa: E402
+from epuck_control.networks import packaged  # noqa: E402
 from seek_node.seek_node import SeekNode  # noqa: E402
 
 import results  # noqa: E402

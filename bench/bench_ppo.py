@@ -46,15 +46,15 @@ class PolicyController:
     speeds out, as the environment gives and takes them."""
 
     def __init__(self, model, target_color: str) -> None:
-        from avoid_node.layer import FRONT
-        from seek_node.preprocess import color_weights, parse_color
+        from epuck_control.avoid import FRONT
+        from epuck_control.color import color_weights, parse_color
         self.model, self.front = model, FRONT
         self.weights = color_weights(parse_color(target_color))
 
     def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
-        from avoid_node.preprocess import binary_inputs as ir_inputs
+        from epuck_control.ir import binary_inputs as ir_inputs
         from epuck_common import epuck
-        from seek_node.preprocess import binary_inputs as v_inputs
+        from epuck_control.color import binary_inputs as v_inputs
         obs = np.concatenate([ir_inputs(np.asarray(ranges)[self.front]), v_inputs(rgb, self.weights)]).astype(np.float32)
         action, _ = self.model.predict(obs, deterministic=True)
         left, right = np.clip(action, -1.0, 1.0) * epuck.MAX_WHEEL_SPEED
@@ -88,8 +88,8 @@ def make_env():
 
 
 def measure(make_controller, worlds: list[tuple[str, int]], budget: float) -> dict:
-    from epuck_bringup.episode import run_fast
-    from epuck_bringup.evaluate import shortest_for, spl
+    from epuck_eval.episode import run_fast
+    from epuck_eval.evaluate import shortest_for, spl
     rows = []
     for world, seed in worlds:
         L, color = shortest_for(world, seed)
@@ -113,8 +113,8 @@ def main() -> int:
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
-    from epuck_bringup.controllers import AnnController
-    from epuck_bringup.families import FAMILIES, write_family
+    from epuck_eval.controllers import AnnController
+    from epuck_eval.families import FAMILIES, write_family
 
     torch.set_num_threads(1)
     steps = args.steps or evolution_steps()

@@ -171,9 +171,9 @@ def evaluation_speed(episodes: int = 8) -> tuple[float, float]:
     path first, not timed (imports, first-time set-up, the Runner's nodes)."""
     import tempfile
 
-    from epuck_bringup.controllers import AnnController
-    from epuck_bringup.episode import run_fast
-    from epuck_bringup.evaluate import episode_seed, shortest_for, write_worlds
+    from epuck_eval.controllers import AnnController
+    from epuck_eval.episode import run_fast
+    from epuck_eval.evaluate import episode_seed, shortest_for, write_worlds
     from epuck_bringup.inprocess import Runners
     with tempfile.TemporaryDirectory() as tmp:
         worlds = write_worlds(Path(tmp), 0, episodes + 1)

@@ -67,8 +67,8 @@ def live_view_picture(file: Path) -> Path:
     import numpy as np
     from matplotlib.patches import Circle, Polygon
 
-    from epuck_bringup.bag import typestore
-    from epuck_bringup.foxglove_client import FoxgloveClient
+    from epuck_tools.bag import typestore
+    from epuck_viz.foxglove_client import FoxgloveClient
     from epuck_common import tf_tree
     from epuck_common.ros_env import private_domain
 
@@ -198,7 +198,7 @@ def evolve_picture(file: Path) -> Path:
         ax.set_ylabel("fitness (mean score per episode)")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)     # below: no line hidden
-    # {controller: {"report": row, "evolved": row, "paired": epuck_bringup.compare's}}: the
+    # {controller: {"report": row, "evolved": row, "paired": epuck_eval.compare's}}: the
     # launcher's controller and the same without its reflex (there the collisions are the
     # networks' own).  Drawn: the paired differences with their 95 % intervals, each measure
     # in a unit where its difference reads as a number (rates of 99 % side by side as bars
@@ -244,11 +244,11 @@ def _side_by_side(family: str, family_seed: int, world: int, noise_seed: int,
     picture, side by side."""
     import tempfile
 
-    from epuck_bringup.controllers import make
-    from epuck_bringup.episode import Outcome, command_of
-    from epuck_bringup.families import write_family
-    from epuck_bringup.system import target_color
-    from epuck_bringup.trajectory_figure import draw
+    from epuck_eval.controllers import make
+    from epuck_eval.episode import Outcome, command_of
+    from epuck_eval.families import write_family
+    from epuck_eval.targets import target_color
+    from epuck_eval.figure import draw
     from epuck_sim_node.simulation import Simulation
 
     with tempfile.TemporaryDirectory() as tmp:

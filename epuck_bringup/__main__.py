@@ -1,5 +1,5 @@
 import sys
 
-from .launcher import main
+from epuck_bringup.launcher import main
 
 sys.exit(main())

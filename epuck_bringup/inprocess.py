@@ -20,8 +20,9 @@ import contextlib
 import time
 from pathlib import Path
 
-from .episode import DEFAULT_BUDGET, Outcome
-from .system import REFLEX, SEEK_WEIGHT, SYSTEM, RunOptions
+from epuck_eval.episode import DEFAULT_BUDGET, Outcome
+from epuck_bringup.system import SYSTEM, RunOptions
+from epuck_control.settings import REFLEX, SEEK_WEIGHT
 
 # After a run, with the simulator paused, the executor spins until the last frame's
 # command is in (at most DRAIN_S wall s), then DRAIN_TAIL_S more: every message of the run
@@ -59,7 +60,7 @@ def world_target_color(world_file: str | Path | None, seed: int) -> str | None:
     from epuck_sim_node.world import World
     from epuck_sim_node.world_config import load_world
 
-    from .system import target_color
+    from epuck_eval.targets import target_color
     config = World(load_world(world_file), seed=seed).config
     return target_color(config, config.robots[0])
 
@@ -130,7 +131,7 @@ class Runner:
         refuses one (a world with other robots than these nodes were built for)."""
         from rclpy.parameter import Parameter
 
-        from seek_node.preprocess import DEFAULT_COLOR
+        from epuck_control.color import DEFAULT_COLOR
         results = self.sim.set_parameters([Parameter("world", value=str(world_file or "")),
                                            Parameter("seed", value=int(seed))])
         for node in self.nodes:                     # no colour: the nodes' default, as built

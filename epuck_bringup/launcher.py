@@ -27,9 +27,11 @@ from epuck_common.node_main import EXECUTOR_ENV, EXECUTORS, executor_kind
 from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
 from safeio import atomic
 
-from arbiter_node.fusion import Fusion
+from epuck_control.fusion import Fusion
 
-from .system import REFLEX, SEEK_WEIGHT, SYSTEM, RunOptions, ros_args, seek_weight_problem
+from epuck_bringup.system import SYSTEM, RunOptions, ros_args
+
+from epuck_control.settings import REFLEX, SEEK_WEIGHT, seek_weight_problem
 
 RESPAWN_DELAY = 0.5          # wall s before a dead node is started again, doubled at each restart
 MAX_RESPAWNS = 5             # restarts of one node before the launcher gives up
@@ -100,7 +102,7 @@ class Child:
 def node_commands(args: argparse.Namespace, config) -> list[Child]:
     """One child per row of the system table, with this run's parameters; in a world with
     several robots, the controller rows once per robot, in its namespace."""
-    from .system import target_color
+    from epuck_eval.targets import target_color
     run = RunOptions(world=args.world, seed=args.seed, rtf=args.rtf, lockstep=args.lockstep,
                      free_run=args.free_run, cmd_vel_stamped=args.cmd_vel_stamped, reflex=args.reflex,
                      seek_weight=args.seek_weight, start_paused=True)
@@ -195,10 +197,10 @@ def write_report(folder: Path, outcomes: dict, world: str | None, seed: int) -> 
     from epuck_sim_node.world import World
     from epuck_sim_node.world_config import load_world
 
-    from .trajectory_figure import draw
+    from epuck_eval.figure import draw
 
-    from .evaluate import spl
-    from .shortest_path import shortest_path_length
+    from epuck_eval.evaluate import spl
+    from epuck_eval.shortest_path import shortest_path_length
 
     world_obj = World(load_world(world), seed=seed)       # the same layout the simulator built
 
@@ -307,7 +309,7 @@ def check_args(args: argparse.Namespace) -> str | None:
         if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
             return f"--report: cannot write in {folder}"
     if args.target_color:
-        from seek_node.preprocess import color_problem
+        from epuck_control.color import color_problem
         if color_problem(args.target_color):
             return f"--target-color: {color_problem(args.target_color)}"
     if args.nodes is not None:
@@ -325,14 +327,14 @@ def check_args(args: argparse.Namespace) -> str | None:
         if not 1 <= args.robots <= len(ROBOT_TARGETS):
             return f"--robots: 1..{len(ROBOT_TARGETS)} robots (one target colour each), got {args.robots}"
     if args.foxglove is not None:
-        from .live_view import check_port
+        from epuck_viz.live_view import check_port
         problem = check_port(args.foxglove)
         if problem:
             return problem
     if args.record:
         from safeio.errors import InputError
 
-        from .bag import check_new_bag
+        from epuck_tools.bag import check_new_bag
         try:
             check_new_bag(args.record, "--record")
         except InputError as err:
@@ -351,7 +353,7 @@ def check_args(args: argparse.Namespace) -> str | None:
         from epuck_sim_node.world import World
         from epuck_sim_node.world_config import load_world
         from safeio.errors import InputError
-        from .system import check_targets
+        from epuck_eval.targets import check_targets
         try:
             world = World(load_world(args.world), seed=args.seed)       # as the simulator will build it
             check_targets(args.world, world.config)
@@ -452,7 +454,7 @@ def generated_world(n: int, seed: int) -> Path:
 
 def start_recorder(args, executor):
     """The recorder of `--record`, in the launcher's process, on sim time."""
-    from .recorder import Recorder
+    from epuck_tools.recorder import Recorder
     recorder = Recorder(args.record, namespace=args.namespace or None)
     executor.add_node(recorder)
     return recorder
@@ -500,7 +502,7 @@ def main(argv: list[str] | None = None) -> int:
     from epuck_common import topics
     from epuck_common.node_main import make_executor
 
-    from .monitor import RunMonitor
+    from epuck_bringup.monitor import RunMonitor
 
     from epuck_sim_node.world import World
     from epuck_sim_node.world_config import load_world
@@ -517,7 +519,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.foxglove is not None:
         from safeio.errors import InputError
 
-        from .live_view import start
+        from epuck_viz.live_view import start
         try:
             view = start(args.world, args.seed, args.foxglove, args.foxglove_host, args.namespace)
         except InputError as err:

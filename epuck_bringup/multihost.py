@@ -25,7 +25,7 @@ from epuck_common.ros_env import fresh_domain
 
 SUBNET = "10.63.0"
 def _controllers() -> str:
-    from .system import SYSTEM
+    from epuck_bringup.system import SYSTEM
     return ",".join(spec.name for spec in SYSTEM if spec.per_robot)
 
 

@@ -32,7 +32,7 @@ DISCOVERY_TIMEOUT = 30.0     # wall s for the player and the controllers to find
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m epuck_bringup.replay", description=__doc__.splitlines()[0])
-    p.add_argument("bag", metavar="DIR", help="a rosbag2 folder recorded with --record or epuck_bringup.record")
+    p.add_argument("bag", metavar="DIR", help="a rosbag2 folder recorded with --record or epuck_tools.record")
     p.add_argument("--avoid-network", help="avoidance network file (default: the shipped one)")
     p.add_argument("--seek-network", help="seek network file (default: the shipped one)")
     p.add_argument("--params-file", help="ROS 2 parameter file for the controller nodes (keyed by node name)")
@@ -50,14 +50,14 @@ def check_args(args) -> None:
 
     if not (math.isfinite(args.tolerance) and args.tolerance >= 0):
         raise InputError(f"must be a number >= 0, got {args.tolerance}", file="--tolerance")
-    from avoid_node.layer import AvoidanceLayer
-    from seek_node.layer import SeekLayer
+    from epuck_control.avoid import AvoidanceLayer
+    from epuck_control.seek import SeekLayer
     if args.avoid_network is not None:
         AvoidanceLayer.from_file(args.avoid_network)     # raises InputError naming the file
     if args.seek_network is not None:
         SeekLayer.from_file(args.seek_network)
     if args.params_file:
-        from .launcher import check_params_file
+        from epuck_bringup.launcher import check_params_file
         problem = check_params_file(args.params_file)
         if problem:
             raise InputError(problem.split(": ", 1)[1] if ": " in problem else problem, file=args.params_file)
@@ -71,7 +71,7 @@ def node_parameters(args, stamped: bool) -> dict[str, dict]:
     """Parameters of each controller node: the params file, then this command's options."""
     from safeio.yamlfile import read_yaml
 
-    from .system import SYSTEM, RunOptions
+    from epuck_bringup.system import SYSTEM, RunOptions
     run = RunOptions(rtf=0.0, lockstep=True, cmd_vel_stamped=stamped)
     out = {spec.name: spec.parameters(run) for spec in SYSTEM if spec.sim_time}
     if args.params_file:
@@ -97,7 +97,7 @@ class Player:
 
         from epuck_common import qos, topics
 
-        from .topic_tap import message_class
+        from epuck_tools.topic_tap import message_class
         self.node, self.rec = node, recording
         self.stamped = recording.cmd_vel_type.endswith("TwistStamped")
         self.clock_pub = node.create_publisher(Clock, topics.CLOCK, qos.CLOCK)
@@ -132,7 +132,7 @@ def replay(recording, params: dict[str, dict], context, progress=None) -> dict[i
 
     from epuck_common.node_main import make_executor
 
-    from .system import SYSTEM
+    from epuck_bringup.system import SYSTEM
     ex = make_executor(context)
     nodes = []
     try:
@@ -215,7 +215,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     from safeio.errors import InputError
 
-    from . import playback
+    from epuck_tools import playback
     try:
         check_args(args)
         recording = playback.load(args.bag)

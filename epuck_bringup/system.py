@@ -10,24 +10,8 @@ import math
 from dataclasses import dataclass
 from typing import Any, Callable
 
-
-from avoid_node.sweep import REFLEX_MEMORY
-
-# The full controller as the launcher, the in-process runner and the evaluation run it (run
-# alone, each node keeps the report's rule): the arbiter's safety reflex, with a second of
-# the caution's memory, and the seek layer at weight 0.6 in the fusion (README, "The full
-# controller"); `--no-reflex --seek-weight 0.1` gives the report's fusion back.
-REFLEX = True
-SEEK_WEIGHT = 0.6
-
-
-def seek_weight_problem(weight: float) -> str | None:
-    """Why `weight` cannot be the arbiter's seek_weight, or None (launcher and evaluate)."""
-    from arbiter_node.fusion import MAX_SEEK_WEIGHT
-    if math.isfinite(weight) and 0.0 <= weight <= MAX_SEEK_WEIGHT:
-        return None
-    return f"must be a number in 0..{MAX_SEEK_WEIGHT:g} (the arbiter's seek_weight), got {weight}"
-
+from epuck_control.settings import REFLEX, SEEK_WEIGHT
+from epuck_control.sweep import REFLEX_MEMORY
 
 @dataclass(frozen=True)
 class RunOptions:
@@ -38,7 +22,7 @@ class RunOptions:
     lockstep: bool = False
     free_run: bool = False            # at rtf 0: do not wait for commands
     cmd_vel_stamped: bool = False
-    reflex: bool = REFLEX             # the arbiter's safety reflex (arbiter_node/reflex.py)
+    reflex: bool = REFLEX             # the arbiter's safety reflex (epuck_control/reflex.py)
     seek_weight: float = SEEK_WEIGHT  # the arbiter's seek_weight
     start_paused: bool = False        # the launcher starts the run once every node is up
     # Lockstep: wall s the simulator waits for a frame's answer.  Longer than the node's own
@@ -90,32 +74,6 @@ SYSTEM: tuple[NodeSpec, ...] = (
                           "seek_weight": float(run.seek_weight)},
              per_robot=True),
 )
-
-
-def target_color(config, robot) -> str | None:
-    """What a robot's seek node seeks: its target block's colour, by name if seek_node
-    knows the name, else as 'r,g,b'; None without a target."""
-    from epuck_sim_node.world_config import color_name
-    from seek_node.preprocess import TARGET_COLORS
-    block = config.block(robot.target) if robot.target else None
-    if block is None:
-        return None
-    name = color_name(block.color)
-    return name if name in TARGET_COLORS else ",".join(f"{c:g}" for c in block.color)
-
-
-def check_targets(path, config) -> None:
-    """InputError naming the world file when a robot's target block has a colour that the
-    seek layer cannot seek (black, white or grey: it needs channels it has and channels it
-    lacks; seek_node's own check)."""
-    from safeio.errors import InputError
-    from seek_node.preprocess import color_problem
-    for robot in config.robots:
-        color = target_color(config, robot)
-        problem = color_problem(color) if color else None
-        if problem:
-            raise InputError(f"{robot.target!r} is coloured {color}, which the seek layer cannot seek: {problem}",
-                             file=str(path), path="target")
 
 
 def yaml_value(value: Any) -> str:

@@ -9,7 +9,7 @@ import sys
 import threading
 from typing import Callable
 
-from .ros_env import DEFAULT_DOMAIN, keep_dds_local
+from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
 
 # rclpy's EventsExecutor (C++) hands a message to its callback in a fraction of the time
 # the Python SingleThreadedExecutor takes.  EPUCK_EXECUTOR=single switches back.

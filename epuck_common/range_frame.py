@@ -8,10 +8,10 @@ from typing import Any, Callable, Hashable
 import numpy as np
 from sensor_msgs.msg import Range
 
-from . import qos, topics
-from .cdr import raw_subscription
-from .conversions import stamp_ns
-from .stamp_join import StampJoin
+from epuck_common import qos, topics
+from epuck_common.cdr import raw_subscription
+from epuck_common.conversions import stamp_ns
+from epuck_common.stamp_join import StampJoin
 
 
 class RangeFrame:

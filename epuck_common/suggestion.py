@@ -10,7 +10,7 @@ The seek layer's suggestion carries a third named value, `avoidance_inhibition` 
 how much the avoidance layer is to be held back because what is near and ahead is the
 target itself (the arbiter's fusion rule).  A suggestion without it inhibits nothing.
 The avoidance layer's carries `caution` (0..1): how near the nearest obstacle in the
-robot's way is (avoid_node/sweep.py), for the arbiter's safety reflex, and
+robot's way is (epuck_control/sweep.py), for the arbiter's safety reflex, and
 `caution_out_of_view` (0..1), the same over what lies outside the camera's view, which the
 seek layer's inhibition does not hold back.  Without them, 0.
 """
@@ -20,7 +20,7 @@ import math
 
 from sensor_msgs.msg import JointState
 
-from .wire import WireMessage
+from epuck_common.wire import WireMessage
 
 WHEEL_NAMES = ("left_wheel_joint", "right_wheel_joint")
 INHIBITION = "avoidance_inhibition"

@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from . import epuck, frames
+from epuck_common import epuck, frames
 
 
 @dataclass(frozen=True)

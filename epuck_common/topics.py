@@ -3,7 +3,7 @@
 The names follow the e-puck drivers: `ps0`..`ps7`, `cmd_vel`, `odom`; the camera follows
 the real driver and image_transport (`camera/image_raw`, `camera/camera_info`).
 """
-from .epuck import IR_NAMES
+from epuck_common.epuck import IR_NAMES
 
 IR = {name: name for name in IR_NAMES}          # ps0 .. ps7, sensor_msgs/Range
 CAMERA_IMAGE = "camera/image_raw"               # sensor_msgs/Image, rgb8

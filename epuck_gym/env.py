@@ -31,13 +31,13 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from avoid_node.layer import FRONT
-from avoid_node.preprocess import binary_inputs as ir_inputs
+from epuck_control.avoid import FRONT
+from epuck_control.ir import binary_inputs as ir_inputs
 from epuck_common import epuck
 from epuck_sim_node.simulation import Simulation
-from seek_node.preprocess import DEFAULT_COLOR, binary_inputs as v_inputs, color_weights, parse_color
+from epuck_control.color import DEFAULT_COLOR, binary_inputs as v_inputs, color_weights, parse_color
 
-from .worlds import TRAINING_SEED, world_set
+from epuck_gym.worlds import TRAINING_SEED, world_set
 
 OBSERVATIONS = ("sensors", "report")
 
@@ -57,7 +57,7 @@ class EpuckSeekEnv(gym.Env):
                  world_seed: int = TRAINING_SEED, world_count: int = 50, budget_s: float = 60.0,
                  observation: str = "sensors", target_color: str | None = None, reward: Reward = Reward(),
                  render_mode: str | None = None) -> None:
-        from .worlds import check
+        from epuck_gym.worlds import check
         if observation not in OBSERVATIONS:
             raise ValueError(f"observation must be one of {', '.join(OBSERVATIONS)}, not {observation!r}")
         problem = check(tuple(families), ()) if families and not worlds else None
@@ -82,13 +82,13 @@ class EpuckSeekEnv(gym.Env):
     # ---- gymnasium API ---------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        from epuck_bringup.system import target_color
+        from epuck_eval.targets import target_color
         k = int((options or {}).get("world", self.np_random.integers(self.world_count)))
         cfg = self.worlds.config(k)
         self.sim = Simulation(cfg, seed=int(self.np_random.integers(2**31 - 1)))
         world = self.sim.world
         if cfg.random is not None and cfg.random.seed is None:      # the layout follows the noise seed
-            from epuck_bringup.shortest_path import DistanceField
+            from epuck_eval.shortest_path import DistanceField
             self.distance = DistanceField(world)
         else:
             self.distance = self.worlds.distance(k)

@@ -9,7 +9,7 @@ seek networks in the simulator, then measure them against the report's networks.
    HELD_OUT_SEEDS or `--held-out-seeds`, pooled: the training worlds come from seed 1000)
    of the full controller, with and without the reflex, with the report's networks and
    with the evolved ones: OUT/comparison.json and a table, pooled and episode by episode
-   (epuck_bringup.compare: which differences are more than chance).
+   (epuck_eval.compare: which differences are more than chance).
 
 Each step is `python -m ann_core train ...` as a user would type it (printed first), so
 `--backend ray [--address ...]`, `--workers` and `--resume` go straight to it.  OUT gets the
@@ -140,13 +140,13 @@ def compare(out: Path, episodes: int, seeds: int, workers: int | None,
     """The full controller, with and without the reflex, with the report's networks and with
     the evolved ones, on the same held-out worlds: each set of `world_seeds`, pooled (each
     row weighted by its episodes; the sets' own rows under `per_set`)."""
-    from epuck_bringup.compare import compare as paired, format_table, to_json
-    from epuck_bringup.evaluate import main as evaluate_main
+    from epuck_eval.compare import compare as paired, format_table, to_json
+    from epuck_eval.evaluate import main as evaluate_main
     common = ["--family", "all", "--episodes", str(episodes), "--seeds", str(seeds), "--controller", "ann"] + (
         ["--workers", str(workers)] if workers else [])
     keys = ("success_rate", "spl", "collisions_per_episode", "mean_time_with_failures_s")
     table: dict[str, dict] = {}
-    comparisons = {}                                        # controller -> epuck_bringup.compare.Comparison
+    comparisons = {}                                        # controller -> epuck_eval.compare.Comparison
     for controller, switch in COMPARED.items():
         rows_of: dict[str, list[dict]] = {}                 # label -> every episode's row, all sets
         for label, nets in (("report", []), ("evolved", ["--avoid-network", str(out / "avoidance.net.yml"),
@@ -155,7 +155,7 @@ def compare(out: Path, episodes: int, seeds: int, workers: int | None,
             for world_seed in world_seeds:
                 path = out / f"evaluate_{label}_{controller}_seed{world_seed}.json"
                 args = common + ["--seed", str(world_seed)] + switch + nets
-                print(f"$ python -m epuck_bringup.evaluate {' '.join(args)} --json {path}", flush=True)
+                print(f"$ python -m epuck_eval.evaluate {' '.join(args)} --json {path}", flush=True)
                 code = evaluate_main(args + ["--json", str(path)])
                 if code != 0:
                     return code
@@ -177,7 +177,7 @@ def compare(out: Path, episodes: int, seeds: int, workers: int | None,
             print(f"{controller:<10} {label:<10} {r['episodes']:>8} {r['success_rate']:>8.1%} {r['spl']:>6.3f} "
                   f"{r['collisions_per_episode']:>8.3f} {r['mean_time_with_failures_s']:>17.1f} s")
     for controller, comparison in comparisons.items():
-        print(f"\n{controller}, episode by episode (epuck_bringup.compare):")
+        print(f"\n{controller}, episode by episode (epuck_eval.compare):")
         print(format_table(comparison, ("report", "evolved")))
     print(f"{out / 'comparison.json'}")
     return 0

@@ -44,7 +44,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from epuck_bringup.system import REFLEX, SEEK_WEIGHT
+from epuck_control.settings import REFLEX, SEEK_WEIGHT
 from epuck_common.epuck import CONTROL_PERIOD as CONTROL_PERIOD_S
 
 OPTIONS = {
@@ -78,16 +78,16 @@ CONTROLLERS = {"full": REFLEX, "no-reflex": False}
 
 @lru_cache(maxsize=8)
 def _worlds(families: tuple, seed: int, files: tuple):
-    from .worlds import world_set
+    from epuck_gym.worlds import world_set
     return world_set(families if not files else None, seed, files or None)
 
 
 @lru_cache(maxsize=16)
 def _network(path: str, what: str):
-    from avoid_node.layer import INPUTS as AVOID_INPUTS
-    from epuck_common.networks import load_layer_network, packaged
-    from seek_node.preprocess import SECTORS
-    from wander_node.layer import INPUTS as WANDER_INPUTS
+    from epuck_control.avoid import INPUTS as AVOID_INPUTS
+    from epuck_control.networks import load_layer_network, packaged
+    from epuck_control.color import SECTORS
+    from epuck_control.wander import INPUTS as WANDER_INPUTS
     sizes = {"avoidance": (len(AVOID_INPUTS), 2), "seek": (SECTORS, 2), "wander": (len(WANDER_INPUTS), 2)}[what]
     return load_layer_network(path or packaged(what), *sizes, what)
 
@@ -104,7 +104,7 @@ class ControllerFitness:
                 f"episodes (epuck_gym/fitness.py)")
 
     def check(self, options: dict) -> str | None:
-        from .worlds import check
+        from epuck_gym.worlds import check
         problem = check(tuple(options["families"]), tuple(options["worlds"]))
         if problem:
             return f"{'worlds' if options['worlds'] else 'families'}: {problem}"
@@ -142,13 +142,13 @@ class ControllerFitness:
         return sum(score for score, _ in runs) / len(runs), sum(steps for _, steps in runs)
 
     def _run(self, net, episode: int, options: dict, reflex: bool) -> tuple[float, int]:
-        from epuck_bringup.controllers import AnnController
-        from epuck_bringup.episode import run_fast
-        from epuck_bringup.evaluate import spl
-        from epuck_bringup.system import target_color
-        from seek_node.preprocess import DEFAULT_COLOR
+        from epuck_eval.controllers import AnnController
+        from epuck_eval.episode import run_fast
+        from epuck_eval.evaluate import spl
+        from epuck_eval.targets import target_color
+        from epuck_control.color import DEFAULT_COLOR
 
-        from ann_core.evolution import VALIDATION
+        from ann_core.episodes import VALIDATION
         if episode >= VALIDATION:
             worlds = _worlds(tuple(options["validation_families"]), int(options["world_seed"]) + 1, ())
             episode -= VALIDATION

@@ -1,6 +1,6 @@
 """The worlds an environment or an evolution draws its episodes from (no ROS here).
 
-Either generated families (epuck_bringup.families, from `seed`) or world files (files,
+Either generated families (epuck_eval.families, from `seed`) or world files (files,
 folders, globs).  World k is of family `families[k mod F]`, so any count of episodes takes
 the families in turn; a family named twice in the list comes up twice as often, each
 time with a world of its own.  Worlds are built
@@ -51,13 +51,13 @@ class WorldSet:
         return f"{family}_{self.seed}_{i:03d}"
 
     def distance(self, k: int):
-        """World k's DistanceField (epuck_bringup.shortest_path)."""
+        """World k's DistanceField (epuck_eval.shortest_path)."""
         return _distance(self, k)
 
 
 def check(families=(), files=()) -> str | None:
     """What is wrong with a choice of worlds, or None."""
-    from epuck_bringup.families import FAMILIES
+    from epuck_eval.families import FAMILIES
     for name in families:
         if name not in FAMILIES:
             return f"unknown family '{name}' (one of {', '.join(FAMILIES)})"
@@ -69,9 +69,9 @@ def check(families=(), files=()) -> str | None:
 def world_set(families=None, seed: int = TRAINING_SEED, files=None) -> WorldSet:
     """A WorldSet from families or world files/folders/globs (InputError for bad files)."""
     if files:
-        from epuck_bringup.evaluate import world_paths
+        from epuck_eval.evaluate import world_paths
         paths = tuple(str(p) for p in world_paths(list(files)))
-        from epuck_bringup.system import check_targets
+        from epuck_eval.targets import check_targets
         for p in paths:                  # refuse a bad file now, with its one-line error
             check_targets(p, load_world(p))
         return WorldSet(families=(), seed=seed, files=paths)
@@ -82,7 +82,7 @@ def world_set(families=None, seed: int = TRAINING_SEED, files=None) -> WorldSet:
 def _config(ws: WorldSet, k: int) -> WorldConfig:
     if ws.files:
         return load_world(ws.files[k % len(ws.files)])
-    from epuck_bringup.families import generate, to_yaml
+    from epuck_eval.families import generate, to_yaml
     from safeio.yamlfile import parse_yaml
     family, i = ws.family_world(k)
     return parse_world(parse_yaml(to_yaml(generate(family, ws.seed, i)), ws.label(k) + ".yml"))
@@ -90,5 +90,5 @@ def _config(ws: WorldSet, k: int) -> WorldConfig:
 
 @lru_cache(maxsize=256)
 def _distance(ws: WorldSet, k: int):
-    from epuck_bringup.shortest_path import DistanceField
+    from epuck_eval.shortest_path import DistanceField
     return DistanceField(World(_config(ws, k), seed=0))

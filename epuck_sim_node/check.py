@@ -9,8 +9,8 @@ import sys
 
 from safeio.errors import check_each
 
-from .world import World
-from .world_config import load_world
+from epuck_sim_node.world import World
+from epuck_sim_node.world_config import load_world
 
 
 def describe(path: str) -> str:

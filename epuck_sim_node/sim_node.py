@@ -28,11 +28,11 @@ from epuck_common.params import Params
 from epuck_common.wire import WireMessage, shared_slot
 from safeio.errors import InputError
 
-from . import topdown
-from .simulation import Simulation
-from .stepper import Action, StepperConfig
-from .world import MAX_SEED, SimSettings, World
-from .world_config import load_world
+from epuck_sim_node import topdown
+from epuck_sim_node.simulation import Simulation
+from epuck_sim_node.stepper import Action, StepperConfig
+from epuck_sim_node.world import MAX_SEED, SimSettings, World
+from epuck_sim_node.world_config import load_world
 
 
 # Lockstep: wall seconds before an unanswered frame is sent again.

@@ -18,9 +18,9 @@ import numpy as np
 
 from epuck_common import epuck
 
-from .stepper import Steppers, StepperConfig
-from .world import IrReading, SimSettings, World
-from .world_config import WorldConfig
+from epuck_sim_node.stepper import Steppers, StepperConfig
+from epuck_sim_node.world import IrReading, SimSettings, World
+from epuck_sim_node.world_config import WorldConfig
 
 
 @dataclass(frozen=True)

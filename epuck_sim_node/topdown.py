@@ -11,7 +11,7 @@ import numpy as np
 
 from epuck_common import epuck
 
-from .world import World
+from epuck_sim_node.world import World
 
 ROBOT_COLOR = np.array([0.25, 0.25, 0.3])
 TRAIL_COLOR = np.array([0.85, 0.2, 0.6])

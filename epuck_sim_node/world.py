@@ -21,9 +21,9 @@ import pymunk
 
 from epuck_common import epuck
 
-from .camera import CameraModel
-from .raycast import PolygonCaster
-from .world_config import Block, WorldConfig, with_seed_layout
+from epuck_sim_node.camera import CameraModel
+from epuck_sim_node.raycast import PolygonCaster
+from epuck_sim_node.world_config import Block, WorldConfig, with_seed_layout
 
 # Collision types.  Each robot has a filter category bit of its own, so that its rays see
 # everything but its own body (other robots included).

@@ -5,6 +5,6 @@
 line naming the file, the field and the line), and `atomic` writes outputs so that no
 half-written file is ever left behind.  Both `ann_core` and the simulator build on it.
 """
-from .errors import InputError
+from safeio.errors import InputError
 
 __all__ = ["InputError"]

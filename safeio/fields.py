@@ -8,8 +8,8 @@ from __future__ import annotations
 import math
 from typing import Any, Iterable, Mapping
 
-from .errors import did_you_mean
-from .yamlfile import Source
+from safeio.errors import did_you_mean
+from safeio.yamlfile import Source
 
 
 def mapping(src: Source, path: str, value: Any) -> Mapping[str, Any]:

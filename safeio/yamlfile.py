@@ -19,7 +19,7 @@ from typing import Any
 
 import yaml
 
-from .errors import InputError
+from safeio.errors import InputError
 
 MAX_FILE_BYTES = 4 * 1024 * 1024     # a file larger than this is not read
 MAX_DEPTH = 64                       # nesting of mappings and sequences

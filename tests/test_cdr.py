@@ -12,9 +12,9 @@ from nav_msgs.msg import Odometry
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import Image, JointState, Range
 
-from arbiter_node.fusion import Fusion
+from epuck_control.fusion import Fusion
 from avoid_node.avoid_node import AvoidNode
-from avoid_node.layer import INPUTS
+from epuck_control.avoid import INPUTS
 from epuck_common import qos, suggestion, topics
 from epuck_common.cdr import Reader, type_name
 from epuck_common.conversions import stamp
@@ -111,7 +111,7 @@ def test_the_arbiter_given_undecodable_bytes_warns_and_fuses_the_next_pair(add_n
 
 
 def test_an_image_read_raw_is_the_same_array():
-    from seek_node.preprocess import image_rgb
+    from epuck_control.color import image_rgb
     img = Image(height=2, width=3, encoding="bgr8", step=9, data=bytes(range(18)))
     ours = image_rgb(Reader(Image)(serialize_message(img)), lambda why: pytest.fail(why))
     np.testing.assert_array_equal(ours, image_rgb(img, lambda why: pytest.fail(why)))

@@ -1,4 +1,4 @@
-"""epuck_bringup.compare: two evaluate runs compared episode by episode (no ROS)."""
+"""epuck_eval.compare: two evaluate runs compared episode by episode (no ROS)."""
 import json
 import math
 import os
@@ -9,7 +9,7 @@ import sys
 import pytest
 from scipy import stats
 
-from epuck_bringup.compare import compare, format_table, main
+from epuck_eval.compare import compare, format_table, main
 
 
 def rows(reached, spl, collisions, family="open-6", worlds=None):
@@ -66,7 +66,7 @@ def test_runs_without_common_episodes_or_with_an_episode_twice_are_refused():
 
 
 def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "epuck_bringup.compare", *map(str, args)], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "epuck_eval.compare", *map(str, args)], capture_output=True,
                           text=True, timeout=120)
 
 
@@ -99,7 +99,7 @@ def test_two_real_evaluate_runs_of_one_controller_show_no_difference(tmp_path):
     files = []
     for name in ("a", "b"):
         path = tmp_path / f"{name}.json"
-        p = subprocess.run([sys.executable, "-m", "epuck_bringup.evaluate", "--family", "open-2", "--family", "open-6",
+        p = subprocess.run([sys.executable, "-m", "epuck_eval.evaluate", "--family", "open-2", "--family", "open-6",
                             "--episodes", "2", "--seeds", "1", "--seed", "3", "--workers", "1", "--json", str(path)],
                            capture_output=True, text=True, timeout=300, env=env)
         assert p.returncode == 0, p.stderr[-2000:]

@@ -6,11 +6,11 @@ import pytest
 
 from ann_core import serialize
 from ann_core.case import load_case
-from arbiter_node.fusion import Fusion
-from avoid_node.preprocess import binary_inputs as ir_inputs
+from epuck_control.fusion import Fusion
+from epuck_control.ir import binary_inputs as ir_inputs
 from epuck_common import epuck, suggestion
-from epuck_common.networks import packaged
-from seek_node.preprocess import (ImageError, binary_inputs as image_inputs, color_weights, parse_color,
+from epuck_control.networks import packaged
+from epuck_control.color import (ImageError, binary_inputs as image_inputs, color_weights, parse_color,
                                   sector_values, to_rgb)
 
 PKG = Path(__file__).resolve().parents[1] / "ann_core"
@@ -105,7 +105,7 @@ def test_colour_weights_generalise_the_reports_formula():
 
 
 def test_a_colour_whose_v_never_reaches_the_threshold_is_refused():
-    from seek_node.preprocess import DEFAULT_THRESHOLD, color_problem
+    from epuck_control.color import DEFAULT_THRESHOLD, color_problem
     assert color_problem("green") is None and color_problem("magenta") is None
     # grey: every weight 0, V = 0 for every pixel
     assert "never be in view" in color_problem("0.5,0.5,0.5")
@@ -220,7 +220,7 @@ def test_suggestion_messages():
 
 def test_the_target_filling_the_view_ahead_inhibits_avoidance_fully_and_a_far_one_not_at_all():
     import numpy as np
-    from seek_node.preprocess import color_weights, fill_ahead, parse_color
+    from epuck_control.color import color_weights, fill_ahead, parse_color
     w = color_weights(parse_color("green"))
     img = np.zeros((39, 52, 3), dtype=np.uint8)
     assert fill_ahead(img, w) == 0.0
@@ -258,8 +258,8 @@ def test_a_robot_heading_for_the_target_drives_into_its_reach_instead_of_turning
     import math
     import textwrap
 
-    from epuck_bringup.controllers import AnnController
-    from epuck_bringup.episode import run_fast
+    from epuck_eval.controllers import AnnController
+    from epuck_eval.episode import run_fast
     text = textwrap.dedent("""\
         arena: {width: 1.0, height: 1.0}
         blocks: [{name: t, pose: [0.3, 0.0], color: green}]

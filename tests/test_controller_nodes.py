@@ -16,10 +16,10 @@ from sensor_msgs.msg import Image, JointState, Range
 
 from ann_core import serialize
 from arbiter_node.arbiter_node import ArbiterNode
-from arbiter_node.fusion import Fusion
+from epuck_control.fusion import Fusion
 from avoid_node.avoid_node import AvoidNode
 from epuck_common import epuck, qos, suggestion
-from epuck_common.networks import packaged
+from epuck_control.networks import packaged
 from seek_node.seek_node import SeekNode
 
 from test_controller_logic import image_for

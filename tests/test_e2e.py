@@ -11,9 +11,9 @@ from rclpy.qos import QoSProfile
 from rclpy.task import Future
 from sensor_msgs.msg import JointState, Range
 
-from epuck_bringup.controllers import AnnController
-from epuck_bringup.episode import run_fast
-from epuck_bringup.evaluate import episode_seed, write_worlds
+from epuck_eval.controllers import AnnController
+from epuck_eval.episode import run_fast
+from epuck_eval.evaluate import episode_seed, write_worlds
 from epuck_bringup.inprocess import run_ros
 from epuck_common.conversions import quaternion_yaw, yaw_quaternion
 
@@ -228,7 +228,7 @@ def test_a_runner_keeps_its_nodes_and_gives_each_run_the_fast_paths_run(ros_cont
     the simulator reset): each is the fast path's run, to the last bit.  A run that ends at
     its first frame (the robot starts at the target) leaves nothing for the layers to start
     afresh from, so the runner builds new nodes for the next one."""
-    from epuck_bringup.families import generate, to_yaml
+    from epuck_eval.families import generate, to_yaml
     from epuck_bringup.inprocess import Runner, world_target_color
     worlds = write_worlds(tmp_path, seed=4, episodes=3)
     doc = generate("colors", 4, 0)                           # a target that is not green

@@ -1,13 +1,13 @@
-"""`python -m epuck_bringup.evaluate`: worlds and families, SPL, metrics, workers, JSON."""
+"""`python -m epuck_eval.evaluate`: worlds and families, SPL, metrics, workers, JSON."""
 import json
 import math
 
 import pytest
 
-from epuck_bringup import evaluate
-from epuck_bringup.evaluate import main
-from epuck_bringup.families import FAMILIES, generate, to_yaml
-from epuck_bringup.shortest_path import shortest_path_length
+from epuck_eval import evaluate
+from epuck_eval.evaluate import main
+from epuck_eval.families import FAMILIES, generate, to_yaml
+from epuck_eval.shortest_path import shortest_path_length
 from epuck_sim_node.world import World
 from epuck_sim_node.world_config import parse_world
 from safeio.yamlfile import parse_yaml

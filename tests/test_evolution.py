@@ -13,7 +13,8 @@ import pytest
 from ann_core import serialize
 from ann_core.backends import LocalBackend, RayBackend
 from ann_core.case import load_case
-from ann_core.evolution import evolve, genome, set_genome
+from ann_core.episodes import genome, set_genome
+from ann_core.evolution import evolve
 from ann_core.network import generate
 
 from helpers import on_every_backend, script
@@ -187,7 +188,7 @@ class Toy:
     options: dict = {}
 
     def __call__(self, net, episode, options):
-        from ann_core.evolution import VALIDATION
+        from ann_core.episodes import VALIDATION
         aim = 1.0 if episode >= VALIDATION else 2.0
         return -float(np.sum((genome(net) - aim) ** 2)), 1
 
@@ -235,7 +236,8 @@ def test_resampled_generations_train_on_episodes_of_their_own(tmp_path, monkeypa
     import dataclasses
 
     from ann_core import fitness
-    from ann_core.evolution import VALIDATION, EvolutionState
+    from ann_core.episodes import VALIDATION
+    from ann_core.evolution import EvolutionState
     recorder = Recorder()
     monkeypatch.setitem(fitness.BUILTIN, "recorder", recorder)
     fitness.provider.cache_clear()                  # looked up once per process: this test's recorder

@@ -20,11 +20,11 @@ from sensor_msgs.msg import Image, JointState
 from std_srvs.srv import Trigger
 
 from arbiter_node.arbiter_node import ArbiterNode
-from arbiter_node.fusion import Fusion
+from epuck_control.fusion import Fusion
 from avoid_node.avoid_node import AvoidNode
 from epuck_common import epuck, qos, suggestion, topics
 from epuck_sim_node.sim_node import EpuckSimNode
-from seek_node.layer import SeekLayer
+from epuck_control.seek import SeekLayer
 from seek_node.seek_node import SeekNode
 
 

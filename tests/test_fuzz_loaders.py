@@ -148,7 +148,7 @@ def plausible_world() -> st.SearchStrategy[str]:
 def test_any_world_that_loads_is_evaluated_or_refused_in_one_line(tmp_path, capsys, text):
     """Past the loader: a world that loads runs through `evaluate` (a second of sim time) or
     is refused in one line (a target the seek layer cannot seek was a traceback here)."""
-    from epuck_bringup import evaluate
+    from epuck_eval import evaluate
     f = tmp_path / "world.yml"
     f.write_text(text)
     try:

@@ -12,10 +12,10 @@ from gymnasium.utils.env_checker import check_env
 import epuck_gym  # noqa: F401  (registers EpuckSeek-v0)
 from ann_core import serialize
 from ann_core.network import generate
-from epuck_bringup.controllers import AnnController
-from epuck_bringup.shortest_path import DistanceField, shortest_path_length
+from epuck_eval.controllers import AnnController
+from epuck_eval.shortest_path import DistanceField, shortest_path_length
 from epuck_common import epuck
-from epuck_common.networks import packaged
+from epuck_control.networks import packaged
 from epuck_gym.env import EpuckSeekEnv, Reward
 from epuck_gym.fitness import AVOID, OPTIONS, SEEK, behaviour_change, binary_patterns
 from epuck_sim_node.world import World
@@ -241,8 +241,8 @@ def test_an_option_on_the_command_line_overrides_the_case(tmp_path):
 
 def test_the_shipped_evolved_networks_load_in_the_nodes_layers():
     from importlib import resources
-    from avoid_node.layer import AvoidanceLayer
-    from seek_node.layer import SeekLayer
+    from epuck_control.avoid import AvoidanceLayer
+    from epuck_control.seek import SeekLayer
     folder = resources.files("ann_core").joinpath("networks", "evolved")
     AvoidanceLayer.from_file(str(folder.joinpath("avoidance.net.yml")))
     SeekLayer.from_file(str(folder.joinpath("seek.net.yml")))

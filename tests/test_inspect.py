@@ -1,4 +1,4 @@
-"""`python -m epuck_bringup.inspect` against a running system: the ros2 commands' answers."""
+"""`python -m epuck_tools.graph` against a running system: the ros2 commands' answers."""
 from __future__ import annotations
 
 import math
@@ -10,12 +10,12 @@ import pytest
 import yaml
 from sensor_msgs.msg import Range
 
-from epuck_bringup.inspect import hz_line, message_class, to_yaml
+from epuck_tools.graph import hz_line, message_class, to_yaml
 from launch_helpers import Launched
 
 
 def inspect(*args: str, timeout: float = 60.0) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "epuck_bringup.inspect", *args], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "epuck_tools.graph", *args], capture_output=True,
                           text=True, timeout=timeout)
 
 

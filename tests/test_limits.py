@@ -239,8 +239,8 @@ def test_bad_worlds(name, change, field, words, tmp_path):
 def test_a_target_the_seek_layer_cannot_seek_is_refused_by_the_evaluation_unless_another_is_given(tmp_path):
     f = tmp_path / "w.yml"
     f.write_text(WORLD.replace("size: [0.08, 0.08], color: green}", "size: [0.08, 0.08], color: [0.5, 0.5, 0.5]}", 1))
-    refused(run("-m", "epuck_bringup.evaluate", "--worlds", f, "--budget", "1"), "w.yml", "target", "0.5,0.5,0.5")
-    r = run("-m", "epuck_bringup.evaluate", "--worlds", f, "--budget", "1", "--target-color", "red")
+    refused(run("-m", "epuck_eval.evaluate", "--worlds", f, "--budget", "1"), "w.yml", "target", "0.5,0.5,0.5")
+    r = run("-m", "epuck_eval.evaluate", "--worlds", f, "--budget", "1", "--target-color", "red")
     assert r.code == 0, r.err[-2000:]
 
 

@@ -10,13 +10,13 @@ from pathlib import Path
 
 import pytest
 
-from epuck_bringup import bag
-from epuck_bringup.foxglove_layout import layout_json, topics_named
-from epuck_bringup.scene import Scene, ir_color
+from epuck_tools import bag
+from epuck_viz.foxglove_layout import layout_json, topics_named
+from epuck_viz.scene import Scene, ir_color
 from epuck_common import epuck
 from epuck_sim_node.world import TARGET, WALL, World
 from epuck_sim_node.world_config import load_world
-from epuck_bringup.foxglove_client import FoxgloveClient, decode_protobuf
+from epuck_viz.foxglove_client import FoxgloveClient, decode_protobuf
 from launch_helpers import Launched
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -63,7 +63,7 @@ def _listening_addresses(port: int) -> set[str]:
 
 @pytest.fixture
 def live(add_node, wait_until):
-    from epuck_bringup.live_view import start
+    from epuck_viz.live_view import start
     from epuck_sim_node.sim_node import EpuckSimNode
     sim = add_node(EpuckSimNode)
     view = start(None, 0, 0, "127.0.0.1", context=sim.context)
@@ -152,7 +152,7 @@ def test_a_port_that_is_taken_is_one_line_and_exit_2():
         taken.listen()
         port = taken.getsockname()[1]
         for argv in (["-m", "epuck_bringup", "--foxglove", str(port)],
-                     ["-m", "epuck_bringup.live_view", "--port", str(port)]):
+                     ["-m", "epuck_viz.live_view", "--port", str(port)]):
             p = subprocess.run([sys.executable, *argv], capture_output=True, text=True, timeout=60)
             assert p.returncode == 2, p.stdout + p.stderr
             assert re.fullmatch(rf"error: ws://127\.0\.0\.1:{port}: cannot serve the Foxglove live view there: .*\n",

@@ -188,8 +188,8 @@ def test_the_launcher_runs_two_robots_each_to_its_own_target(tmp_path):
 
 
 def test_a_multi_robot_episode_runs_each_robot_to_its_own_target():
-    from epuck_bringup.controllers import make
-    from epuck_bringup.episode import run_fast_robots
+    from epuck_eval.controllers import make
+    from epuck_eval.episode import run_fast_robots
     import pathlib
     import tempfile
     with tempfile.TemporaryDirectory() as tmp:
@@ -205,7 +205,7 @@ def test_a_multi_robot_episode_runs_each_robot_to_its_own_target():
 
 
 def test_evaluate_with_two_robots_reports_each_robot(tmp_path, capsys):
-    from epuck_bringup import evaluate
+    from epuck_eval import evaluate
     assert evaluate.main(["--robots", "2", "--episodes", "2", "--budget", "60", "--json", str(tmp_path / "e.json")]) == 0
     report = json.loads((tmp_path / "e.json").read_text())
     assert [e["robot"] for e in report["results"]] == ["epuck1", "epuck2", "epuck1", "epuck2"]
@@ -214,7 +214,7 @@ def test_evaluate_with_two_robots_reports_each_robot(tmp_path, capsys):
 
 
 def test_a_recording_of_two_robots_has_each_robots_transform_tree(tmp_path):
-    from epuck_bringup import bag
+    from epuck_tools import bag
     folder = tmp_path / "bag"
     run = Launched("--robots", "2", "--rtf", "0", "--duration", "3", "--record", str(folder), domain=fresh_domain())
     assert run.wait_exit(timeout=120) == 0, "\n".join(run.lines[-30:])
@@ -232,8 +232,8 @@ def test_a_recording_of_two_robots_has_each_robots_transform_tree(tmp_path):
 
 
 def test_the_live_view_shows_every_robot(add_node, wait_until, tmp_path):
-    from epuck_bringup.foxglove_client import decode_protobuf
-    from epuck_bringup.live_view import start
+    from epuck_viz.foxglove_client import decode_protobuf
+    from epuck_viz.live_view import start
     from epuck_sim_node.sim_node import EpuckSimNode
     world = tmp_path / "two.yml"
     world.write_text(FACING)

@@ -11,7 +11,8 @@ import pytest
 from ann_core import serialize
 from ann_core.backends import LocalBackend
 from ann_core.case import load_case
-from ann_core.evolution import evolve, genome
+from ann_core.episodes import genome
+from ann_core.evolution import evolve
 from ann_core.network import generate
 from ann_core.policy_gradient import GaussianPolicy, plastic_gradient, policy_gradient, run_rollout
 
@@ -55,7 +56,7 @@ def test_the_policy_adds_noise_and_sums_its_score_function(tmp_path):
     a = policy.run(x)
     y = net.run(x)
     assert not np.allclose(a, y)                               # noise on the output
-    from ann_core.evolution import set_genome
+    from ann_core.episodes import set_genome
     dy = np.zeros((len(y), len(theta)))
     for k in range(len(theta)):
         for sign in (1, -1):

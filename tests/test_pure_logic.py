@@ -3,17 +3,17 @@ import numpy as np
 import pytest
 
 from ann_core import serialize
-from arbiter_node.arbiter import Arbiter, ArbiterConfig
-from arbiter_node.fusion import Fusion
+from epuck_control.arbiter import Arbiter, ArbiterConfig
+from epuck_control.fusion import Fusion
 
 TWO = ArbiterConfig(wander=False)          # the report's two layers (the wander layer: test_wander.py)
-from avoid_node.layer import AvoidanceLayer
-from epuck_common.networks import packaged
+from epuck_control.avoid import AvoidanceLayer
+from epuck_control.networks import packaged
 from epuck_common.stamp_join import StampJoin
 from epuck_sim_node.simulation import Simulation
 from epuck_sim_node.stepper import Action, Stepper, StepperConfig
 from epuck_sim_node.world_config import load_world
-from seek_node.layer import SeekLayer
+from epuck_control.seek import SeekLayer
 
 MS = 1_000_000
 FRAME = 64 * MS
@@ -200,7 +200,7 @@ def test_the_camera_converts_its_palette_exactly_as_it_would_convert_every_pixel
 
 
 def test_metrics_are_rounded_to_what_they_can_tell():
-    from epuck_bringup.episode import Outcome
+    from epuck_eval.episode import Outcome
     o = Outcome(world="w", seed=1, reached_target=True, time_to_target_s=12.345678, sim_time_s=12.3456789,
                 wall_time_s=0.123456, path_length_m=1.23456789)
     m = o.metrics()
@@ -209,7 +209,7 @@ def test_metrics_are_rounded_to_what_they_can_tell():
 
 
 def test_the_reach_outline_is_the_block_grown_by_the_radius():
-    from epuck_bringup.trajectory_figure import grown
+    from epuck_sim_node.geometry import grown
     side, r = 0.08, 0.067
     square = np.array([[0, 0], [side, 0], [side, side], [0, side]], dtype=float)
     def area(outline):                                                          # shoelace
@@ -221,9 +221,9 @@ def test_the_reach_outline_is_the_block_grown_by_the_radius():
 
 
 def test_a_report_places_each_collision_and_draws_the_run(tmp_path):
-    from epuck_bringup.controllers import BraitenbergController
-    from epuck_bringup.episode import run_fast
-    from epuck_bringup.evaluate import episode_seed, write_worlds
+    from epuck_eval.controllers import BraitenbergController
+    from epuck_eval.episode import run_fast
+    from epuck_eval.evaluate import episode_seed, write_worlds
     from epuck_bringup.launcher import write_report
     import json
     world = write_worlds(tmp_path, 0, 4)[3]

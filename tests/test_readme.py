@@ -246,7 +246,7 @@ def documented_options(command: str) -> set[str]:
 
 def test_the_command_lines_the_readme_shows_are_the_parsers():
     from ann_core.cli import build_parser as ann_parser
-    from epuck_bringup.evaluate import build_parser as evaluate_parser
+    from epuck_eval.evaluate import build_parser as evaluate_parser
 
     def options(parser) -> set[str]:
         found = set()
@@ -257,15 +257,15 @@ def test_the_command_lines_the_readme_shows_are_the_parsers():
                     found |= options(sub)
         return found
     assert documented_options("ann_core") <= options(ann_parser())
-    assert documented_options("epuck_bringup.evaluate") <= options(evaluate_parser())
-    from epuck_bringup.live_view import build_parser as live_view_parser
-    from epuck_bringup.record import build_parser as record_parser
+    assert documented_options("epuck_eval.evaluate") <= options(evaluate_parser())
+    from epuck_viz.live_view import build_parser as live_view_parser
+    from epuck_tools.record import build_parser as record_parser
     from epuck_bringup.replay import build_parser as replay_parser
-    assert documented_options("epuck_bringup.record") <= options(record_parser())
+    assert documented_options("epuck_tools.record") <= options(record_parser())
     assert documented_options("epuck_bringup.replay") <= options(replay_parser())
-    assert documented_options("epuck_bringup.live_view") <= options(live_view_parser())
-    from epuck_bringup.compare import build_parser as compare_parser
-    assert documented_options("epuck_bringup.compare") <= options(compare_parser())
+    assert documented_options("epuck_viz.live_view") <= options(live_view_parser())
+    from epuck_eval.compare import build_parser as compare_parser
+    assert documented_options("epuck_eval.compare") <= options(compare_parser())
     ann_lines = [line for line in README.splitlines() if line.startswith(".venv/bin/python -m ann_core ")]
     commands = {line.split()[3] for line in ann_lines}
     assert commands == {"train", "test", "check", "show"}

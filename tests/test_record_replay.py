@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from epuck_bringup import bag, playback, replay
+from epuck_tools import bag, playback, replay
 from epuck_common import epuck, frames, tf_tree
 from epuck_common.ros_env import fresh_domain
 from launch_helpers import Launched
@@ -154,7 +154,7 @@ def test_the_mcap_reader_reads_it_with_ros2msg_schemas(recorded):
 
 
 def test_the_recorded_type_hashes_are_those_on_the_wire(add_node, wait_until, tmp_path):
-    from epuck_bringup.recorder import Recorder
+    from epuck_tools.recorder import Recorder
     from epuck_sim_node.sim_node import EpuckSimNode
     sim = add_node(EpuckSimNode)
     rec = add_node(Recorder, path=tmp_path / "hashes", topic_names=["ps0", "camera/image_raw", "odom"],
@@ -310,7 +310,7 @@ def test_a_damaged_recording_replays_or_is_one_line(damage, recorded, tmp_path, 
 
 def test_recording_into_an_existing_folder_is_refused_before_anything_starts(tmp_path):
     env = dict(os.environ)
-    for argv in (["-m", "epuck_bringup.record", str(tmp_path)],
+    for argv in (["-m", "epuck_tools.record", str(tmp_path)],
                  ["-m", "epuck_bringup", "--record", str(tmp_path), "--duration", "1"]):
         p = subprocess.run([sys.executable, *argv], capture_output=True, text=True, timeout=60, env=env)
         assert p.returncode == 2, p.stderr
@@ -323,7 +323,7 @@ def test_standalone_record_joins_a_running_system_and_ctrl_c_finishes_the_bag(tm
     folder = tmp_path / "joined"
     try:
         system.wait_for("every node is up", timeout=60)
-        rec = subprocess.Popen([sys.executable, "-m", "epuck_bringup.record", str(folder), "ps0", "cmd_vel"],
+        rec = subprocess.Popen([sys.executable, "-m", "epuck_tools.record", str(folder), "ps0", "cmd_vel"],
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
         seen = []
         for line in rec.stdout:                   # its log: a line per topic it starts recording
@@ -346,7 +346,7 @@ def test_standalone_record_stops_after_its_duration_with_the_topics_it_was_given
     folder = tmp_path / "timed"
     try:
         system.wait_for("every node is up", timeout=60)
-        p = subprocess.run([sys.executable, "-m", "epuck_bringup.record", str(folder), "ps0", "/sim/ground_truth",
+        p = subprocess.run([sys.executable, "-m", "epuck_tools.record", str(folder), "ps0", "/sim/ground_truth",
                             "odom", "--duration", "2"], capture_output=True, text=True, timeout=60, env=dict(os.environ))
         assert p.returncode == 0, p.stderr
     finally:
@@ -367,7 +367,7 @@ def test_after_its_duration_the_recorder_still_takes_the_frames_that_were_on_the
     from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import Range
 
-    from epuck_bringup import recorder
+    from epuck_tools import recorder
     from epuck_common.conversions import stamp
 
     wall = [100.0]

@@ -1,5 +1,5 @@
-"""The safety reflex: the caution of the avoidance layer's ranges (avoid_node/sweep.py) and
-the arbiter's use of it (arbiter_node/reflex.py), without ROS and through the nodes."""
+"""The safety reflex: the caution of the avoidance layer's ranges (epuck_control/sweep.py) and
+the arbiter's use of it (epuck_control/reflex.py), without ROS and through the nodes."""
 import math
 import tempfile
 from pathlib import Path
@@ -11,11 +11,11 @@ from geometry_msgs.msg import Twist
 from hypothesis import given, settings, strategies as st
 from sensor_msgs.msg import JointState, Range
 
-from arbiter_node.arbiter import Arbiter, ArbiterConfig
-from arbiter_node.reflex import Reflex, ReflexConfig
+from epuck_control.arbiter import Arbiter, ArbiterConfig
+from epuck_control.reflex import Reflex, ReflexConfig
 from avoid_node.avoid_node import AvoidNode
-from avoid_node.layer import INPUTS
-from avoid_node.sweep import Caution, Sweep
+from epuck_control.avoid import INPUTS
+from epuck_control.sweep import Caution, Sweep
 from epuck_common import epuck, qos, suggestion
 
 from test_controller_nodes import arbiter, first, ranges, repeat_until
@@ -155,12 +155,12 @@ def test_a_robot_in_a_corner_gets_out_instead_of_rocking_between_avoidance_and_r
     # the avoidance layer says "right" in the frames where the caution is 0, the reflex's
     # held direction "left" in the others: without the held turn on the spot the robot
     # rocks in the corner (30 s of 60 stuck); with it it turns out and reaches the target
-    from arbiter_node.arbiter import ArbiterConfig
-    from arbiter_node.fusion import Fusion
-    from epuck_bringup.controllers import AnnController
-    from epuck_bringup.episode import run_fast
-    from epuck_bringup.evaluate import time_stuck
-    from epuck_bringup.families import write_family
+    from epuck_control.arbiter import ArbiterConfig
+    from epuck_control.fusion import Fusion
+    from epuck_eval.controllers import AnnController
+    from epuck_eval.episode import run_fast
+    from epuck_eval.evaluate import time_stuck
+    from epuck_eval.families import write_family
     with tempfile.TemporaryDirectory() as tmp:
         world = str(write_family(Path(tmp), "behind", 33, 2)[1])
         runs = {spot: run_fast(world, 1, AnnController(reflex=True, arbiter=ArbiterConfig(
@@ -215,10 +215,10 @@ def test_the_reflex_keeps_a_robot_turning_to_the_target_off_the_corridor_end_bes
     target past a corridor's end as soon as they leave it; with the target filling the
     view, the caution of the wall end at 45 degrees right was held back too, and the robot
     scraped it (hit wall4 at 6.66 s)."""
-    from avoid_node.layer import AvoidanceLayer
-    from epuck_bringup import controllers
-    from epuck_bringup.episode import run_fast
-    from epuck_bringup.families import generate, to_yaml
+    from epuck_control.avoid import AvoidanceLayer
+    from epuck_eval import controllers
+    from epuck_eval.episode import run_fast
+    from epuck_eval.families import generate, to_yaml
 
     def episode():
         nets = {"avoid_network": str(EVOLVED_2026_12_13 / "avoidance.net.yml"),
@@ -260,9 +260,9 @@ def test_avoid_node_sends_the_caution_and_the_arbiter_node_acts_on_it(add_node, 
 
 
 def test_the_reflex_keeps_the_robot_off_blocks_the_report_controller_drives_into():
-    from epuck_bringup import controllers
-    from epuck_bringup.episode import run_fast
-    from epuck_bringup.families import write_family
+    from epuck_eval import controllers
+    from epuck_eval.episode import run_fast
+    from epuck_eval.families import write_family
     with tempfile.TemporaryDirectory() as tmp:
         worlds = [write_family(Path(tmp), "open-10", 3, 1)[0], write_family(Path(tmp), "open-6", 4, 1)[0]]
         plain = [run_fast(str(w), 0, controllers.make("ann", reflex=False, seek_weight=0.1), 15.0) for w in worlds]

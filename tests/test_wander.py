@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 from sensor_msgs.msg import Image, JointState, Range
 
-from arbiter_node.arbiter import Arbiter, ArbiterConfig
-from arbiter_node.fusion import Fusion
+from epuck_control.arbiter import Arbiter, ArbiterConfig
+from epuck_control.fusion import Fusion
 from epuck_common import qos, topics
-from avoid_node.layer import INPUTS
+from epuck_control.avoid import INPUTS
 from epuck_common import epuck
-from wander_node.layer import FULL_TURN, WanderLayer, WanderTiming
+from epuck_control.wander import FULL_TURN, WanderLayer, WanderTiming
 
 S = 1_000_000_000
 BLANK = np.zeros((39, 52, 3), dtype=np.uint8)
@@ -155,10 +155,10 @@ def test_the_node_joins_image_and_ranges_by_stamp_and_answers_with_the_layers_ru
 
 
 def test_a_robot_facing_away_turns_round_first_and_drives_the_short_way(tmp_path):
-    from epuck_bringup.controllers import AnnController, NoWanderController
-    from epuck_bringup.episode import run_fast
-    from epuck_bringup.evaluate import spl
-    from epuck_bringup.shortest_path import shortest_path_length
+    from epuck_eval.controllers import AnnController, NoWanderController
+    from epuck_eval.episode import run_fast
+    from epuck_eval.evaluate import spl
+    from epuck_eval.shortest_path import shortest_path_length
     from epuck_sim_node.world import World
     from epuck_sim_node.world_config import load_world
     world = tmp_path / "behind.yml"

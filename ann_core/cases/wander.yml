@@ -4,7 +4,7 @@
 # the robot follows the wall and goes round its end); quiet otherwise, so that the
 # avoidance layer and the bias drive on, and the seek layer takes control when the target
 # is in view.  Inputs: [target in view, time to look around, wall on the left, wall on
-# the right] (see wander_node/layer.py); the two walls are never 1 together.
+# the right] (see epuck_control/wander.py); the two walls are never 1 together.
 class: webot
 script: wander
 names: {input: [target in view, look around, wall on the left, wall on the right], output: [left wheel, right wheel]}

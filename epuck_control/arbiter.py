@@ -20,7 +20,7 @@ stop, and the arbiter drives on as soon as the layer is back.
 
 The safety reflex (reflex.py, off unless `reflex.enabled`): the avoidance suggestion may
 carry a third value, the caution C, and a fourth, C_out, its part outside the camera's view
-(avoid_node/sweep.py); the fused command then loses forward speed as an obstacle comes into
+(epuck_control/sweep.py); the fused command then loses forward speed as an obstacle comes into
 the robot's way, and turns one held way.
 """
 from __future__ import annotations
@@ -31,8 +31,8 @@ from typing import Callable
 from epuck_common import epuck
 from epuck_common.stamp_join import StampJoin
 
-from .fusion import Fusion, inhibition
-from .reflex import Reflex, ReflexConfig
+from epuck_control.fusion import Fusion, inhibition
+from epuck_control.reflex import Reflex, ReflexConfig
 
 NO_SEEK = (0.0, 0.0)
 NO_WANDER = (0.0, 0.0)

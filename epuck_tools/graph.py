@@ -1,13 +1,13 @@
-"""`python -m epuck_bringup.inspect`: look at a running system without a ROS install.
+"""`python -m epuck_tools.graph`: look at a running system without a ROS install.
 
 The `ros2` command line does not install from PyPI; these are the commands a ROS user
 reaches for first, with their output laid out as `ros2` lays it out:
 
-    python -m epuck_bringup.inspect nodes                 # ros2 node list
-    python -m epuck_bringup.inspect topics [-t]           # ros2 topic list [-t]
-    python -m epuck_bringup.inspect hz TOPIC [--duration S]     # ros2 topic hz
-    python -m epuck_bringup.inspect echo TOPIC [--once]   # ros2 topic echo
-    python -m epuck_bringup.inspect info NODE             # ros2 node info
+    python -m epuck_tools.graph nodes                 # ros2 node list
+    python -m epuck_tools.graph topics [-t]           # ros2 topic list [-t]
+    python -m epuck_tools.graph hz TOPIC [--duration S]     # ros2 topic hz
+    python -m epuck_tools.graph echo TOPIC [--once]   # ros2 topic echo
+    python -m epuck_tools.graph info NODE             # ros2 node info
 
 Same domain and discovery range as the launcher (42, LOCALHOST, unless set).  The
 inspecting node is hidden (its name starts with `_`), as ros2's own are.
@@ -22,7 +22,7 @@ import time
 
 from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
 
-from .topic_tap import message_class  # noqa: F401  (the Python class of a type name)
+from epuck_tools.topic_tap import message_class  # noqa: F401  (the Python class of a type name)
 
 DISCOVERY = 10.0         # wall s at most to let the graph fill in before answering
 STABLE = 3.5             # ... it has, once nothing new has appeared for this long (measured:
@@ -153,7 +153,7 @@ def hz_line(stamps: list[float]) -> str:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m epuck_bringup.inspect",
+    p = argparse.ArgumentParser(prog="python -m epuck_tools.graph",
                                 description="ros2 node/topic inspection for a pip-only install")
     p.add_argument("--wait", type=float, default=DISCOVERY,
                    help=f"s of discovery at most, before answering (default {DISCOVERY:g})")

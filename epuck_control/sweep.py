@@ -4,7 +4,7 @@ The report's avoidance inputs are binary: a block 6 cm away and one touching the
 the same 1, and the fused command always drives the faster wheel at full speed.  So the
 robot squeezes between blocks and scrapes corners it has already seen.  The caution says
 how near the nearest obstacle is *in the way*, so that the arbiter can take forward speed
-away (arbiter_node/reflex.py) while the trained networks still choose the direction.
+away (epuck_control/reflex.py) while the trained networks still choose the direction.
 
 In the way: the e-puck is a disc of radius R.  Driving straight ahead it sweeps the band
 |y| < R of its own frame, and only what lies in that band can be hit by driving forward
@@ -33,7 +33,7 @@ pose; C is then taken over them all.  A point is dropped once it is older than `
 1 s of memory is 16 frames, 13 cm of driving at full speed.
 
 Out of view.  The seek layer holds the caution back when the target fills the view ahead
-(the target is no obstacle: arbiter_node/fusion.py).  It can only know that of what the
+(the target is no obstacle: epuck_control/fusion.py).  It can only know that of what the
 camera sees; a wall end beside the target, seen by ps1 at 45 degrees, is outside the
 camera's 48 degrees and is an obstacle whatever the camera sees.  So the layer also gives
 C_out, the same caution over the points outside the directions the camera looks in (their

@@ -1,8 +1,8 @@
-"""`python -m epuck_bringup.record DIR [TOPIC...]`: record a running system, as `ros2 bag record`.
+"""`python -m epuck_tools.record DIR [TOPIC...]`: record a running system, as `ros2 bag record`.
 
-    python -m epuck_bringup.record out/run1                 # every topic (ros2 bag record -a)
-    python -m epuck_bringup.record out/run1 ps0 cmd_vel     # only these (and /tf from odom + truth)
-    python -m epuck_bringup.record out/run1 --duration 30   # stop after 30 s of sim time
+    python -m epuck_tools.record out/run1                 # every topic (ros2 bag record -a)
+    python -m epuck_tools.record out/run1 ps0 cmd_vel     # only these (and /tf from odom + truth)
+    python -m epuck_tools.record out/run1 --duration 30   # stop after 30 s of sim time
 
 Joins the system on its domain (42, LOCALHOST, unless set) and writes a rosbag2 folder
 with MCAP storage until Ctrl-C (or --duration).  DIR must not exist yet.  Read it with
@@ -18,7 +18,7 @@ from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m epuck_bringup.record", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m epuck_tools.record", description=__doc__.splitlines()[0])
     p.add_argument("bag", metavar="DIR", help="the bag folder to create")
     p.add_argument("topics", nargs="*", metavar="TOPIC", help="topics to record (default: all)")
     p.add_argument("--duration", type=float, help="stop after this many seconds of the recorder's clock, counted "
@@ -38,7 +38,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     from safeio.errors import InputError
 
-    from . import bag
+    from epuck_tools import bag
     try:
         bag.check_new_bag(args.bag)
     except InputError as err:
@@ -48,7 +48,7 @@ def main(argv: list[str] | None = None) -> int:
     from epuck_common import topics
     from epuck_common.node_main import run_node
 
-    from .recorder import Recorder
+    from epuck_tools.recorder import Recorder
     wanted = None
     if args.topics:
         wanted = list(args.topics) + ([] if args.wall_time or topics.CLOCK in args.topics else [topics.CLOCK])

@@ -1,6 +1,6 @@
 """The Foxglove layout that opens the live view ready to look at (docs/foxglove_layout.json).
 
-    python -m epuck_bringup.foxglove_layout [FILE]     # writes it (default: print it)
+    python -m epuck_viz.foxglove_layout [FILE]     # writes it (default: print it)
 
 Left, a 3-D panel on `world` with the scene and the transforms; right, the camera image,
 the eight IR ranges and the command (v, w) over time.  Built with foxglove.layouts; in
@@ -16,7 +16,7 @@ import foxglove.layouts as fl
 from epuck_common import frames, topics
 from epuck_common.epuck import IR_NAMES
 
-from .live_view import SCENE_TOPIC, TF_TOPIC
+from epuck_viz.live_view import SCENE_TOPIC, TF_TOPIC
 
 
 def layout(namespace: str = "") -> fl.Layout:

@@ -57,7 +57,7 @@ class _Grid:
 
         from epuck_sim_node.world import TARGET
 
-        from .trajectory_figure import shape_corners
+        from epuck_sim_node.geometry import shape_corners
 
         c = self.config = world.config
         r = world.robots[robot]

@@ -102,7 +102,7 @@ def run_fast_robots(world_file: str | Path | None, seed: int, make_controller, b
     """A world with several robots: `make_controller(target_colour)` gives each robot its
     own controller.  With until_target, a robot that has reached its target stands still
     (its episode is over) while the others drive on; the run ends when all are over."""
-    from .system import target_color
+    from epuck_eval.targets import target_color
     t0 = time.perf_counter()
     cfg = load_world(world_file)
     sim = Simulation(cfg, seed)

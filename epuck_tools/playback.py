@@ -20,7 +20,7 @@ from pathlib import Path
 from epuck_common import topics
 from safeio.errors import InputError
 
-from . import bag
+from epuck_tools import bag
 
 # A plain Twist answers a frame at most this many frames before the recorder's time of it.
 LATE_FRAMES = 2
@@ -68,7 +68,7 @@ def load(path: str | Path) -> Recording:
         raise InputError(f"no {', '.join(missing)} in the bag: nothing to play into the controllers",
                          file=str(path))
 
-    from .topic_tap import message_class
+    from epuck_tools.topic_tap import message_class
     for topic, msgtype in played.items():   # they are published again: ROS names, known types
         problem = topic_name_problem(topic)
         if problem:

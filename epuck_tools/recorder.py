@@ -25,8 +25,8 @@ from epuck_common import tf_tree, topics
 from epuck_common.cdr import reader
 from epuck_common.conversions import planar_pose, stamp_ns
 
-from . import bag
-from .topic_tap import TopicTap
+from epuck_tools import bag
+from epuck_tools.topic_tap import TopicTap
 
 # --duration: once the recorder's clock has passed the end, the messages of the last frames
 # before it can still be on their way (a recorder behind a fast simulator on a loaded

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from epuck_common import epuck
+from epuck_sim_node.geometry import grown, shape_corners
 from epuck_sim_node.world import BLOCK, TARGET, WALL, World
 from safeio import atomic
 
@@ -25,30 +26,6 @@ COLLISION = (0.85, 0.1, 0.1)
 REACH = (0.0, 0.55, 0.0)
 TIME_MARK_S = 10.0
 TRAILS = ((0.85, 0.2, 0.6), (0.1, 0.45, 0.85), (0.9, 0.5, 0.0), (0.45, 0.2, 0.75), (0.0, 0.6, 0.55), (0.6, 0.4, 0.2))
-
-
-def shape_corners(shape) -> np.ndarray:
-    """(n, 2) world corners of a pymunk polygon."""
-    return np.array([tuple(shape.body.local_to_world(v)) for v in shape.get_vertices()])
-
-
-def grown(corners: np.ndarray, r: float, per_corner: int = 12) -> np.ndarray:
-    """The outline of a convex polygon (counter-clockwise corners) grown by r: each edge
-    pushed out by r, corners rounded with arcs of radius r."""
-    n = len(corners)
-    (ax, ay), (bx, by) = corners[1] - corners[0], corners[2] - corners[1]
-    if ax * by - ay * bx < 0:                                  # clockwise: turn it round
-        corners = corners[::-1]
-    out = []
-    for i in range(n):
-        prev, here, nxt = corners[i - 1], corners[i], corners[(i + 1) % n]
-        a0 = math.atan2(*(here - prev)[::-1]) - math.pi / 2          # outward normal of the edge before
-        a1 = math.atan2(*(nxt - here)[::-1]) - math.pi / 2           # ... and after
-        if a1 < a0:
-            a1 += 2 * math.pi
-        for a in np.linspace(a0, a1, per_corner):
-            out.append(here + r * np.array([math.cos(a), math.sin(a)]))
-    return np.array(out)
 
 
 def _groups(rows: np.ndarray, marks: list[int], near: float = 0.05) -> list[tuple[int, int]]:

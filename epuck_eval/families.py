@@ -1,7 +1,7 @@
 """Families of generated worlds, for evaluations that say where a controller fails.
 
-    python -m epuck_bringup.evaluate --families            # the list
-    python -m epuck_bringup.evaluate --family corridor --episodes 10 --seed 4
+    python -m epuck_eval.evaluate --families            # the list
+    python -m epuck_eval.evaluate --family corridor --episodes 10 --seed 4
 
 Each family is a recipe (a function of a numpy Generator) for a world file: arena, walls,
 blocks, the robot's start and the target.  World i of a family with seed S comes from the
@@ -31,7 +31,7 @@ def looks_like(colour: str, target: str) -> bool:
     """True when a block of `colour` would pass the seek layer's test for `target` (the
     other blocks of a world must not: orange reads as red and as yellow, purple as magenta)."""
     from epuck_sim_node.world_config import COLORS
-    from seek_node.preprocess import DEFAULT_THRESHOLD, color_weights, parse_color
+    from epuck_control.color import DEFAULT_THRESHOLD, color_weights, parse_color
     v = 255 * float(np.asarray(COLORS[colour]) @ color_weights(parse_color(target)))
     return v > 0.8 * DEFAULT_THRESHOLD
 
@@ -212,7 +212,7 @@ def generate(family: str, seed: int, i: int) -> dict:
     from epuck_sim_node.world_config import parse_world
     from safeio.yamlfile import parse_yaml
 
-    from .shortest_path import shortest_path_length
+    from epuck_eval.shortest_path import shortest_path_length
     k = list(FAMILIES).index(family)
     rng = np.random.default_rng([seed, k, i])
     for attempt in range(50):

@@ -26,7 +26,7 @@ Target-aware fusion.  The avoidance layer sees the target block as an obstacle l
 other and turns the robot away from it a few millimetres short of the reach distance.  So
 the seek layer, which knows the target, inhibits it: its suggestion carries I in 0..1, the
 share of the view ahead that the target fills (it fills it only from about 9 cm away, see
-seek_node.preprocess.fill_ahead), and
+epuck_control.color.fill_ahead), and
 
     L = (1 - I) A1 + 0.1 S1 + 0.01,    R = (1 - I) A2 + 0.1 S2 + 0.01
 

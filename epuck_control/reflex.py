@@ -4,7 +4,7 @@ with the turn direction held (no ROS here).
 Beyond the report, and off unless asked for (arbiter parameter `reflex`).  The fused
 command (fusion.py) scaled to unit wheels (l, r) is split into its forward part
 f = (l + r) / 2 and its turn d = (l - r) / 2.  With the avoidance layer's caution C
-(avoid_node/sweep.py: 0 with nothing within 3 cm of the robot's straight-ahead sweep, 1 at
+(epuck_control/sweep.py: 0 with nothing within 3 cm of the robot's straight-ahead sweep, 1 at
 1 cm), held back by the seek layer's inhibition I like the avoidance suggestion itself
 (the target is no obstacle) but only where the camera sees (C_out, the caution of what is
 outside the camera's view, is not the target for all the seek layer knows: a wall end

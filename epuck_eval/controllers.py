@@ -14,17 +14,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from ann_core.network import Ann
-from arbiter_node.arbiter import Arbiter, ArbiterConfig
-from arbiter_node.fusion import Fusion
-from arbiter_node.reflex import ReflexConfig
-from avoid_node.layer import FRONT, AvoidanceLayer
-from avoid_node.sweep import REFLEX_MEMORY, Sweep
+from epuck_control.arbiter import Arbiter, ArbiterConfig
+from epuck_control.fusion import Fusion
+from epuck_control.reflex import ReflexConfig
+from epuck_control.avoid import FRONT, AvoidanceLayer
+from epuck_control.sweep import REFLEX_MEMORY, Sweep
 from epuck_common import epuck
-from seek_node.layer import SeekLayer
-from seek_node.preprocess import DEFAULT_THRESHOLD as V_THRESHOLD, color_weights, parse_color, sector_values
-from wander_node.layer import WanderLayer
+from epuck_control.seek import SeekLayer
+from epuck_control.color import DEFAULT_THRESHOLD as V_THRESHOLD, color_weights, parse_color, sector_values
+from epuck_control.wander import WanderLayer
 
-from .system import REFLEX, SEEK_WEIGHT
+from epuck_control.settings import REFLEX, SEEK_WEIGHT
 
 
 def _layer(cls, network, *args, **kwargs):
@@ -43,7 +43,7 @@ class AnnController:
                  seek_weight: float = SEEK_WEIGHT) -> None:
         # each network a file (None: the shipped one) or an Ann already loaded (the evolution's
         # candidates).  The reflex as the launcher switches it on: the arbiter's reflex, and the
-        # caution remembering a second of ray points (avoid_node/sweep.py)
+        # caution remembering a second of ray points (epuck_control/sweep.py)
         self.avoid = _layer(AvoidanceLayer, avoid_network, sweep=Sweep(memory=REFLEX_MEMORY if reflex else 0.0))
         self.seek = _layer(SeekLayer, seek_network, target_color)
         self.wander = _layer(WanderLayer, wander_network, target_color) if self.wander_layer else None

@@ -25,9 +25,9 @@ from epuck_common import topics
 from epuck_common.conversions import planar_pose, stamp_ns
 from epuck_common.epuck import IR_NAMES
 
-from . import bag
-from .scene import Scene
-from .topic_tap import TopicTap
+from epuck_tools import bag
+from epuck_viz.scene import Scene
+from epuck_tools.topic_tap import TopicTap
 
 DEFAULT_PORT = 8765            # foxglove_bridge's
 DEFAULT_HOST = "127.0.0.1"
@@ -102,7 +102,7 @@ class LiveView(Node):
 
 def build_parser():
     import argparse
-    p = argparse.ArgumentParser(prog="python -m epuck_bringup.live_view",
+    p = argparse.ArgumentParser(prog="python -m epuck_viz.live_view",
                                 description="Serve a running system to Foxglove (the launcher's --foxglove, standalone).")
     p.add_argument("--world", help="the world file the simulator runs (default: the packaged default world)")
     p.add_argument("--seed", type=int, default=0, help="the simulator's seed (places a random world's blocks)")

@@ -14,7 +14,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from epuck_tools import bag, playback, replay
+from epuck_bringup import replay
+from epuck_tools import bag, playback
 from epuck_common import epuck, frames, tf_tree
 from epuck_common.ros_env import fresh_domain
 from launch_helpers import Launched

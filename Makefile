@@ -20,11 +20,19 @@ help:
 	@echo "make multihost the system over two network namespaces (root), checked against one host"
 	@echo "make clean     remove .venv and out/"
 
-$(VENV)/.installed: pyproject.toml
+# The ROS packages of the workspace: every folder with a package.xml.
+PACKAGES := $(patsubst %/package.xml,%,$(wildcard */package.xml))
+
+# PyPI's packages from pyproject.toml, then each workspace package editable ("compat": a
+# path entry per package folder, so a folder of the same name in the working directory
+# cannot hide the package inside it).
+$(VENV)/.installed: pyproject.toml $(PACKAGES:%=%/setup.py)
 	@echo "setting up $(VENV): Python packages from PyPI (the first time takes a minute or two)"
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	@$(PY) -m pip install --quiet --upgrade pip
+	@$(PY) -m pip install --quiet --upgrade pip setuptools
 	@$(PY) -m pip install --quiet -e '.[test]'
+	@$(PY) -m pip install --quiet --no-deps --no-build-isolation --config-settings editable_mode=compat \
+		$(PACKAGES:%=-e ./%)
 	@touch $@
 	@echo "$(VENV) is ready"
 

@@ -3,7 +3,7 @@
 Both sides train the same topology (script's layers, logistic hidden layer, bias nodes,
 linear output) with the same per-sample gradient steps and the same number of epochs;
 the figure is wall time per epoch, and the ratio torch / ann_core.  ann_core's epoch is
-the compiled one (ann_core/chain_epoch.py); its numpy per-sample steps are measured too,
+the compiled one (ann_core/ann_core/chain_epoch.py); its numpy per-sample steps are measured too,
 and the first call's cost (numba's cache load, or the compilation on a first run).  Also: one forward
 pass of the avoidance network.  Run with `make bench` (installs torch==2.13.0 in .venv).
 """

@@ -1,7 +1,7 @@
 """Benchmark: per-frame cost of each controller node, next to its network's forward pass.
 
 In-process: each node's own callbacks are called with ready-made serialized messages, read
-as its subscriptions read them (epuck_common/cdr.py), so the figure is the node's work for
+as its subscriptions read them (epuck_common/epuck_common/cdr.py), so the figure is the node's work for
 one sensor frame from the bytes in to the message published (reading, preprocessing,
 network, fusion, publish), without the DDS transport.  Run with `make bench`.
 """
@@ -65,7 +65,7 @@ def main() -> None:
             return Time(sec=k // 15, nanosec=(k % 15) * 64_000_000)
 
         # What each subscription hands its callback: the message as bytes (the nodes take
-        # them raw), read here as in the node (epuck_common/cdr.py); N frames made up front.
+        # them raw), read here as in the node (epuck_common/epuck_common/cdr.py); N frames made up front.
         read_range, read_image, read_odom, read_js = (reader(t) for t in (Range, Image, Odometry, JointState))
         range_raw, odom_raw, image_raw, suggestion_raw = [], [], [], []
         rgb = np.full((epuck.CAMERA_HEIGHT, epuck.CAMERA_WIDTH, 3), 200, dtype=np.uint8)

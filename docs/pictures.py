@@ -10,9 +10,11 @@
                              controller (safety reflex, a stronger seek layer)
   docs/wall-following.png    a target behind a wall: the report's two layers, and the full
                              controller whose wander layer follows the wall to its gap
+  docs/layout.png            the workspace's packages on floors, drawn from their imports
 """
 from __future__ import annotations
 
+import ast
 import io
 import math
 import os
@@ -171,7 +173,7 @@ def evolve_picture(file: Path) -> Path:
     from matplotlib.ticker import MaxNLocator
 
     from ann_core.draw import clip_outlying_means
-    folder = ROOT / "ann_core" / "networks" / "evolved"
+    folder = ROOT / "ann_core" / "ann_core" / "networks" / "evolved"
     fig = plt.figure(figsize=(15, 4.8))
     grid = fig.add_gridspec(2, 3, width_ratios=[1, 1, 1.1])
     axes = [fig.add_subplot(grid[:, 0]), fig.add_subplot(grid[:, 1])]
@@ -293,21 +295,97 @@ def wall_following_picture(file: Path) -> Path:
         ("the full controller: looks around, follows the wall", "ann", {})), file)
 
 
+def package_graph() -> tuple[dict[str, set[str]], dict[str, int]]:
+    """{package: the workspace packages its modules import}, {package: lines of code}."""
+    names = sorted(p.parent.name for p in ROOT.glob("*/package.xml"))
+    deps, lines = {}, {}
+    for name in names:
+        files = sorted((ROOT / name / name).rglob("*.py"))
+        lines[name] = sum(len(f.read_text().splitlines()) for f in files)
+        found = set()
+        for f in files:
+            for node in ast.walk(ast.parse(f.read_text())):
+                if isinstance(node, ast.Import):
+                    found |= {a.name.split(".")[0] for a in node.names}
+                elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                    found.add(node.module.split(".")[0])
+        deps[name] = (found & set(names)) - {name}
+    return deps, lines
+
+
+def layout_picture(file: Path) -> Path:
+    """Each package a box on the floor one above the highest it imports (width ~ the root
+    of its lines of code), an arrow from each package to each it imports that no path of
+    other arrows already reaches (the transitive reduction); none can run up."""
+    from matplotlib.patches import FancyArrowPatch, Rectangle
+    deps, lines = package_graph()
+    floor: dict[str, int] = {}
+
+    def level(name: str) -> int:
+        if name not in floor:
+            floor[name] = 1 + max((level(d) for d in deps[name]), default=-1)
+        return floor[name]
+
+    for name in deps:
+        level(name)
+    top = max(floor.values())
+    fig, ax = plt.subplots(figsize=(12, 1.25 * (top + 1) + 0.6))
+    box: dict[str, tuple[float, float, float]] = {}           # name -> (x, y, width)
+    for f in range(top + 1):
+        row = sorted((n for n in floor if floor[n] == f), key=lambda n: -lines[n])
+        widths = [1.05 + 2.2 * math.sqrt(lines[n] / max(lines.values())) for n in row]
+        x = (12 - sum(widths) - 0.3 * (len(row) - 1)) / 2
+        for n, w in zip(row, widths):
+            box[n] = (x, 1.25 * f, w)
+            x += w + 0.3
+    def reach(name: str) -> set[str]:
+        return set().union(*({d} | reach(d) for d in deps[name])) if deps[name] else set()
+
+    for n, targets in deps.items():
+        x0, y0, w0 = box[n]
+        implied = set().union(*(reach(d) for d in targets)) if targets else set()
+        for d in targets - implied:
+            x1, y1, w1 = box[d]
+            ax.add_patch(FancyArrowPatch((x0 + w0 / 2, y0), (x1 + w1 / 2, y1 + 0.7), arrowstyle="-|>",
+                                         mutation_scale=9, color=(0.55, 0.55, 0.6), lw=0.7, alpha=0.8,
+                                         connectionstyle="arc3,rad=0.08", zorder=1))
+    ros = {n for n in deps if "rclpy" in (ROOT / n / "package.xml").read_text()}
+    for n, (x, y, w) in box.items():
+        ax.add_patch(Rectangle((x, y), w, 0.7, fc=(0.80, 0.88, 0.97) if n in ros else (0.93, 0.90, 0.80),
+                               ec=(0.3, 0.3, 0.35), lw=1, zorder=2))
+        ax.text(x + w / 2, y + 0.44, n, ha="center", va="center", fontsize=9, weight="bold", zorder=3)
+        ax.text(x + w / 2, y + 0.18, f"{lines[n]:,} lines", ha="center", va="center", fontsize=7.5, zorder=3)
+    ax.add_patch(Rectangle((0.1, 1.25 * top + 0.95), 0.3, 0.2, fc=(0.80, 0.88, 0.97), ec=(0.3, 0.3, 0.35)))
+    ax.text(0.5, 1.25 * top + 1.05, "uses ROS (rclpy)", va="center", fontsize=8)
+    ax.add_patch(Rectangle((2.3, 1.25 * top + 0.95), 0.3, 0.2, fc=(0.93, 0.90, 0.80), ec=(0.3, 0.3, 0.35)))
+    ax.text(2.7, 1.25 * top + 1.05, "no ROS", va="center", fontsize=8)
+    ax.text(4.0, 1.25 * top + 1.05, "an arrow A -> B: A imports B (arrows that other arrows imply left out); none runs up",
+            va="center", fontsize=8)
+    ax.set_xlim(0, 12)
+    ax.set_ylim(-0.2, 1.25 * top + 1.3)
+    ax.axis("off")
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return atomic.write_bytes(file, buf.getvalue())
+
+
 def main() -> int:
     demo = ROOT / "out" / "demo" / "trajectory.png"
     if not demo.is_file():
         print(f"error: {demo}: run `make demo` first", file=sys.stderr)
         return 2
     shutil.copyfile(demo, DOCS / "run.png")
-    subprocess.run([sys.executable, "-m", "ann_core", "show", str(ROOT / "ann_core" / "networks" / "avoidance.net.yml"),
+    subprocess.run([sys.executable, "-m", "ann_core", "show", str(ROOT / "ann_core" / "ann_core" / "networks" / "avoidance.net.yml"),
                     "--png", str(DOCS / "avoidance-network.png")], check=True, stdout=subprocess.DEVNULL)
     simulator_picture(DOCS / "simulator.png")
     live_view_picture(DOCS / "live-view.png")
     evolve_picture(DOCS / "evolve.png")
     reflex_picture(DOCS / "reflex.png")
     wall_following_picture(DOCS / "wall-following.png")
+    layout_picture(DOCS / "layout.png")
     for name in ("run.png", "avoidance-network.png", "simulator.png", "live-view.png", "evolve.png", "reflex.png",
-                 "wall-following.png"):
+                 "wall-following.png", "layout.png"):
         print(f"drew docs/{name}")
     return 0
 

@@ -1,4 +1,4 @@
-"""Raw subscriptions read with rosbags (epuck_common/cdr.py): the same values as rclpy's own
+"""Raw subscriptions read with rosbags (epuck_common/epuck_common/cdr.py): the same values as rclpy's own
 deserialization, a clear ValueError for bytes that are not the type, and a node that
 receives such bytes warns and keeps answering."""
 from __future__ import annotations

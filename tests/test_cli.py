@@ -6,8 +6,9 @@ from pathlib import Path
 
 from ann_core import serialize
 from ann_core.cli import main
+from paths import package_dir
 
-PKG = Path(__file__).resolve().parents[1] / "ann_core"
+PKG = package_dir("ann_core")
 
 
 def run(*args, cwd=None):

@@ -12,8 +12,9 @@ from epuck_common import epuck, suggestion
 from epuck_control.networks import packaged
 from epuck_control.color import (ImageError, binary_inputs as image_inputs, color_weights, parse_color,
                                   sector_values, to_rgb)
+from paths import package_dir
 
-PKG = Path(__file__).resolve().parents[1] / "ann_core"
+PKG = package_dir("ann_core")
 AVOID = load_case(PKG / "cases" / "avoidance.yml").tasks[1]
 SEEK = load_case(PKG / "cases" / "seek.yml").tasks[1]
 GREEN = color_weights(parse_color("green"))

@@ -19,8 +19,9 @@ from epuck_common.conversions import quaternion_yaw, yaw_quaternion
 
 from epuck_common.ros_env import fresh_domain
 from launch_helpers import Launched, alive
+from paths import package_dir
 
-WORLDS = Path(__file__).resolve().parents[1] / "epuck_sim_node" / "worlds"
+WORLDS = package_dir("epuck_sim_node") / "worlds"
 
 
 def test_in_process_the_robot_reaches_the_target_without_collisions(ros_context, executor):

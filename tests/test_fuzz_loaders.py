@@ -18,13 +18,13 @@ from epuck_sim_node.world import World
 from epuck_sim_node.world_config import load_world, parse_world
 from safeio.errors import InputError
 from safeio.yamlfile import parse_yaml
+from paths import ROOT, package_dir
 
-ROOT = Path(__file__).resolve().parents[1]
 FILES = {
-    "network": (ROOT / "ann_core" / "networks" / "avoidance.net.yml").read_text(),
-    "case": (ROOT / "ann_core" / "cases" / "learn_xor.yml").read_text(),
-    "script": (ROOT / "ann_core" / "scripts" / "avoidance.yml").read_text(),
-    "world": (ROOT / "epuck_sim_node" / "worlds" / "default.yml").read_text(),
+    "network": (package_dir("ann_core") / "networks" / "avoidance.net.yml").read_text(),
+    "case": (package_dir("ann_core") / "cases" / "learn_xor.yml").read_text(),
+    "script": (package_dir("ann_core") / "scripts" / "avoidance.yml").read_text(),
+    "world": (package_dir("epuck_sim_node") / "worlds" / "default.yml").read_text(),
 }
 FUZZ = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
@@ -112,8 +112,8 @@ def test_truncated_and_spliced_files_are_clean_errors(tmp_path, cut, junk):
 
 def test_the_shipped_files_all_load():
     for kind in FILES:
-        folder = {"network": "ann_core/networks", "case": "ann_core/cases", "script": "ann_core/scripts",
-                  "world": "epuck_sim_node/worlds"}[kind]
+        folder = {"network": "ann_core/ann_core/networks", "case": "ann_core/ann_core/cases", "script": "ann_core/ann_core/scripts",
+                  "world": "epuck_sim_node/epuck_sim_node/worlds"}[kind]
         for f in sorted((ROOT / folder).glob("*.yml")):
             load(kind, f)
     assert re.search(r"format: ann_core-network", FILES["network"])

@@ -5,6 +5,7 @@ import pytest
 from ann_core.network import Ann
 
 from helpers import script
+from paths import package_dir
 
 
 def numeric_gradient(net: Ann, x, t, link: str, h: float = 1e-6) -> np.ndarray:
@@ -92,7 +93,7 @@ def test_the_chain_fast_path_trains_to_the_same_weights_as_the_general_one(name)
     from ann_core.case import load_case
     from ann_core.network import generate
     from pathlib import Path
-    case = load_case(Path(__file__).resolve().parents[1] / "ann_core" / "cases" / f"{name}.yml")
+    case = load_case(package_dir("ann_core") / "cases" / f"{name}.yml")
     fast, general = generate(case.script, seed=3), generate(case.script, seed=3)
     assert fast._chain is not None
     general._chain = None                     # the bookkeeping path, as for any other topology

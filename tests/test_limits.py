@@ -16,12 +16,12 @@ import yaml
 
 sys.path.insert(0, str(Path(__file__).parent))
 from bounded import run  # noqa: E402
+from paths import ROOT, package_dir
 
-ROOT = Path(__file__).resolve().parents[1]
-NETWORK = (ROOT / "ann_core" / "networks" / "avoidance.net.yml").read_text()
-SCRIPT = (ROOT / "ann_core" / "scripts" / "avoidance.yml").read_text()
-CASE = (ROOT / "ann_core" / "cases" / "learn_xor.yml").read_text()
-WORLD = (ROOT / "epuck_sim_node" / "worlds" / "default.yml").read_text()
+NETWORK = (package_dir("ann_core") / "networks" / "avoidance.net.yml").read_text()
+SCRIPT = (package_dir("ann_core") / "scripts" / "avoidance.yml").read_text()
+CASE = (package_dir("ann_core") / "cases" / "learn_xor.yml").read_text()
+WORLD = (package_dir("epuck_sim_node") / "worlds" / "default.yml").read_text()
 SECONDS, MEGABYTES = 3.0, 400          # what refusing any input may cost, start-up included
 
 
@@ -104,7 +104,7 @@ def test_network_file_sections_of_the_wrong_type(name, make, field, tmp_path):
     f = tmp_path / "bad.net.yml"
     f.write_text(make())
     for argv in (["-m", "ann_core", "show", f], ["-m", "ann_core", "check", f],
-                 ["-m", "ann_core", "test", ROOT / "ann_core" / "cases" / "avoidance.yml", "--net", f]):
+                 ["-m", "ann_core", "test", package_dir("ann_core") / "cases" / "avoidance.yml", "--net", f]):
         refused(run(*argv), "bad.net.yml", field)
     refused(run("-m", "avoid_node", "--ros-args", "-p", f"network:={f}"), "bad.net.yml")
     refused(run("-m", "seek_node", "--ros-args", "-p", f"network:={f}"), "bad.net.yml")
@@ -146,7 +146,7 @@ def test_sizes_counts_and_magnitudes_are_bounded(name, kind, change, field, word
     (tmp_path / "cases").mkdir()
     script = script_with(*change) if kind == "script" else SCRIPT
     (tmp_path / "scripts" / "avoidance.yml").write_text(script)
-    case = (ROOT / "ann_core" / "cases" / "avoidance.yml").read_text()
+    case = (package_dir("ann_core") / "cases" / "avoidance.yml").read_text()
     case = case.replace(*change, 1) if kind == "case" else case
     assert kind != "case" or change[1] in case
     f = tmp_path / "cases" / "avoidance.yml"
@@ -363,7 +363,7 @@ def test_run_time_changes_take_effect_or_are_refused_with_a_reason(add_node):
 
 
 # ---- 9. the ann_core command line -----------------------------------------------------------
-XOR = ROOT / "ann_core" / "cases" / "learn_xor.yml"
+XOR = package_dir("ann_core") / "cases" / "learn_xor.yml"
 CLI = [
     (["train", XOR, "--seed", "-1"], "--seed"),
     (["train", XOR, "--restarts", "-2"], "--restarts"),
@@ -371,9 +371,9 @@ CLI = [
     (["train", XOR, "-o", "{tmp}"], "-o", "folder"),
     (["train", XOR, "-o", "/proc/nope/x.net.yml"], "-o"),
     (["train", XOR, "--plot", "{tmp}/curve.txt"], "--plot", ".png"),
-    (["show", ROOT / "ann_core" / "networks" / "learn_xor.net.yml", "--png", "{tmp}/out.txt"], "--png", ".png"),
-    (["show", ROOT / "ann_core" / "networks" / "learn_xor.net.yml", "--png", "{tmp}"], "--png", "folder"),
-    (["show", ROOT / "ann_core" / "networks" / "avoidance.net.yml", "--input", "1 0 0"], "--input", "6"),
+    (["show", package_dir("ann_core") / "networks" / "learn_xor.net.yml", "--png", "{tmp}/out.txt"], "--png", ".png"),
+    (["show", package_dir("ann_core") / "networks" / "learn_xor.net.yml", "--png", "{tmp}"], "--png", "folder"),
+    (["show", package_dir("ann_core") / "networks" / "avoidance.net.yml", "--input", "1 0 0"], "--input", "6"),
 ]
 
 

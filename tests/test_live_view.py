@@ -18,8 +18,8 @@ from epuck_sim_node.world import TARGET, WALL, World
 from epuck_sim_node.world_config import load_world
 from epuck_viz.foxglove_client import FoxgloveClient, decode_protobuf
 from launch_helpers import Launched
+from paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def as_protobuf(message):

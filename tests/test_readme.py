@@ -1,4 +1,4 @@
-"""The README is checked against what runs: its topic table against the ROS graph of a
+"""The README (and the pages under docs/) is checked against what runs: its topic table against the ROS graph of a
 running system, its parameter tables against the nodes' declarations, its launcher
 options against the parser, its make targets against the Makefile, and every error line
 it shows against the error the code gives.  So the README cannot drift again."""
@@ -12,9 +12,10 @@ from pathlib import Path
 
 import pytest
 from rclpy.parameter import Parameter
+from paths import ROOT, package_dir
 
-ROOT = Path(__file__).resolve().parents[1]
-README = (ROOT / "README.md").read_text()
+# The README and the reference pages it links (docs/*.md), checked as one text.
+README = "\n".join(f.read_text() for f in [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))])
 PACKAGE_OF = {"Range": "sensor_msgs", "Image": "sensor_msgs", "JointState": "sensor_msgs"}
 
 
@@ -191,18 +192,18 @@ def reproduce(example: str, tmp: Path) -> str:
         r = subprocess.run([py, "-m", "epuck_bringup", "--world", "w.yml"], cwd=tmp, capture_output=True, text=True)
         return r.stderr.strip()
     if "seek.net.yml" in example:
-        r = subprocess.run([py, "-m", "avoid_node", "--ros-args", "-p", "network:=ann_core/networks/seek.net.yml"],
+        r = subprocess.run([py, "-m", "avoid_node", "--ros-args", "-p", "network:=ann_core/ann_core/networks/seek.net.yml"],
                            cwd=ROOT, capture_output=True, text=True, timeout=60)
         return r.stderr.strip()
     if "links.hidden_output.pre" in example:
         ex = tmp / "ex"
         (ex / "scripts").mkdir(parents=True)
         (ex / "cases").mkdir()
-        script = (ROOT / "ann_core" / "scripts" / "avoidance.yml").read_text()
+        script = (package_dir("ann_core") / "scripts" / "avoidance.yml").read_text()
         i = script.index("  hidden_output:")
         j = script.index("pre: hidden", i)
         (ex / "scripts" / "avoidance.yml").write_text(script[:j] + "pre: hiden" + script[j + len("pre: hidden"):])
-        (ex / "cases" / "avoidance.yml").write_text((ROOT / "ann_core" / "cases" / "avoidance.yml").read_text())
+        (ex / "cases" / "avoidance.yml").write_text((package_dir("ann_core") / "cases" / "avoidance.yml").read_text())
         r = subprocess.run([py, "-m", "ann_core", "train", "cases/avoidance.yml"], cwd=ex, capture_output=True, text=True)
         return r.stderr.strip().replace(str(ex), "/home/you/ex")
     raise AssertionError(f"the README shows an error line no test reproduces: {example}")
@@ -219,7 +220,7 @@ def test_every_error_line_the_readme_shows_is_the_one_the_code_gives(tmp_path):
 
 
 def test_ann_core_check_says_what_a_world_file_is_and_where_to_check_it(tmp_path):
-    world = ROOT / "epuck_sim_node" / "worlds" / "default.yml"
+    world = package_dir("epuck_sim_node") / "worlds" / "default.yml"
     r = subprocess.run([sys.executable, "-m", "ann_core", "check", str(world)], capture_output=True, text=True)
     assert r.returncode == 2 and "not a script, case or network file" in r.stderr
     assert "epuck_sim_node.check" in r.stderr and "unknown key" not in r.stderr

@@ -184,7 +184,7 @@ def test_replay_agrees_with_the_recording(recorded, tmp_path, capsys):
 
 
 def test_replay_with_another_avoidance_network_reports_where_it_differs(recorded, tmp_path, capsys):
-    src = yaml.safe_load(open(replay.__file__.replace("epuck_bringup/replay.py", "ann_core/networks/avoidance.net.yml")))
+    src = yaml.safe_load(open(replay.__file__.replace("epuck_bringup/epuck_bringup/replay.py", "ann_core/ann_core/networks/avoidance.net.yml")))
     w = src["links"]["input_hidden"]["weights"]
     # other weights from the IR inputs (the bias weights, in the last column, stay): the same
     # commands in open space, others once a sensor sees something

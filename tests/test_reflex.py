@@ -1,5 +1,5 @@
-"""The safety reflex: the caution of the avoidance layer's ranges (epuck_control/sweep.py) and
-the arbiter's use of it (epuck_control/reflex.py), without ROS and through the nodes."""
+"""The safety reflex: the caution of the avoidance layer's ranges (epuck_control/epuck_control/sweep.py) and
+the arbiter's use of it (epuck_control/epuck_control/reflex.py), without ROS and through the nodes."""
 import math
 import tempfile
 from pathlib import Path
@@ -19,11 +19,12 @@ from epuck_control.sweep import Caution, Sweep
 from epuck_common import epuck, qos, suggestion
 
 from test_controller_nodes import arbiter, first, ranges, repeat_until
+from paths import ROOT
 
 S = 1_000_000_000                       # ns per s
 ON = ReflexConfig(enabled=True)
 # the evolved networks of the first `make evolve` (the shipped ones have changed since)
-EVOLVED_2026_12_13 = Path(__file__).parent / "data" / "evolved_2026_12_13"
+EVOLVED_2026_12_13 = ROOT / "tests" / "data" / "evolved_2026_12_13"
 
 
 def brute_force_gap(px: float, py: float, band: float, step: float = 1e-5) -> float:

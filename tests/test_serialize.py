@@ -10,8 +10,9 @@ from safeio.errors import InputError
 from ann_core.network import Ann, generate
 
 from helpers import script
+from paths import package_dir
 
-CASES = Path(__file__).resolve().parents[1] / "ann_core" / "cases"
+CASES = package_dir("ann_core") / "cases"
 
 
 def trained_xor(epochs: int, seed: int = 1) -> tuple[Ann, object]:

@@ -21,6 +21,7 @@ from std_srvs.srv import SetBool, Trigger
 from epuck_common import epuck, qos
 from epuck_sim_node.sim_node import EpuckSimNode
 from epuck_sim_node.world_config import load_world
+from paths import package_dir
 
 
 def sim(add_node, **params):
@@ -112,8 +113,7 @@ def test_a_twist_moves_the_robot(add_node, spin_until):
 
 
 def test_ground_truth_and_odometry_follow_the_robot(add_node, spin_until):
-    sim(add_node, world=str(os.path.join(os.path.dirname(epuck.__file__), "..", "epuck_sim_node",
-                                              "worlds", "walls_only.yml")))
+    sim(add_node, world=str(package_dir("epuck_sim_node") / "worlds" / "walls_only.yml"))
     probe = add_node("probe")
     cmd = probe.create_publisher(Twist, "cmd_vel", qos.RELIABLE)
     t = Twist()
@@ -347,7 +347,7 @@ def stamp_of(msg):
 def test_a_new_world_takes_effect_at_the_next_reset_and_a_bad_one_is_refused(add_node, spin_until, tmp_path):
     s = sim(add_node)
     probe = add_node("probe")
-    walls = Path(__file__).resolve().parents[1] / "epuck_sim_node" / "worlds" / "walls_only.yml"
+    walls = package_dir("epuck_sim_node") / "worlds" / "walls_only.yml"
     [ok] = s.set_parameters([Parameter("world", value=str(walls))])
     assert ok.successful
     assert s.config.file != walls                         # the run goes on in the old world
@@ -363,7 +363,7 @@ def test_a_new_world_takes_effect_at_the_next_reset_and_a_bad_one_is_refused(add
     for path, words in ((bad, "bad.yml"), (tmp_path / "missing.yml", "missing.yml"), (two, "restart the node")):
         [r] = s.set_parameters([Parameter("world", value=str(path))])
         assert not r.successful and words in r.reason
-    default = Path(__file__).resolve().parents[1] / "epuck_sim_node" / "worlds" / "default.yml"
+    default = package_dir("epuck_sim_node") / "worlds" / "default.yml"
     r = s.set_parameters_atomically([Parameter("world", value=str(default)), Parameter("seed", value=-1)])
     assert not r.successful                                # a good world in a refused change is not taken
     resp = spin_until(client.call_async(Trigger.Request()))

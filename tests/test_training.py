@@ -9,8 +9,9 @@ from ann_core.case import load_case
 from ann_core.network import generate
 from ann_core.report import training_line
 from ann_core.training import run_case, total_error, train_backprop
+from paths import package_dir
 
-PKG = Path(__file__).resolve().parents[1] / "ann_core"
+PKG = package_dir("ann_core")
 
 
 def test_xor_reaches_its_threshold_for_most_seeds():

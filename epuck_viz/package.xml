@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>epuck_viz</name>
+  <version>0.1.0</version>
+  <description>The Foxglove live view of the e-puck system: scene, layout and a protocol client.</description>
+  <maintainer email="maintainers@epuck-ann.example.org">epuck-ann maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>epuck_common</exec_depend>
+  <exec_depend>epuck_sim_node</exec_depend>
+  <exec_depend>epuck_tools</exec_depend>
+  <exec_depend>safeio</exec_depend>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -7,11 +7,13 @@ PY     := $(VENV)/bin/python
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_DOMAIN_ID ?= 42
 
-.PHONY: help demo networks evaluate evolve test bench docs multihost clean
+.PHONY: help demo networks evaluate evolve test test-fast colcon-check bench docs multihost clean
 
 help:
 	@echo "make demo      run the robot in the default world until it reaches the green block (out/demo/)"
-	@echo "make test      run the whole test suite"
+	@echo "make test      run the whole test suite (the quick tier first)"
+	@echo "make test-fast the quick tier: tests without ROS or other processes (tests/unit, seconds)"
+	@echo "make colcon-check  colcon build of the workspace in a fresh venv, and its ament index"
 	@echo "make networks  train and test the shipped networks from the report's cases (out/networks/)"
 	@echo "make evaluate  the controller, its ablations and the Braitenberg baseline on 9 world families (out/evaluate/)"
 	@echo "make evolve    evolve the avoidance and seek networks in the simulator, compare them with the report's (out/evolve/)"
@@ -57,8 +59,23 @@ evaluate: $(VENV)/.installed
 evolve: $(VENV)/.installed
 	MPLBACKEND=Agg $(PY) -m epuck_gym.evolve out/evolve $(EVOLVE_ARGS)
 
+# The quick tier first (tests/unit: no ROS, no processes; its conftest refuses both), then
+# the tests that run nodes in this process (tests/ros) and those that start processes
+# (tests/system).
 test: $(VENV)/.installed
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q tests/unit
+	$(PY) -m pytest -q tests/ros tests/system
+
+test-fast: $(VENV)/.installed
+	$(PY) -m pytest -q tests/unit
+
+# What a ROS user gets: a fresh venv with colcon and the ROS wheels from PyPI builds the
+# workspace; the packaging tests then check its install space (ament index, executables).
+colcon-check: $(VENV)/.installed
+	@rm -rf .colcon-venv && $(PYTHON) -m venv .colcon-venv
+	@.colcon-venv/bin/pip install --quiet --upgrade pip
+	@.colcon-venv/bin/pip install --quiet colcon-common-extensions ros-jazzy-ament-package catkin-pkg
+	EPUCK_COLCON=$(CURDIR)/.colcon-venv/bin/colcon $(PY) -m pytest -q tests/system/test_packaging.py
 
 bench: $(VENV)/.installed
 	$(PY) -m pip install --quiet torch==2.13.0 ir-sim stable-baselines3==2.9.2
@@ -77,4 +94,4 @@ docs: demo
 	MPLBACKEND=Agg $(PY) docs/pictures.py
 
 clean:
-	rm -rf $(VENV) out build *.egg-info
+	rm -rf $(VENV) .colcon-venv out build install log *.egg-info

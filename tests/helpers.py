@@ -1,10 +1,19 @@
-"""Small builders shared by the ann_core tests."""
+"""Small builders shared by the tests without ROS: ann_core scripts, the backends, a camera image."""
 from __future__ import annotations
 
 import textwrap
+from pathlib import Path
 
+import numpy as np
+
+from ann_core.case import load_case
+from ann_core.evolution import evolve
+from ann_core.network import generate
 from ann_core.script import ScriptSpec, parse_script
+from epuck_common import epuck
 from safeio.yamlfile import parse_yaml
+
+W, H = epuck.CAMERA_WIDTH, epuck.CAMERA_HEIGHT
 
 
 def script(text: str, file: str = "test-script.yml") -> ScriptSpec:
@@ -35,3 +44,70 @@ def on_every_backend(run) -> list:
         finally:
             backend.close()
     return answers
+
+
+def image_for(row, encoding="rgb8"):
+    """A camera image with a green block filling the middle columns of each active sector."""
+    rgb = np.empty((H, W, 3), dtype=np.uint8)
+    rgb[: H // 2] = (140, 178, 229)              # background
+    rgb[H // 2:] = (217, 217, 204)               # floor
+    for k, part in enumerate(np.array_split(np.arange(W), 5)):
+        if row[k] > 0.5:
+            cols = part[1:-1]
+            rgb[14:26, cols[0]:cols[-1] + 1] = (26, 204, 26)
+    channels = {"rgb8": [0, 1, 2], "bgr8": [2, 1, 0], "rgba8": [0, 1, 2, None], "bgra8": [2, 1, 0, None]}[encoding]
+    planes = [rgb[:, :, c] if c is not None else np.full((H, W), 255, np.uint8) for c in channels]
+    return np.stack(planes, axis=2).tobytes(), len(channels) * W
+
+
+# ---- evolution and REINFORCE cases on the `rows` fitness (no simulator) ----
+
+XOR_ROWS = """
+    input: ['0 0', '0 1', '1 0', '1 1']
+    output: ['0', '1', '1', '0']
+"""
+
+
+def xor_evolution_case(folder: Path, generations: int = 12, population: int = 8, extra: str = "") -> Path:
+    path = folder / f"xor_evolve_{generations}.yml"
+    path.write_text(textwrap.dedent(f"""
+        script: learn_xor
+        tasks:
+          - mode: training-evolution
+            fitness: rows
+            generations: {generations}
+            population: {population}
+            sigma: 1.0
+            seed: 3
+        """) + textwrap.indent(textwrap.dedent(XOR_ROWS), "    ") + extra)
+    return path
+
+
+INPUT = ['0 0', '0 1', '1 0', '1 1']
+OR = ['0', '1', '1', '1']
+
+
+def or_reinforce_case(folder: Path, generations: int = 20, population: int = 8, output=OR, extra: str = "") -> Path:
+    path = folder / f"or_reinforce_{generations}.yml"
+    path.write_text(textwrap.dedent(f"""
+        script: learn_xor
+        tasks:
+          - mode: training-reinforce
+            fitness: rows
+            generations: {generations}
+            population: {population}
+            sigma: 0.1
+            learning_rate: 0.1
+            seed: 3
+            input: {INPUT}
+            output: {list(output)}
+        """) + extra)
+    return path
+
+
+def evolve_case(case_path: Path, backend):
+    """The case's first task (training-evolution or -reinforce) run from a network of seed
+    0: (the network kept, the run's state)."""
+    case = load_case(case_path)
+    net = generate(case.script, seed=0)
+    return net, evolve(net, case.tasks[0], backend)

@@ -32,7 +32,7 @@ $(VENV)/.installed: pyproject.toml $(PACKAGES:%=%/setup.py)
 	@echo "setting up $(VENV): Python packages from PyPI (the first time takes a minute or two)"
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	@$(PY) -m pip install --quiet --upgrade pip setuptools
-	@$(PY) -m pip install --quiet -e '.[test]'
+	@$(PY) -m pip install --quiet '.[test]'
 	@$(PY) -m pip install --quiet --no-deps --no-build-isolation --config-settings editable_mode=compat \
 		$(PACKAGES:%=-e ./%)
 	@touch $@
@@ -64,7 +64,7 @@ evolve: $(VENV)/.installed
 # (tests/system).
 test: $(VENV)/.installed
 	$(PY) -m pytest -q tests/unit
-	$(PY) -m pytest -q tests/ros tests/system
+	$(PY) -m pytest -q --durations=10 tests/ros tests/system
 
 test-fast: $(VENV)/.installed
 	$(PY) -m pytest -q tests/unit

@@ -111,3 +111,28 @@ def evolve_case(case_path: Path, backend):
     case = load_case(case_path)
     net = generate(case.script, seed=0)
     return net, evolve(net, case.tasks[0], backend)
+
+
+# ---- worlds and readings several tests share ----
+
+# Two robots face each other in the middle of a 1 m arena, each with a target of its own.
+FACING = """\
+arena: {width: 1.0, height: 1.0}
+blocks:
+  - {name: green, pose: [0.4, 0.4], color: green}
+  - {name: red, pose: [-0.4, 0.4], color: red}
+robots:
+  - {name: left, pose: [-0.05, 0.0, 0.0], color: brown, target: green}
+  - {name: right, pose: [0.05, 0.0, 3.14159265], color: [0.3, 0.3, 0.6], target: red}
+"""
+
+FREE = np.full(6, np.inf)                            # ps5 ps6 ps7 ps0 ps1 ps2: nothing within range
+
+
+def front_ranges(**near: float) -> np.ndarray:
+    """(6,) front ranges, left to right, with the named sensors at these distances (m)."""
+    from epuck_control.avoid import INPUTS
+    r = FREE.copy()
+    for name, d in near.items():
+        r[INPUTS.index(name)] = d
+    return r

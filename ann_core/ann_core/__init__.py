@@ -5,11 +5,11 @@ backpropagation, Hebbian and Oja learning; recurrent settling; safe serializatio
 No ROS here: the controller nodes build on this package.
 """
 from ann_core.case import Case, Task, load_case
-from safeio.errors import InputError
 from ann_core.network import Ann, generate
 from ann_core.script import ScriptSpec, parse_script
 from ann_core.serialize import load, save
 from ann_core.training import TaskResult, run_case
+from safeio.errors import InputError
 
 __all__ = ["Ann", "InputError", "Case", "ScriptSpec", "Task", "TaskResult", "generate",
            "load", "load_case", "parse_script", "run_case", "save"]

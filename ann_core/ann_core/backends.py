@@ -12,6 +12,7 @@ and nothing is advertised to the network.  For a real cluster, start it yourself
 """
 from __future__ import annotations
 
+import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor
 from typing import Callable, Sequence
@@ -30,7 +31,6 @@ class LocalBackend:
         self.workers = workers or default_workers()
         self._pool = None
         if self.workers > 1:
-            import multiprocessing
             # spawn: a clean interpreter, whatever threads this one runs
             self._pool = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"))
 

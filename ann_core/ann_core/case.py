@@ -39,10 +39,11 @@ from typing import Any
 
 import numpy as np
 
-from safeio import fields as F
+from ann_core import fitness as registry
 from ann_core.defaults import defaults
-from safeio.errors import InputError
 from ann_core.script import ScriptSpec, parse_script, run_cost, with_input_size
+from safeio import fields as F
+from safeio.errors import InputError
 from safeio.yamlfile import Source, read_yaml
 
 MODES = ("training-backpropagation", "training-hebbian", "training-evolution", "training-reinforce", "testing")
@@ -188,6 +189,8 @@ def load_case(path: str | Path, script: ScriptSpec | None = None, options: dict 
     return parse_case(read_yaml(path), script, options)
 
 
+# Long on purpose: the case format's top-level fields checked one after another, in the order
+# docs/ann_core.md gives them; each check is a line or two and reads best where it is used.
 def parse_case(src: Source, script: ScriptSpec | None = None, options: dict | None = None) -> Case:
     if src.data is None:
         raise src.error("", "the file is empty")
@@ -271,9 +274,10 @@ def parse_case(src: Source, script: ScriptSpec | None = None, options: dict | No
                 tasks=tuple(tasks), names=_names(src, top.get("names"), script))
 
 
+# Long on purpose: every key of an evolution task checked in turn (the list a reader looks
+# for when a case is refused); split, the keys' order and their shared defaults would scatter.
 def _evolution_task(src: Source, path: str, body: Any, index: int, script: ScriptSpec,
                     d: dict, overrides: dict, mode: str = "training-evolution") -> tuple[Task, ScriptSpec]:
-    from ann_core import fitness as registry
     for key in ("epochs", "error_threshold"):
         if key in body:
             raise src.error(f"{path}.{key}", f"mode {mode} has no '{key}' (generations, "

@@ -13,18 +13,18 @@ from pathlib import Path
 from typing import Sequence
 
 import numpy as np
+import yaml
 
-from safeio import atomic
-
-from ann_core import serialize
+from ann_core import backends, fitness, serialize
 from ann_core.case import Case, load_case, parse_row
-from safeio.errors import InputError, check_each
+from ann_core.evolution import EvolutionState, evolve
 from ann_core.network import Ann, generate
 from ann_core.report import activations_text, testing_table, training_line, weights_text
 from ann_core.script import parse_script
 from ann_core.training import TaskResult, run_case
+from safeio import atomic
+from safeio.errors import InputError, check_each
 from safeio.yamlfile import Source, read_yaml
-
 
 DEFAULT_RESTARTS = 5
 
@@ -100,7 +100,7 @@ class Interrupt:
             signal.signal(signal.SIGINT, before)
 
 
-class Evolution:
+class EvolutionRun:
     """How `train` runs a case's training-evolution/-reinforce tasks: on the chosen backend, with a
     progress bar per generation, the best network saved (and the curve drawn) after every
     generation, and the run resumable from what was saved."""
@@ -111,9 +111,7 @@ class Evolution:
         self.backend = None
 
     def __call__(self, net: Ann, task) -> TaskResult:
-        from ann_core import backends
-        from ann_core.evolution import evolve
-        from ann_core.training import TaskResult
+        from ann_core.draw import fitness_curve    # heavy: loads matplotlib
         evo = task.evolution
         if self.backend is None:
             try:
@@ -151,7 +149,6 @@ class Evolution:
                 bar = None
             serialize.save(net, self.out, meta={**self.meta, "evolution": state.to_meta(task)})
             if self.args.plot:
-                from ann_core.draw import fitness_curve
                 fitness_curve(state, task, self.case, self.args.plot)
             if not self.args.quiet:
                 validated = (f"  validated {g.validation:.4f} (kept: {g.validation_kept:.4f})"
@@ -177,7 +174,6 @@ class Evolution:
 
 def _resume_state(case: Case, out: Path):
     """The saved network and evolution state to go on from (--resume)."""
-    from ann_core.evolution import EvolutionState
     training = [t for t in case.tasks if t.training]
     if len(training) != 1 or training[0].evolution is None:
         raise InputError("--resume continues an evolution: the case must have one training task, of mode "
@@ -230,7 +226,6 @@ def portable(path: str | Path) -> str:
 
 def _options(pairs: list[str] | None) -> dict:
     """--option KEY=VALUE ..., each VALUE read as YAML (a number, a text, a list)."""
-    import yaml
     out = {}
     for pair in pairs or []:
         key, eq, value = pair.partition("=")
@@ -244,6 +239,7 @@ def _options(pairs: list[str] | None) -> dict:
 
 
 def cmd_train(args: argparse.Namespace) -> int:
+    from ann_core.draw import error_curve, fitness_curve    # heavy: loads matplotlib
     _check_count(args.seed, "--seed")
     _check_count(args.restarts, "--restarts")
     if args.output is not None:
@@ -267,7 +263,7 @@ def cmd_train(args: argparse.Namespace) -> int:
     elif resumed is not None and "started_from" in resumed.meta:
         meta["started_from"] = resumed.meta["started_from"]
     meta.update({f"{end}_names": list(names) for end, names in case.names.items()})
-    evolution = Evolution(args, case, out, meta, state)
+    evolution = EvolutionRun(args, case, out, meta, state)
     try:
         if start is not None:
             net = start
@@ -296,10 +292,8 @@ def cmd_train(args: argparse.Namespace) -> int:
     if args.plot:
         evolved = [r for r in results if r.evolution is not None]
         if evolved:
-            from ann_core.draw import fitness_curve
             print(f"learning curve: {fitness_curve(evolved[-1].evolution, evolved[-1].task, case, args.plot)}")
         else:
-            from ann_core.draw import error_curve
             print(f"error curve: {error_curve(results, case, args.plot)}")
     return code
 
@@ -343,6 +337,7 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 
 def cmd_show(args: argparse.Namespace) -> int:
+    from ann_core.draw import draw    # heavy: loads matplotlib
     if args.png is not None:
         atomic.check_target(args.png, "--png", suffix=".png")
     net = serialize.load(args.net)
@@ -361,13 +356,11 @@ def cmd_show(args: argparse.Namespace) -> int:
         net.run(np.zeros(net.input.size))
     print(activations_text(net))
     if args.png:
-        from ann_core.draw import draw
         print(f"picture: {draw(net, args.png, title=Path(args.net).name, activations=args.input is not None)}")
     return 0
 
 
 def cmd_fitnesses(args: argparse.Namespace) -> int:
-    from ann_core import fitness
     for name in fitness.names():
         provider = fitness.resolve(name)
         summary = getattr(provider, "summary", None) or (type(provider).__doc__ or "").strip().split("\n\n")[0]

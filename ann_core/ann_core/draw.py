@@ -10,16 +10,19 @@ nodes are filled by their current activation.
 """
 from __future__ import annotations
 
+import io
 import math
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")  # headless: we only ever write files
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import FancyArrowPatch  # noqa: E402
 
 from ann_core.network import Ann  # noqa: E402
+from safeio import atomic  # noqa: E402
 
 POS, NEG = "#1f5fbf", "#c0392b"
 
@@ -44,6 +47,8 @@ def _names(net: Ann, key: str, size: int) -> list[str] | None:
     return None
 
 
+# Long on purpose: one picture drawn back to front (layers, arcs by weight, nodes, labels,
+# legend), each step a few lines that share the node positions.
 def draw(net: Ann, path: str | Path, title: str | None = None, activations: bool = False) -> Path:
     from matplotlib.lines import Line2D
 
@@ -129,8 +134,6 @@ def draw(net: Ann, path: str | Path, title: str | None = None, activations: bool
 def error_curve(results, case, path: str | Path) -> Path:
     """The total squared error per epoch of each training task, on a log scale, with the
     task's threshold: the curve `train --plot` draws."""
-    from safeio import atomic
-    import io
     fig, ax = plt.subplots(figsize=(6.4, 3.8))
     for r in results:
         if not r.history:
@@ -158,7 +161,6 @@ def clip_outlying_means(ax, index, means, others) -> None:
     would squash every other line into a band: a mean far below the others (more than six
     median absolute deviations under their median, and under every value of `others`, the
     other lines) is left off the axis, an arrow at its lower edge with the value."""
-    import numpy as np
     means = np.asarray(means, dtype=float)
     med = float(np.median(means))
     mad = float(np.median(np.abs(means - med))) or 1e-9
@@ -179,8 +181,6 @@ def clip_outlying_means(ax, index, means, others) -> None:
 def fitness_curve(state, task, case, path: str | Path) -> Path:
     """An evolution's learning curve: each generation's best and mean fitness and the best
     so far, against generations (and the environment steps they took)."""
-    from safeio import atomic
-    import io
     gens = state.generations
     evo = task.evolution
     pg = evo.method == "reinforce"

@@ -36,8 +36,16 @@ from typing import Callable
 import numpy as np
 
 from ann_core.case import Task
-from ann_core.episodes import (Generation, Tick, genome, run_episode, score, set_genome, training_episodes,
-                               validation_episodes)
+from ann_core.episodes import (
+    Generation,
+    Tick,
+    genome,
+    run_episode,
+    score,
+    set_genome,
+    training_episodes,
+    validation_episodes,
+)
 from ann_core.network import Ann
 from ann_core.policy_gradient import reinforce
 
@@ -102,78 +110,90 @@ class EvolutionState:
         return state
 
 
-
 def evolve(net: Ann, task: Task, backend, resume: EvolutionState | None = None,
            on_generation: Callable[[Ann, EvolutionState], None] = lambda net, state: None,
            start_generation: Callable[[int], Tick] = lambda g: (lambda: None)) -> EvolutionState:
-    """Run the task's CMA-ES on `net` (changed in place to the best candidate), on
-    `backend` (ann_core.backends).  After each generation `on_generation(net, state)` (save
-    it, draw it); `start_generation(g)` returns a callback ticked per episode done."""
-    import cma
-    evo = task.evolution
+    """Run the task's CMA-ES (or REINFORCE) on `net` (changed in place to the best
+    candidate), on `backend` (ann_core.backends).  After each generation
+    `on_generation(net, state)` (save it, draw it); `start_generation(g)` returns a
+    callback ticked per episode done."""
     state = resume or EvolutionState(x0=genome(net).tolist())
-    validate = evo.validation > 0
-
-    def scored(x, episodes: range, tick) -> tuple[float, int]:
-        return score(evo, net.spec, backend, x, episodes, tick)
-
-    validation = validation_episodes(evo)
     if state.start is None:
-        # Generation 0: the starting network on the same episodes, so that the network kept
-        # is never worse than the one the run started from (CMA-ES samples around it only)
-        tick = start_generation(0)
-        state.start, steps = scored(state.x0, training_episodes(evo, 0), tick)
-        state.best = state.start
-        state.env_steps += steps
-        if validate:
-            state.start_validation, steps = scored(state.x0, validation, tick)
-            state.best_validation = state.start_validation
-            state.env_steps += steps
-
-    if evo.method == "reinforce":
+        score_start(net, task.evolution, backend, state, start_generation(0))
+    if task.evolution.method == "reinforce":
         return reinforce(net, task, backend, state, on_generation, start_generation)
+    return cma_es(net, task, backend, state, on_generation, start_generation)
 
-    def better(fitness_k: float, validation_k: float | None, best: float, best_validation: float | None) -> bool:
-        """Does this generation's best replace the network kept (fitness `best`, validated
-        `best_validation`)?"""
-        return validation_k > best_validation if validate else fitness_k > best
 
+def score_start(net: Ann, evo, backend, state: EvolutionState, tick: Tick) -> None:
+    """Generation 0: the starting network on the same episodes, so that the network kept
+    is never worse than the one the run started from (CMA-ES samples around it only)."""
+    state.start, steps = score(evo, net.spec, backend, state.x0, training_episodes(evo, 0), tick)
+    state.best = state.start
+    state.env_steps += steps
+    if evo.validation > 0:
+        state.start_validation, steps = score(evo, net.spec, backend, state.x0, validation_episodes(evo), tick)
+        state.best_validation = state.start_validation
+        state.env_steps += steps
+
+
+def better(evo, fitness_k: float, validation_k: float | None, best: float, best_validation: float | None) -> bool:
+    """Does a generation's best (fitness_k, validated validation_k) replace the network kept
+    (fitness `best`, validated `best_validation`)?  With validation, only that decides."""
+    return validation_k > best_validation if evo.validation > 0 else fitness_k > best
+
+
+def cma_es(net: Ann, task: Task, backend, state: EvolutionState, on_generation, start_generation) -> EvolutionState:
+    """The generations of a training-evolution task after generation 0 (a resumed run's
+    replayed first), on `state` in place."""
+    import cma                      # heavy: only runs that evolve need it
+    evo = task.evolution
     # cma draws from numpy's global generator, seeded here: seed 0 would mean "random"
     es = cma.CMAEvolutionStrategy(np.array(state.x0), evo.sigma,
                                   {"seed": evo.seed + 1, "popsize": evo.population, "verbose": -9})
+    replay(es, net, evo, state)
+    for g in range(len(state.fitness) + 1, evo.generations + 1):
+        generation(es, net, evo, backend, state, g, start_generation(g))
+        on_generation(net, state)
+    return state
+
+
+def replay(es, net: Ann, evo, state: EvolutionState) -> None:
+    """A resumed run: ask and tell CMA-ES what was done, which leads it to the state it
+    stopped in (checked against the network saved)."""
     best_x, best, best_validation = None, state.start, state.start_validation
-    for g, fitness in enumerate(state.fitness):        # a resumed run: replay what was done
+    for g, fitness in enumerate(state.fitness):
         X = es.ask()
         es.tell(X, [-f for f in fitness])
         k = int(np.argmax(fitness))
-        v = state.validation[g] if validate else None
-        if better(fitness[k], v, best, best_validation):
+        v = state.validation[g] if evo.validation > 0 else None
+        if better(evo, fitness[k], v, best, best_validation):
             best_x, best, best_validation = X[k], fitness[k], v
     if best_x is not None:
         if not np.allclose(genome(net), best_x, rtol=0, atol=1e-9):
             raise ValueError("replaying its fitness log does not lead to its weights")
         set_genome(net, best_x)
-    for g in range(len(state.fitness) + 1, evo.generations + 1):
-        X = es.ask()
-        tick = start_generation(g)
-        jobs = [(evo.fitness, evo.options, net.spec, x.tolist(), e) for x in X for e in training_episodes(evo, g)]
-        results = backend.map(run_episode, jobs, tick)
-        scores = np.array([s for s, _ in results]).reshape(evo.population, evo.episodes)
-        fitness = scores.mean(axis=1).tolist()
-        steps = sum(n for _, n in results)
-        es.tell(X, [-f for f in fitness])
-        k = int(np.argmax(fitness))
-        v = None
-        if validate:
-            v, n = scored(X[k].tolist(), validation, tick)
-            steps += n
-            state.validation.append(v)
-        if better(fitness[k], v, state.best, state.best_validation):
-            state.best, state.best_validation = fitness[k], v if validate else None
-            set_genome(net, X[k])
-        state.fitness.append(fitness)
-        state.env_steps += steps
-        state.generations.append(Generation(g, fitness[k], float(np.mean(fitness)), state.best, steps,
-                                            v, state.best_validation))
-        on_generation(net, state)
-    return state
+
+
+def generation(es, net: Ann, evo, backend, state: EvolutionState, g: int, tick: Tick) -> None:
+    """Generation g: every candidate on the generation's episodes, CMA-ES told their
+    fitnesses (population,), the best validated and kept if it is better."""
+    X = es.ask()
+    jobs = [(evo.fitness, evo.options, net.spec, x.tolist(), e) for x in X for e in training_episodes(evo, g)]
+    results = backend.map(run_episode, jobs, tick)
+    fitness = np.array([s for s, _ in results]).reshape(evo.population, evo.episodes).mean(axis=1).tolist()
+    steps = sum(n for _, n in results)
+    es.tell(X, [-f for f in fitness])
+    k = int(np.argmax(fitness))
+    v = None
+    if evo.validation > 0:
+        v, n = score(evo, net.spec, backend, X[k].tolist(), validation_episodes(evo), tick)
+        steps += n
+        state.validation.append(v)
+    if better(evo, fitness[k], v, state.best, state.best_validation):
+        state.best, state.best_validation = fitness[k], v if evo.validation > 0 else None
+        set_genome(net, X[k])
+    state.fitness.append(fitness)
+    state.env_steps += steps
+    state.generations.append(Generation(g, fitness[k], float(np.mean(fitness)), state.best, steps,
+                                        v, state.best_validation))

@@ -11,7 +11,7 @@ is an object with
                              every candidate), and how many environment steps it took
 
 The registry is ann_core's own providers (`rows`, below) and the entry points of the
-group `ann_core.fitness` that installed packages declare (this project's `epuck_bringup`
+group `ann_core.fitness` that installed packages declare (this project's `epuck_gym`
 declares `epuck-avoid` and `epuck-seek`): a name is looked up, never imported from the
 case file.  A provider must be importable by name in a fresh process: episodes run in
 worker processes, or on other machines.

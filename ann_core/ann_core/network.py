@@ -233,7 +233,7 @@ class Ann:
     def _compile_chain(self):
         """The compiled epoch of this chain (chain_epoch.py), or False when a layer's
         activation has none (then train_epoch stays on numpy)."""
-        from ann_core.chain_epoch import CompiledEpoch         # numba: imported only to train
+        from ann_core.chain_epoch import CompiledEpoch    # heavy: numba, imported only to train
         links = [link for link, _, _ in reversed(self._chain)]
         return CompiledEpoch.of([self.input] + self._run_order, links) or False
 

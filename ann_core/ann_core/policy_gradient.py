@@ -48,6 +48,7 @@ from ann_core.episodes import Generation, score, set_genome, training_episodes, 
 from ann_core.fitness import provider, score_and_steps
 from ann_core.network import Ann
 
+
 def plastic_gradient(net: Ann, grads: dict[str, np.ndarray]) -> np.ndarray:
     """`Ann.gradients`' per-link arrays in the genome's layout (plastic arcs, link by link,
     row by row); zero for a plastic link backpropagation does not reach (recurrent)."""

@@ -36,8 +36,8 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from ann_core import activations
-from safeio import fields as F
 from ann_core.defaults import defaults
+from safeio import fields as F
 from safeio.errors import did_you_mean
 from safeio.yamlfile import Source
 
@@ -107,6 +107,8 @@ class ScriptSpec:
         return self.order[-1]
 
 
+# Long on purpose: the script's sections checked in the file's own order (layers, links,
+# order), each refusal naming its field; the pieces share the layer table being built.
 def parse_script(src: Source, *, network_file: bool = False) -> ScriptSpec:
     """Validate a parsed script (or the topology part of a network file)."""
     data = src.data

@@ -24,11 +24,11 @@ from typing import Any
 import numpy as np
 import yaml
 
+from ann_core.network import Ann
+from ann_core.script import parse_script
 from safeio import atomic
 from safeio import fields as F
 from safeio.errors import InputError
-from ann_core.network import Ann
-from ann_core.script import parse_script
 from safeio.yamlfile import read_yaml
 
 FORMAT = "ann_core-network"

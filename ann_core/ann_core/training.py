@@ -17,7 +17,9 @@ from typing import Callable
 
 import numpy as np
 
+from ann_core.backends import LocalBackend
 from ann_core.case import Case, Task
+from ann_core.evolution import evolve
 from ann_core.network import Ann
 
 HISTORY_POINTS = 200         # points kept of a training task's error curve
@@ -97,8 +99,6 @@ def test(net: Ann, task: Task) -> TaskResult:
 def train_evolution(net: Ann, task: Task, backend=None, **hooks) -> TaskResult:
     """CMA-ES or REINFORCE on the task's fitness (ann_core/evolution.py), on `backend` (default: this
     process); `hooks` go to `evolve` (saving after each generation, progress)."""
-    from ann_core.backends import LocalBackend
-    from ann_core.evolution import evolve
     state = evolve(net, task, backend or LocalBackend(1), **hooks)
     return TaskResult(task=task, error=float("nan"), epochs=len(state.fitness), passed=True, evolution=state)
 

@@ -31,7 +31,6 @@ from epuck_common.conversions import stamp_ns
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
 from epuck_common.wire import WireMessage
-
 from epuck_control.arbiter import Arbiter, ArbiterConfig
 from epuck_control.fusion import MAX_SEEK_WEIGHT, Fusion
 from epuck_control.reflex import ReflexConfig
@@ -40,6 +39,8 @@ DEFAULTS = ArbiterConfig()
 
 
 class ArbiterNode(Node):
+    # Long on purpose: one declaration per parameter (name, default, description, bounds),
+    # the list `ros2 param describe` shows, then the topics.
     def __init__(self, **kwargs) -> None:
         super().__init__("arbiter_node", **kwargs)
         f = DEFAULTS.fusion

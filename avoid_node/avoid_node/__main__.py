@@ -6,7 +6,7 @@ from epuck_common.node_main import quiet_start
 
 def main() -> int:
     quiet_start()            # before the node's imports: a Ctrl-C during them exits quietly
-    from avoid_node.avoid_node import main as node_main   # noqa: E402 (after quiet_start, on purpose)
+    from avoid_node.avoid_node import main as node_main  # noqa: E402 (after quiet_start, on purpose)
     return node_main()
 
 

@@ -8,23 +8,21 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from rclpy.node import Node
 from nav_msgs.msg import Odometry
+from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from epuck_common import qos, suggestion, topics
 from epuck_common.cdr import raw_subscription
 from epuck_common.conversions import planar_pose
-from epuck_control.networks import packaged
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
 from epuck_common.range_frame import RangeFrame
-from safeio.errors import InputError
-
 from epuck_control.avoid import INPUTS, AvoidanceLayer
 from epuck_control.ir import DEFAULT_THRESHOLD
+from epuck_control.networks import packaged
 from epuck_control.sweep import Sweep
-
+from safeio.errors import InputError
 
 ODOM = "odom"                 # the frame's odometry pose, a part of the join beside the six ranges
 

@@ -20,9 +20,15 @@ import contextlib
 import time
 from pathlib import Path
 
-from epuck_eval.episode import DEFAULT_BUDGET, Outcome
 from epuck_bringup.system import SYSTEM, RunOptions
+from epuck_common.node_main import make_executor
+from epuck_common.topics import CLOCK
+from epuck_control.color import DEFAULT_COLOR
 from epuck_control.settings import REFLEX, SEEK_WEIGHT
+from epuck_eval.episode import DEFAULT_BUDGET, Outcome
+from epuck_eval.targets import target_color
+from epuck_sim_node.world import World
+from epuck_sim_node.world_config import load_world
 
 # After a run, with the simulator paused, the executor spins until the last frame's
 # command is in (at most DRAIN_S wall s), then DRAIN_TAIL_S more: every message of the run
@@ -41,7 +47,6 @@ def share_clock(nodes: list):
     the nodes are destroyed."""
     from rclpy.time_source import TimeSource
 
-    from epuck_common.topics import CLOCK
     timed = [n for n in nodes if n.get_parameter("use_sim_time").value]
     if len(timed) < 2:
         return None
@@ -57,10 +62,7 @@ def share_clock(nodes: list):
 
 def world_target_color(world_file: str | Path | None, seed: int) -> str | None:
     """The colour of the world's target block, as the launcher gives it to seek_node."""
-    from epuck_sim_node.world import World
-    from epuck_sim_node.world_config import load_world
 
-    from epuck_eval.targets import target_color
     config = World(load_world(world_file), seed=seed).config
     return target_color(config, config.robots[0])
 
@@ -131,7 +133,6 @@ class Runner:
         refuses one (a world with other robots than these nodes were built for)."""
         from rclpy.parameter import Parameter
 
-        from epuck_control.color import DEFAULT_COLOR
         results = self.sim.set_parameters([Parameter("world", value=str(world_file or "")),
                                            Parameter("seed", value=int(seed))])
         for node in self.nodes:                     # no colour: the nodes' default, as built
@@ -142,7 +143,6 @@ class Runner:
     def _build(self, world_file, seed: int, target_color: str | None) -> None:
         from rclpy.parameter import Parameter
 
-        from epuck_common.node_main import make_executor
         # A fresh executor for fresh nodes unless one is given: the events executor can
         # still hold events of nodes destroyed before (a context is fine to share: `session`).
         self.executor = self._given or make_executor(self.context)

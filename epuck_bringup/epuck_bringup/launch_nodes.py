@@ -76,17 +76,16 @@ def _bool(name: str, text: str) -> bool:
         return True
     if text.lower() in ("false", "0", "no"):
         return False
-    raise InputError(f"must be true or false, got {text!r}", file=f"{name}:=")
+    raise InputError("must be true or false", file=f"{name}:={text}")
 
 
 def _number(name: str, text: str, low: float, high: float, kind: type = float):
     try:
         value = kind(text)
     except ValueError:
-        raise InputError(f"must be {'an integer' if kind is int else 'a number'}, got {text!r}",
-                         file=f"{name}:=") from None
+        raise InputError(f"must be {'an integer' if kind is int else 'a number'}", file=f"{name}:={text}") from None
     if not (math.isfinite(value) and low <= value <= high):
-        raise InputError(f"must be in {low:g}..{high:g}, got {text}", file=f"{name}:=")
+        raise InputError(f"must be in {low:g}..{high:g}", file=f"{name}:={text}")
     return value
 
 
@@ -114,7 +113,7 @@ def nodes(launch_file: str, v: dict[str, str]) -> list[dict[str, Any]]:
     another robot), with the run's parameters."""
     name = v.get("robot", "sim") if launch_file == "controller" else "sim"
     if name not in ROBOTS:
-        raise InputError(f"must be one of {', '.join(ROBOTS)}, got {name!r}", file="robot:=")
+        raise InputError(f"must be one of {', '.join(ROBOTS)}", file=f"robot:={name}")
     robot = ROBOTS[name]
     run = run_options(v, robot)
     sim_time = _bool("use_sim_time", v.get("use_sim_time") or ("true" if robot.sim_time else "false"))

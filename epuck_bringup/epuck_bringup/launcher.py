@@ -1,9 +1,9 @@
 """`python -m epuck_bringup`: the simulator and the controller nodes as one system.
 
-What a launch file would do, without the launch package (none installs here): start the four
-nodes as separate processes with `python -m`, pass parameters, run them on sim time and in
-an optional namespace, prefix each node's output with its name, restart a node that dies,
-and on Ctrl-C or SIGTERM stop every child (no orphans: each child also gets SIGTERM from
+What epuck.launch.py does, without the launch package (none installs from PyPI), and more:
+start every node of the system table as a process of its own with `python -m`, pass
+parameters, run them on sim time and in an optional namespace, prefix each node's output
+with its name, restart a node that dies, and on Ctrl-C or SIGTERM stop every child (no orphans: each child also gets SIGTERM from
 the kernel should the launcher itself die).  At the end: a one-line summary and, with
 `--report DIR`, DIR/metrics.json and DIR/trajectory.png.
 """
@@ -18,20 +18,30 @@ import re
 import signal
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from epuck_common.node_main import EXECUTOR_ENV, EXECUTORS, executor_kind
-from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
-from safeio import atomic
-
-from epuck_control.fusion import Fusion
-
+from epuck_bringup.params_file import check_params_file, params_file_sets
 from epuck_bringup.system import SYSTEM, RunOptions, ros_args
-
+from epuck_common import topics
+from epuck_common.node_main import EXECUTOR_ENV, EXECUTORS, executor_kind, make_executor
+from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
+from epuck_control.color import color_problem
+from epuck_control.fusion import Fusion
 from epuck_control.settings import REFLEX, SEEK_WEIGHT, seek_weight_problem
+from epuck_eval.evaluate import spl
+from epuck_eval.families import robots_world
+from epuck_eval.figure import draw
+from epuck_eval.shortest_path import shortest_path_length
+from epuck_eval.targets import check_targets, target_color
+from epuck_sim_node.world import MAX_SEED, World
+from epuck_sim_node.world_config import ROBOT_TARGETS, load_world
+from epuck_tools.bag import check_new_bag
+from safeio import atomic
+from safeio.errors import InputError, did_you_mean
 
 RESPAWN_DELAY = 0.5          # wall s before a dead node is started again, doubled at each restart
 MAX_RESPAWNS = 5             # restarts of one node before the launcher gives up
@@ -102,7 +112,6 @@ class Child:
 def node_commands(args: argparse.Namespace, config) -> list[Child]:
     """One child per row of the system table, with this run's parameters; in a world with
     several robots, the controller rows once per robot, in its namespace."""
-    from epuck_eval.targets import target_color
     run = RunOptions(world=args.world, seed=args.seed, rtf=args.rtf, lockstep=args.lockstep,
                      free_run=args.free_run, cmd_vel_stamped=args.cmd_vel_stamped, reflex=args.reflex,
                      seek_weight=args.seek_weight, start_paused=True)
@@ -128,14 +137,6 @@ def node_commands(args: argparse.Namespace, config) -> list[Child]:
     return children
 
 
-def params_file_sets(path: str | None, name: str) -> bool:
-    """True when a (checked) ROS 2 parameter file sets parameter `name` for some node."""
-    if not path:
-        return False
-    from safeio.yamlfile import read_yaml
-    return any(name in body["ros__parameters"] for body in read_yaml(path).data.values())
-
-
 class Starter:
     """Lets the simulator run once every node is up.
 
@@ -149,7 +150,6 @@ class Starter:
     def __init__(self, monitor, also_ready=()) -> None:
         from std_srvs.srv import SetBool
 
-        from epuck_common import topics
         self.monitor, self.topics = monitor, topics
         self.also_ready = list(also_ready)        # more conditions: the recorder has every topic
         self.client = monitor.create_client(SetBool, topics.SIM_PAUSE)
@@ -194,13 +194,8 @@ def write_report(folder: Path, outcomes: dict, world: str | None, seed: int) -> 
     """metrics.json, trajectory.json and trajectory.png of a run; `outcomes` by robot name.
     One robot: its metrics at the top level.  Several: a `robots` list of them, each with
     its `name`, and the trajectories likewise."""
-    from epuck_sim_node.world import World
-    from epuck_sim_node.world_config import load_world
 
-    from epuck_eval.figure import draw
 
-    from epuck_eval.evaluate import spl
-    from epuck_eval.shortest_path import shortest_path_length
 
     world_obj = World(load_world(world), seed=seed)       # the same layout the simulator built
 
@@ -258,7 +253,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--target-color", help="the colour the seek layer drives to: a name (green, red, blue, yellow, "
                                           "cyan, magenta) or 'r,g,b' in 0..1 (default: the world's target block's)")
     p.add_argument("--nodes", type=lambda text: [n for n in text.split(",") if n], metavar="NODE,...",
-                   help="start only these nodes of the system (epuck_sim, avoid_node, seek_node, arbiter_node): "
+                   help="start only these nodes of the system (epuck_sim, avoid_node, seek_node, wander_node, arbiter_node): "
                         "the others run elsewhere, e.g. on another host")
     p.add_argument("--record", metavar="DIR", help="record every topic, /tf and /tf_static into a new rosbag2 "
                                                    "folder (MCAP), as ros2 bag record -a -s mcap")
@@ -282,104 +277,78 @@ NAMESPACE = re.compile(r"(/[A-Za-z_][A-Za-z0-9_]*)*/?")
 MIN_RTF, MAX_RTF = 0.01, 1000.0
 
 
-def check_args(args: argparse.Namespace) -> str | None:
-    """The first problem with the arguments, as one line, or None: all checked before
-    anything starts."""
+def check_args(args: argparse.Namespace) -> None:
+    """Every argument checked before anything starts: InputError naming the option (or the
+    file) otherwise."""
+    check_numbers(args)
+    check_names(args)
+    check_outputs(args)
+    check_inputs(args)
+
+
+def check_numbers(args: argparse.Namespace) -> None:
     if not (math.isfinite(args.rtf) and (args.rtf == 0 or MIN_RTF <= args.rtf <= MAX_RTF)):
-        return f"--rtf: must be 0 (as fast as possible) or in {MIN_RTF:g}..{MAX_RTF:g}, got {args.rtf}"
+        raise InputError(f"must be 0 (as fast as possible) or in {MIN_RTF:g}..{MAX_RTF:g}, got {args.rtf}",
+                         file="--rtf")
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
-        return f"--duration: must be a positive number of sim seconds, got {args.duration}"
+        raise InputError(f"must be a positive number of sim seconds, got {args.duration}", file="--duration")
     problem = seek_weight_problem(args.seek_weight)
     if problem:
-        return f"--seek-weight: {problem}"
-    from epuck_sim_node.world import MAX_SEED
+        raise InputError(problem, file="--seek-weight")
     if not 0 <= args.seed <= MAX_SEED:
-        return f"--seed: must be in 0..{MAX_SEED}, got {args.seed}"
+        raise InputError(f"must be in 0..{MAX_SEED}, got {args.seed}", file="--seed")
+    if args.robots is not None:
+        if args.world:
+            raise InputError("give --world (its robots: list) or --robots N (a generated world), not both",
+                             file="--robots")
+        if not 1 <= args.robots <= len(ROBOT_TARGETS):
+            raise InputError(f"1..{len(ROBOT_TARGETS)} robots (one target colour each), got {args.robots}",
+                             file="--robots")
+    if args.foxglove is not None:
+        from epuck_viz.live_view import check_port    # heavy: loads foxglove, rclpy
+        check_port(args.foxglove)
+
+
+def check_names(args: argparse.Namespace) -> None:
     if args.namespace and not NAMESPACE.fullmatch(args.namespace if args.namespace.startswith("/")
                                                   else "/" + args.namespace):
-        return (f"--namespace: '{args.namespace}' is not a ROS namespace (names of letters, digits "
-                f"and _, not starting with a digit, separated by /)")
-    if args.report:
-        report = Path(args.report)
-        if report.exists() and not report.is_dir():
-            return f"--report: {args.report} is a file; give a folder"
-        folder = report
-        while not folder.exists():
-            folder = folder.parent
-        if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
-            return f"--report: cannot write in {folder}"
-    if args.target_color:
-        from epuck_control.color import color_problem
-        if color_problem(args.target_color):
-            return f"--target-color: {color_problem(args.target_color)}"
+        raise InputError(f"'{args.namespace}' is not a ROS namespace (names of letters, digits and _, not "
+                         f"starting with a digit, separated by /)", file="--namespace")
+    if args.target_color and color_problem(args.target_color):
+        raise InputError(color_problem(args.target_color), file="--target-color")
     if args.nodes is not None:
         known = [spec.name for spec in SYSTEM]
         unknown = [n for n in args.nodes if n not in known]
         if unknown or not args.nodes:
-            from safeio.errors import did_you_mean
-            hint = did_you_mean(unknown[0], known) if unknown else ""
-            return (f"--nodes: {'unknown node ' + repr(unknown[0]) + hint if unknown else 'no node given'}; "
-                    f"the system's nodes are {', '.join(known)}")
-    if args.robots is not None:
-        from epuck_sim_node.world_config import ROBOT_TARGETS
-        if args.world:
-            return "--robots: give --world (its robots: list) or --robots N (a generated world), not both"
-        if not 1 <= args.robots <= len(ROBOT_TARGETS):
-            return f"--robots: 1..{len(ROBOT_TARGETS)} robots (one target colour each), got {args.robots}"
-    if args.foxglove is not None:
-        from epuck_viz.live_view import check_port
-        problem = check_port(args.foxglove)
-        if problem:
-            return problem
-    if args.record:
-        from safeio.errors import InputError
+            what = f"unknown node {unknown[0]!r}{did_you_mean(unknown[0], known)}" if unknown else "no node given"
+            raise InputError(f"{what}; the system's nodes are {', '.join(known)}", file="--nodes")
+    executor_kind()
 
-        from epuck_tools.bag import check_new_bag
-        try:
-            check_new_bag(args.record, "--record")
-        except InputError as err:
-            return str(err)
-    try:
-        executor_kind()
-    except ValueError as err:
-        return str(err)
+
+def check_outputs(args: argparse.Namespace) -> None:
+    """--report and --record: folders that can be made, checked by making sure their
+    nearest existing parent is a folder this process may write in."""
+    if args.report:
+        report = Path(args.report)
+        if report.exists() and not report.is_dir():
+            raise InputError(f"{args.report} is a file; give a folder", file="--report")
+        folder = report
+        while not folder.exists():
+            folder = folder.parent
+        if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
+            raise InputError(f"cannot write in {folder}", file="--report")
+    if args.record:
+        check_new_bag(args.record, "--record")
+
+
+def check_inputs(args: argparse.Namespace) -> None:
     if args.params_file:
-        problem = check_params_file(args.params_file)
-        if problem:
-            return problem
+        check_params_file(args.params_file)
     if args.world:
         if not Path(args.world).is_file():
-            return f"{args.world}: no such file"
-        from epuck_sim_node.world import World
-        from epuck_sim_node.world_config import load_world
-        from safeio.errors import InputError
-        from epuck_eval.targets import check_targets
-        try:
-            world = World(load_world(args.world), seed=args.seed)       # as the simulator will build it
-            check_targets(args.world, world.config)
-        except InputError as err:
-            return str(err)
-    return None
-
-
-def check_params_file(path: str) -> str | None:
-    """A ROS 2 parameter file: {node or /namespace/node or /**: {ros__parameters: {...}}}."""
-    from safeio.errors import InputError
-    from safeio.yamlfile import read_yaml
-    try:
-        src = read_yaml(path)
-        if not isinstance(src.data, dict) or not src.data:
-            raise src.error("", "expected a mapping of node names to {ros__parameters: ...}")
-        for node, body in src.data.items():
-            if not isinstance(body, dict) or set(body) != {"ros__parameters"} or \
-                    not isinstance(body["ros__parameters"], dict):
-                raise src.error(str(node), "expected ros__parameters: a mapping of parameter names to values")
-            for name, value in body["ros__parameters"].items():
-                if isinstance(value, dict):
-                    raise src.error(f"{node}.ros__parameters.{name}", "nested parameters are not used by these nodes")
-    except InputError as err:
-        return str(err)
-    return None
+            raise InputError("no such file", file=args.world)
+        world = World(load_world(args.world), seed=args.seed)       # as the simulator will build it
+        check_targets(args.world, world.config)
 
 
 def supervise(children: list[Child], monitor, starter: Starter | None, executor, args, stop: threading.Event) -> int:
@@ -434,27 +403,19 @@ def after_exit(code: int, restarts: int, respawn: bool) -> tuple[str, float]:
     return "restart", RESPAWN_DELAY * 2 ** restarts
 
 
-ROBOTS_WORLD = """\
-# {n} e-pucks, each with a target block of its own colour, placed from seed {seed}
-# (python -m epuck_bringup --robots {n} --seed {seed})
-arena: {{width: {side}, height: {side}, wall_thickness: 0.02, wall_height: 0.1}}
-random: {{blocks: {blocks}, robots: {n}, seed: {seed}}}
-"""
-
-
 def generated_world(n: int, seed: int) -> Path:
     """The world of `--robots N`: a 1 m arena for one or two robots, 1.5 m for more."""
-    import tempfile
     folder = Path(tempfile.mkdtemp(prefix="epuck_robots_"))
-    side = 1.0 if n <= 2 else 1.5
     path = folder / f"robots_{n}_seed_{seed}.yml"
-    path.write_text(ROBOTS_WORLD.format(n=n, seed=seed, side=side, blocks=4 if n <= 2 else 6))
+    path.write_text(robots_world(n, seed, comment=f"{n} e-pucks, each with a target block of its own colour, "
+                                                  f"placed from seed {seed} (python -m epuck_bringup --robots {n} "
+                                                  f"--seed {seed})"))
     return path
 
 
 def start_recorder(args, executor):
     """The recorder of `--record`, in the launcher's process, on sim time."""
-    from epuck_tools.recorder import Recorder
+    from epuck_tools.recorder_node import Recorder    # heavy: loads rclpy
     recorder = Recorder(args.record, namespace=args.namespace or None)
     executor.add_node(recorder)
     return recorder
@@ -469,13 +430,49 @@ def stop_children(children: list[Child]) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from epuck_bringup.monitor import RunMonitor    # heavy: loads rclpy
     args = build_parser().parse_args(argv)
     if args.executor:
         os.environ[EXECUTOR_ENV] = args.executor      # the children inherit it
-    problem = check_args(args)
-    if problem:
-        print(f"error: {problem}", file=sys.stderr)
+    try:
+        check_args(args)
+    except InputError as err:
+        print(f"error: {err}", file=sys.stderr)
         return 2
+    prepare(args)
+    stop = SignalStop()
+    import rclpy                                      # heavy: once the arguments are known good
+    from rclpy.signals import SignalHandlerOptions
+    config = World(load_world(args.world), seed=args.seed).config       # robots placed as the simulator will
+    children = node_commands(args, config)
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    monitor = RunMonitor(args.world or "default", args.seed, tuple(r.name for r in config.robots),
+                         until_s=args.duration, until_target=args.until_target,
+                         namespace=args.namespace or None)
+    executor = make_executor()
+    executor.add_node(monitor)
+    try:
+        view = start_view(args, executor)
+    except InputError as err:
+        executor.shutdown()
+        monitor.destroy_node()
+        rclpy.try_shutdown()
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    recorder = start_recorder(args, executor) if args.record else None
+    failed = 0
+    try:
+        failed = run_children(children, monitor, executor, args, stop, recorder)
+    finally:
+        if stop.received:
+            say("launch", f"{signal.Signals(stop.received[0]).name}: stopping every node")
+        stop_children(children)
+        shut_down(executor, monitor, view, recorder)
+    return finish(args, monitor, children, failed)
+
+
+def prepare(args: argparse.Namespace) -> None:
+    """The run's namespace made absolute, --robots' generated world, DDS kept local."""
     if args.namespace and not args.namespace.startswith("/"):
         args.namespace = "/" + args.namespace
     if args.robots is not None:
@@ -485,81 +482,69 @@ def main(argv: list[str] | None = None) -> int:
     say("launch", f"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']}, "
                   f"ROS_AUTOMATIC_DISCOVERY_RANGE={os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']}")
 
-    stop = threading.Event()
-    received: list[int] = []
 
-    def on_signal(signum, frame):
+class SignalStop:
+    """Ctrl-C and SIGTERM set `event` (and are noted in `received`): the run loop stops and
+    the launcher stops its children."""
+
+    def __init__(self) -> None:
+        self.event = threading.Event()
+        self.received: list[int] = []
+        signal.signal(signal.SIGINT, self.on_signal)
+        signal.signal(signal.SIGTERM, self.on_signal)
+
+    def on_signal(self, signum, frame) -> None:
         # Only note it: the handler runs between two bytecodes of the main thread, which may
         # be holding the print lock right then.
-        received.append(signum)
-        stop.set()
-    signal.signal(signal.SIGINT, on_signal)
-    signal.signal(signal.SIGTERM, on_signal)
+        self.received.append(signum)
+        self.event.set()
 
+
+def start_view(args: argparse.Namespace, executor):
+    """The Foxglove live view of `--foxglove`, on the launcher's executor, or None."""
+    from epuck_viz.live_view import start    # heavy: loads foxglove, rclpy
+    if args.foxglove is None:
+        return None
+    view = start(args.world, args.seed, args.foxglove, args.foxglove_host, args.namespace)
+    executor.add_node(view)
+    say("launch", f"Foxglove live view: ws://{args.foxglove_host}:{view.port}")
+    return view
+
+
+def run_children(children: list[Child], monitor, executor, args, stop: SignalStop, recorder) -> int:
+    """Start every child and supervise them until the run is over (see `supervise`)."""
+    also_ready = [lambda: recorder.ready(topics.PUBLISHED)] if recorder is not None else []
+    for child in children:
+        child.start()
+    starter = Starter(monitor, also_ready) if children and children[0].name == SYSTEM[0].package else None
+    if starter is None:
+        say("launch", f"{SYSTEM[0].name} runs elsewhere: following its run on the topics")
+    return supervise(children, monitor, starter, executor, args, stop.event)
+
+
+def shut_down(executor, monitor, view, recorder) -> None:
+    """After the children: what the simulator sent last, the monitor's outcome, the view
+    and the recording closed, then rclpy."""
     import rclpy
-    from rclpy.signals import SignalHandlerOptions
+    for _ in range(5):                   # drain what the simulator sent last
+        executor.spin_once(timeout_sec=0.01)
+    monitor.finish()
+    if view is not None:
+        executor.remove_node(view)
+        view.destroy_node()
+    if recorder is not None:
+        executor.remove_node(recorder)
+        bag_path = recorder.close()
+        say("launch", f"recorded {sum(recorder.bag.counts.values())} messages on "
+                      f"{len(recorder.bag.counts)} topics into {bag_path}")
+        recorder.destroy_node()
+    executor.shutdown()
+    monitor.destroy_node()
+    rclpy.try_shutdown()
 
-    from epuck_common import topics
-    from epuck_common.node_main import make_executor
 
-    from epuck_bringup.monitor import RunMonitor
-
-    from epuck_sim_node.world import World
-    from epuck_sim_node.world_config import load_world
-    config = World(load_world(args.world), seed=args.seed).config       # robots placed as the simulator will
-    children = node_commands(args, config)
-    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-    monitor = RunMonitor(args.world or "default", args.seed, tuple(r.name for r in config.robots),
-                         until_s=args.duration, until_target=args.until_target,
-                         namespace=args.namespace or None)
-    executor = make_executor()
-    executor.add_node(monitor)
-    recorder = view = None
-    also_ready = []
-    if args.foxglove is not None:
-        from safeio.errors import InputError
-
-        from epuck_viz.live_view import start
-        try:
-            view = start(args.world, args.seed, args.foxglove, args.foxglove_host, args.namespace)
-        except InputError as err:
-            executor.shutdown()
-            monitor.destroy_node()
-            rclpy.try_shutdown()
-            print(f"error: {err}", file=sys.stderr)
-            return 2
-        executor.add_node(view)
-        say("launch", f"Foxglove live view: ws://{args.foxglove_host}:{view.port}")
-    if args.record:
-        recorder = start_recorder(args, executor)
-        also_ready.append(lambda: recorder.ready(topics.PUBLISHED))
-    failed = 0
-    try:
-        for child in children:
-            child.start()
-        starter = Starter(monitor, also_ready) if children and children[0].name == SYSTEM[0].package else None
-        if starter is None:
-            say("launch", f"{SYSTEM[0].name} runs elsewhere: following its run on the topics")
-        failed = supervise(children, monitor, starter, executor, args, stop)
-    finally:
-        if received:
-            say("launch", f"{signal.Signals(received[0]).name}: stopping every node")
-        stop_children(children)
-        for _ in range(5):                   # drain what the simulator sent last
-            executor.spin_once(timeout_sec=0.01)
-        monitor.finish()
-        if view is not None:
-            executor.remove_node(view)
-            view.destroy_node()
-        if recorder is not None:
-            executor.remove_node(recorder)
-            bag_path = recorder.close()
-            say("launch", f"recorded {sum(recorder.bag.counts.values())} messages on "
-                          f"{len(recorder.bag.counts)} topics into {bag_path}")
-            recorder.destroy_node()
-        executor.shutdown()
-        monitor.destroy_node()
-        rclpy.try_shutdown()
+def finish(args: argparse.Namespace, monitor, children: list[Child], failed: int) -> int:
+    """The summary lines and the report; the launcher's exit code."""
     if failed == BAD_INPUT:
         print(next((c.last_error for c in children if c.last_error), "error: a node stopped on bad input"),
               file=sys.stderr)

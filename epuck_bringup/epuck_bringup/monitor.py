@@ -11,7 +11,6 @@ from std_msgs.msg import Bool, UInt32
 
 from epuck_common import qos, topics
 from epuck_common.conversions import planar_pose, stamp_ns
-
 from epuck_eval.episode import Outcome
 
 # Deep enough that no ground-truth frame is lost even when the simulator runs far ahead.

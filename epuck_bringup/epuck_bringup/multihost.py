@@ -21,11 +21,11 @@ import sys
 import tempfile
 from pathlib import Path
 
+from epuck_bringup.system import SYSTEM
 from epuck_common.ros_env import fresh_domain
 
 SUBNET = "10.63.0"
 def _controllers() -> str:
-    from epuck_bringup.system import SYSTEM
     return ",".join(spec.name for spec in SYSTEM if spec.per_robot)
 
 
@@ -127,7 +127,7 @@ def warnings(log: str) -> str:
     return "\n".join(keep[-20:]) or "(no warnings)"
 
 
-def compare(run_args: list[str], folder: Path) -> tuple[bool, str]:
+def compare_with_one_host(run_args: list[str], folder: Path) -> tuple[bool, str]:
     """Run both ways; (equal, a line saying how it went)."""
     domain = fresh_domain()                 # nothing else on this machine is in it
     code, log_one = run_one_host(run_args, folder / "one_host", domain)
@@ -163,7 +163,7 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(args.keep) if args.keep else Path(tmp)
         folder.mkdir(parents=True, exist_ok=True)
-        ok, line = compare(run_args, folder)
+        ok, line = compare_with_one_host(run_args, folder)
     print(("multihost: " if ok else "error: multihost: ") + line, file=sys.stdout if ok else sys.stderr)
     return 0 if ok else 1
 

@@ -16,6 +16,7 @@ bag or file.
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import math
 import os
@@ -23,8 +24,18 @@ import sys
 import time
 from pathlib import Path
 
+from epuck_bringup.params_file import check_params_file
+from epuck_bringup.system import SYSTEM, RunOptions
+from epuck_common import qos, topics
 from epuck_common.conversions import stamp_ns
+from epuck_common.node_main import make_executor
 from epuck_common.ros_env import private_domain
+from epuck_control.avoid import AvoidanceLayer
+from epuck_control.seek import SeekLayer
+from epuck_tools import bag_frames
+from safeio import atomic
+from safeio.errors import InputError
+from safeio.yamlfile import read_yaml
 
 ANSWER_TIMEOUT = 2.0         # wall s to wait for the controllers' answer to one frame
 DISCOVERY_TIMEOUT = 30.0     # wall s for the player and the controllers to find each other
@@ -45,22 +56,15 @@ def build_parser() -> argparse.ArgumentParser:
 
 def check_args(args) -> None:
     """Every input checked before anything runs (InputError otherwise)."""
-    from safeio import atomic
-    from safeio.errors import InputError
 
     if not (math.isfinite(args.tolerance) and args.tolerance >= 0):
         raise InputError(f"must be a number >= 0, got {args.tolerance}", file="--tolerance")
-    from epuck_control.avoid import AvoidanceLayer
-    from epuck_control.seek import SeekLayer
     if args.avoid_network is not None:
         AvoidanceLayer.from_file(args.avoid_network)     # raises InputError naming the file
     if args.seek_network is not None:
         SeekLayer.from_file(args.seek_network)
     if args.params_file:
-        from epuck_bringup.launcher import check_params_file
-        problem = check_params_file(args.params_file)
-        if problem:
-            raise InputError(problem.split(": ", 1)[1] if ": " in problem else problem, file=args.params_file)
+        check_params_file(args.params_file)
     if args.plot:
         atomic.check_target(args.plot, "--plot", ".png")
     if args.json:
@@ -69,9 +73,7 @@ def check_args(args) -> None:
 
 def node_parameters(args, stamped: bool) -> dict[str, dict]:
     """Parameters of each controller node: the params file, then this command's options."""
-    from safeio.yamlfile import read_yaml
 
-    from epuck_bringup.system import SYSTEM, RunOptions
     run = RunOptions(rtf=0.0, lockstep=True, cmd_vel_stamped=stamped)
     out = {spec.name: spec.parameters(run) for spec in SYSTEM if spec.sim_time}
     if args.params_file:
@@ -92,12 +94,11 @@ class Player:
     a node, so the node stays the standard rclpy Node)."""
 
     def __init__(self, node, recording) -> None:
+        from epuck_tools.topic_tap import message_class    # heavy: loads rclpy
         from geometry_msgs.msg import Twist, TwistStamped
         from rosgraph_msgs.msg import Clock
 
-        from epuck_common import qos, topics
 
-        from epuck_tools.topic_tap import message_class
         self.node, self.rec = node, recording
         self.stamped = recording.cmd_vel_type.endswith("TwistStamped")
         self.clock_pub = node.create_publisher(Clock, topics.CLOCK, qos.CLOCK)
@@ -130,9 +131,7 @@ def replay(recording, params: dict[str, dict], context, progress=None) -> dict[i
     """Play every frame into fresh controller nodes; the command answering each frame."""
     from rclpy.parameter import Parameter
 
-    from epuck_common.node_main import make_executor
 
-    from epuck_bringup.system import SYSTEM
     ex = make_executor(context)
     nodes = []
     try:
@@ -185,7 +184,6 @@ def draw(path: Path, recording, replayed: dict, comparison) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from safeio import atomic
     rec = recording.commands
     new = sorted(replayed.items())
     fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
@@ -204,7 +202,6 @@ def draw(path: Path, recording, replayed: dict, comparison) -> Path:
     fig.suptitle(f"cmd_vel replayed against {recording.path.name}: {comparison.agree} of "
                  f"{comparison.compared} agree ({share:.1f} %)")
     fig.tight_layout()
-    import io
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
     plt.close(fig)
@@ -213,12 +210,10 @@ def draw(path: Path, recording, replayed: dict, comparison) -> Path:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    from safeio.errors import InputError
 
-    from epuck_tools import playback
     try:
         check_args(args)
-        recording = playback.load(args.bag)
+        recording = bag_frames.load(args.bag)
         params = node_parameters(args, recording.cmd_vel_type.endswith("TwistStamped"))
     except InputError as err:
         print(f"error: {err}", file=sys.stderr)
@@ -241,7 +236,7 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         bar.close()
         rclpy.try_shutdown(context=context)
-    c = playback.compare(recording.commands, replayed, [f.t_ns for f in recording.frames], args.tolerance,
+    c = bag_frames.compare_commands(recording.commands, replayed, [f.t_ns for f in recording.frames], args.tolerance,
                          exact=recording.cmd_vel_type.endswith("TwistStamped"))
     print(summary(args.bag, c, args.tolerance))
     for t, r, n in c.disagreements[:5]:
@@ -249,7 +244,6 @@ def main(argv: list[str] | None = None) -> int:
     if len(c.disagreements) > 5:
         print(f"  ... and {len(c.disagreements) - 5} more")
     if args.json:
-        from safeio import atomic
         atomic.write_text(args.json, json.dumps({
             "bag": str(args.bag), "frames": c.frames, "compared": c.compared, "agree": c.agree,
             "missing": c.missing, "tolerance": args.tolerance, "max_dv": c.max_dv, "max_dw": c.max_dw,

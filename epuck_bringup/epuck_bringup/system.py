@@ -13,6 +13,7 @@ from typing import Any, Callable
 from epuck_control.settings import REFLEX, SEEK_WEIGHT
 from epuck_control.sweep import REFLEX_MEMORY
 
+
 @dataclass(frozen=True)
 class RunOptions:
     """What a run is asked for: the launcher's options, the in-process runner's arguments."""

@@ -8,21 +8,8 @@ ranges `ps0`..`ps7` and a camera image and publishes `cmd_vel`, like the simulat
 `use_sim_time:=` and `cmd_vel_stamped:=` override the robot's defaults; `namespace`,
 `reflex`, `seek_weight`, `target_color` and `params_file` are epuck.launch.py's.
 """
-from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, OpaqueFunction
-from launch.substitutions import LaunchConfiguration
-from launch_ros.actions import Node
-
-from epuck_bringup.launch_nodes import arguments, nodes
-
-LAUNCH = "controller"
-
-
-def launch_setup(context):
-    values = {a.name: LaunchConfiguration(a.name).perform(context) for a in arguments(LAUNCH)}
-    return [Node(**n) for n in nodes(LAUNCH, values)]
+from epuck_bringup.launch_file import describe
 
 
 def generate_launch_description():
-    return LaunchDescription([DeclareLaunchArgument(a.name, default_value=a.default, description=a.description)
-                              for a in arguments(LAUNCH)] + [OpaqueFunction(function=launch_setup)])
+    return describe("controller")

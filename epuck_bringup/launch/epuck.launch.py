@@ -10,21 +10,8 @@ starts them (every node from the system table, `epuck_bringup.system.SYSTEM`).
 the launcher does (a report and metrics, stopping at the target, respawning nodes with
 back-off, recording, the live view) stays `python -m epuck_bringup`'s.
 """
-from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, OpaqueFunction
-from launch.substitutions import LaunchConfiguration
-from launch_ros.actions import Node
-
-from epuck_bringup.launch_nodes import arguments, nodes
-
-LAUNCH = "epuck"
-
-
-def launch_setup(context):
-    values = {a.name: LaunchConfiguration(a.name).perform(context) for a in arguments(LAUNCH)}
-    return [Node(**n) for n in nodes(LAUNCH, values)]
+from epuck_bringup.launch_file import describe
 
 
 def generate_launch_description():
-    return LaunchDescription([DeclareLaunchArgument(a.name, default_value=a.default, description=a.description)
-                              for a in arguments(LAUNCH)] + [OpaqueFunction(function=launch_setup)])
+    return describe("epuck")

@@ -10,6 +10,7 @@ import threading
 from typing import Callable
 
 from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
+from safeio.errors import InputError
 
 # rclpy's EventsExecutor (C++) hands a message to its callback in a fraction of the time
 # the Python SingleThreadedExecutor takes.  EPUCK_EXECUTOR=single switches back.
@@ -30,7 +31,7 @@ def quiet_start() -> None:
 def executor_kind() -> str:
     kind = os.environ.get(EXECUTOR_ENV, "events") or "events"
     if kind not in EXECUTORS:
-        raise ValueError(f"{EXECUTOR_ENV}={kind!r}: use one of {', '.join(EXECUTORS)}")
+        raise InputError(f"use one of {', '.join(EXECUTORS)}", file=f"{EXECUTOR_ENV}={kind!r}")
     return kind
 
 
@@ -59,61 +60,79 @@ def run_node(make_node: Callable[[], object], args=None) -> int:
 
     Bad input found at start (a missing or malformed world or network file, an unknown
     executor) is one line on stderr and exit code 2, without a traceback.
-
-    Ctrl-C and SIGTERM only set a flag that the spin loop checks.  rclpy's own handler
-    raises KeyboardInterrupt wherever the main thread happens to be, and inside a
-    message's deserialisation that surfaces as a RuntimeError from pybind11 and a
-    traceback; a node stopped by its launcher at full speed hits that race often.
     """
     keep_dds_local(DEFAULT_DOMAIN)
-    import rclpy
-    from rclpy.exceptions import ParameterException
-    from rclpy.executors import ExternalShutdownException
+    import rclpy                         # heavy: only once the node is really to start
     from rclpy.signals import SignalHandlerOptions
-
-    from safeio.errors import InputError
-
     try:
         kind = executor_kind()
-    except ValueError as err:
+    except InputError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    stopping = threading.Event()
-    stopped = threading.Event()
+    stop = GracefulStop()
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop.install()
+    node = _make(make_node)
+    if node is None:
+        rclpy.try_shutdown()
+        return 2
+    try:
+        _spin(node, kind, stop.stopping)
+    finally:
+        stop.stopped.set()
+    return 0
 
-    def on_signal(signum, frame) -> None:
-        if not stopping.is_set():
-            stopping.set()
-            threading.Thread(target=force_exit, daemon=True).start()
+
+class GracefulStop:
+    """Ctrl-C and SIGTERM only set a flag that the spin loop checks.  rclpy's own handler
+    raises KeyboardInterrupt wherever the main thread happens to be, and inside a
+    message's deserialisation that surfaces as a RuntimeError from pybind11 and a
+    traceback; a node stopped by its launcher at full speed hits that race often."""
+
+    def __init__(self) -> None:
+        self.stopping = threading.Event()
+        self.stopped = threading.Event()
+
+    def install(self) -> None:
+        signal.signal(signal.SIGINT, self.on_signal)
+        signal.signal(signal.SIGTERM, self.on_signal)
+
+    def on_signal(self, signum, frame) -> None:
+        if not self.stopping.is_set():
+            self.stopping.set()
+            threading.Thread(target=self.force_exit, daemon=True).start()
             # That thread needs the GIL, and a call stuck in C++ can hold it (a node's DDS
             # endpoints being torn down): faulthandler's watchdog is a C thread that exits
             # (code 1) without it, a second later; its thread dump is not wanted.
             faulthandler.dump_traceback_later(STOP_GRACE + 1.0, exit=True, file=open(os.devnull, "w"))
 
-    def force_exit() -> None:
+    def force_exit(self) -> None:
         # A callback that never returns (a bug, a huge input) must not keep the node alive.
-        if not stopped.wait(STOP_GRACE):
+        if not self.stopped.wait(STOP_GRACE):
             print(f"error: still busy in a callback {STOP_GRACE:g} s after the signal: exiting", file=sys.stderr,
                   flush=True)
             os._exit(1)
 
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    signal.signal(signal.SIGINT, on_signal)
-    signal.signal(signal.SIGTERM, on_signal)
+
+def _make(make_node: Callable[[], object]):
+    """The node, or None after printing the one line of bad input it was refused for."""
+    from rclpy.exceptions import ParameterException
     try:
-        node = make_node()
+        return make_node()
     except InputError as err:
         print(f"error: {err}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
     except ParameterException as err:
         # rclpy's own parameters (use_sim_time) are declared inside Node.__init__, before
         # any of ours: a wrong type there is bad input too ("...: use_sim_time")
         message, _, name = str(err).rpartition(": ")
         package = getattr(make_node, "__module__", "node").split(".")[0]       # what `python -m` started
         print(f"error: {package} parameters: {name}: {message}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
+    return None
+
+
+def _spin(node, kind: str, stopping: threading.Event) -> None:
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
     executor = make_executor(kind=kind)
     executor.add_node(node)
     try:
@@ -128,5 +147,3 @@ def run_node(make_node: Callable[[], object], args=None) -> int:
         executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
-        stopped.set()
-    return 0

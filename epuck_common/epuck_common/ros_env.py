@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import os
 
-
 # The project's ROS_DOMAIN_ID when none is set: the launcher, every node started by hand and
 # the README's inspection commands all meet there.
 DEFAULT_DOMAIN = "42"

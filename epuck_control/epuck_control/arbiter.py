@@ -30,7 +30,6 @@ from typing import Callable
 
 from epuck_common import epuck
 from epuck_common.stamp_join import StampJoin
-
 from epuck_control.fusion import Fusion, inhibition
 from epuck_control.reflex import Reflex, ReflexConfig
 

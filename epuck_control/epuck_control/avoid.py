@@ -12,9 +12,8 @@ import numpy as np
 
 from ann_core.network import Ann
 from epuck_common import epuck
-from epuck_control.networks import load_layer_network, packaged, suggestion_of
-
 from epuck_control.ir import DEFAULT_THRESHOLD, binary_inputs
+from epuck_control.networks import load_layer_network, packaged, suggestion_of
 from epuck_control.sweep import Caution, Sweep
 
 INPUTS = epuck.FRONT_SIX                        # ps5 ps6 ps7 ps0 ps1 ps2, left to right

@@ -50,7 +50,6 @@ from dataclasses import dataclass
 
 from epuck_common import epuck
 
-
 MAX_SUGGESTION = 1e6
 MAX_SEEK_WEIGHT = 10.0          # the largest seek_weight the arbiter takes
 

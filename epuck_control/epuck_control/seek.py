@@ -7,10 +7,18 @@ from __future__ import annotations
 import numpy as np
 
 from ann_core.network import Ann
+from epuck_control.color import (
+    DEFAULT_COLOR,
+    DEFAULT_THRESHOLD,
+    SECTORS,
+    binary_of,
+    color_weights,
+    fill_ahead,
+    fill_ahead_of,
+    parse_color,
+    target_value,
+)
 from epuck_control.networks import load_layer_network, packaged, suggestion_of
-
-from epuck_control.color import (DEFAULT_COLOR, DEFAULT_THRESHOLD, SECTORS, binary_of, color_weights, fill_ahead,
-                         fill_ahead_of, parse_color, target_value)
 
 
 class SeekLayer:

@@ -51,7 +51,6 @@ import numpy as np
 
 from epuck_common import epuck
 
-
 # s of memory the launcher and the evaluation give the caution when they switch the reflex on
 REFLEX_MEMORY = 1.0
 

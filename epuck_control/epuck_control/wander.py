@@ -36,10 +36,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ann_core.network import Ann
-from epuck_control.ir import DEFAULT_THRESHOLD as IR_THRESHOLD, binary_inputs as ir_inputs
 from epuck_common import epuck
-from epuck_control.networks import load_layer_network, packaged, suggestion_of
 from epuck_control.color import DEFAULT_COLOR, DEFAULT_THRESHOLD, color_weights, in_view, parse_color
+from epuck_control.ir import DEFAULT_THRESHOLD as IR_THRESHOLD
+from epuck_control.ir import binary_inputs as ir_inputs
+from epuck_control.networks import load_layer_network, packaged, suggestion_of
 
 INPUTS = ("target in view", "look around", "wall on the left", "wall on the right")
 # s: one turn on the spot with the wheels at (-max, +max)

@@ -14,17 +14,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from ann_core.network import Ann
+from epuck_common import epuck
 from epuck_control.arbiter import Arbiter, ArbiterConfig
+from epuck_control.avoid import FRONT, AvoidanceLayer
+from epuck_control.color import DEFAULT_THRESHOLD as V_THRESHOLD
+from epuck_control.color import color_weights, parse_color, sector_values
 from epuck_control.fusion import Fusion
 from epuck_control.reflex import ReflexConfig
-from epuck_control.avoid import FRONT, AvoidanceLayer
-from epuck_control.sweep import REFLEX_MEMORY, Sweep
-from epuck_common import epuck
 from epuck_control.seek import SeekLayer
-from epuck_control.color import DEFAULT_THRESHOLD as V_THRESHOLD, color_weights, parse_color, sector_values
-from epuck_control.wander import WanderLayer
-
 from epuck_control.settings import REFLEX, SEEK_WEIGHT
+from epuck_control.sweep import REFLEX_MEMORY, Sweep
+from epuck_control.wander import WanderLayer
 
 
 def _layer(cls, network, *args, **kwargs):

@@ -6,6 +6,7 @@ import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from epuck_eval.targets import target_color
 from epuck_sim_node.simulation import Simulation
 from epuck_sim_node.world import World
 from epuck_sim_node.world_config import WorldConfig, load_world
@@ -102,7 +103,6 @@ def run_fast_robots(world_file: str | Path | None, seed: int, make_controller, b
     """A world with several robots: `make_controller(target_colour)` gives each robot its
     own controller.  With until_target, a robot that has reached its target stands still
     (its episode is over) while the others drive on; the run ends when all are over."""
-    from epuck_eval.targets import target_color
     t0 = time.perf_counter()
     cfg = load_world(world_file)
     sim = Simulation(cfg, seed)

@@ -29,33 +29,40 @@ from __future__ import annotations
 import argparse
 import contextlib
 import glob
+import io
 import json
 import math
+import multiprocessing as mp
 import os
 import sys
 import tempfile
 from importlib import metadata
 from pathlib import Path
 
+import numpy as np
+
 from epuck_common.ros_env import keep_dds_local, private_domain
-from epuck_control.color import DEFAULT_COLOR
+from epuck_control.avoid import AvoidanceLayer
+from epuck_control.color import DEFAULT_COLOR, color_problem
 from epuck_control.fusion import Fusion
+from epuck_control.seek import SeekLayer
 from epuck_control.settings import REFLEX, SEEK_WEIGHT, seek_weight_problem
+from epuck_control.wander import WanderLayer
 from epuck_eval.controllers import CONTROLLER_NAMES, make
 from epuck_eval.episode import DEFAULT_BUDGET, Outcome, run_fast, run_fast_robots
+from epuck_eval.families import FAMILIES, robots_world, write_family
+from epuck_eval.shortest_path import shortest_path_length
+from epuck_eval.targets import check_targets, target_color
+from epuck_sim_node.world import World
+from epuck_sim_node.world_config import ROBOT_TARGETS, load_world
 from safeio import atomic
-from safeio.errors import InputError
+from safeio.errors import InputError, did_you_mean
 
 WORLD_TEMPLATE = """\
 # generated for episode {i} of an evaluation with seed {seed}
 arena: {{width: 1.0, height: 1.0, wall_thickness: 0.02, wall_height: 0.1}}
 target: green
 random: {{blocks: {blocks}, seed: {layout}}}
-"""
-ROBOTS_TEMPLATE = """\
-# generated for episode {i} of an evaluation with seed {seed}: {robots} robots, a target each
-arena: {{width: {side}, height: {side}, wall_thickness: 0.02, wall_height: 0.1}}
-random: {{blocks: {blocks}, robots: {robots}, seed: {layout}}}
 """
 STUCK_WINDOW = 2.0          # s
 STUCK_MOVE = 0.01           # m
@@ -74,8 +81,8 @@ def write_worlds(folder: Path, seed: int, episodes: int, blocks: int = 4, robots
         if robots == 1:
             path.write_text(WORLD_TEMPLATE.format(i=i, seed=seed, blocks=blocks, layout=s))
         else:
-            path.write_text(ROBOTS_TEMPLATE.format(i=i, seed=seed, blocks=blocks, layout=s, robots=robots,
-                                                   side=1.0 if robots <= 2 else 1.5))
+            path.write_text(robots_world(robots, s, blocks, f"generated for episode {i} of an evaluation with "
+                                                          f"seed {seed}: {robots} robots, a target each"))
         files.append(path)
     return files
 
@@ -83,7 +90,6 @@ def write_worlds(folder: Path, seed: int, episodes: int, blocks: int = 4, robots
 def world_paths(specs: list[str]) -> list[Path]:
     """World files from files, folders (their *.yml, sorted) and globs; InputError when a
     spec names nothing."""
-    from safeio.errors import InputError
     out: list[Path] = []
     for spec in specs:
         p = Path(spec)
@@ -131,11 +137,7 @@ _SHORTEST: dict[tuple[str, int], tuple[float, str | None]] = {}
 def shortest_for(world_file: str, seed: int) -> tuple[float, str | None]:
     """L of a world and the colour of its target, cached per process and layout: the world
     is built and searched once, whatever the number of noise seeds."""
-    from epuck_sim_node.world import World
-    from epuck_sim_node.world_config import load_world
 
-    from epuck_eval.shortest_path import shortest_path_length
-    from epuck_eval.targets import target_color
     cfg = load_world(world_file)
     key = (world_file, seed if (cfg.random is not None and cfg.random.seed is None) else 0)
     if key not in _SHORTEST:
@@ -234,12 +236,10 @@ def family_table(summaries: list[dict], budget: float) -> str:
 
 def draw(summaries: list[dict], budget: float, file: Path) -> Path:
     """Success and SPL per family, a bar per controller."""
-    import io
 
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import numpy as np
 
     families = list(by_family(summaries[0]["results"])) + ["all"]
     fig, axes = plt.subplots(2, 1, figsize=(max(7.0, 1.1 * len(families) + 2), 6.2), sharex=True)
@@ -300,10 +300,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def check(args) -> None:
     """Every argument checked before any episode runs (InputError otherwise)."""
-    from epuck_sim_node.world_config import ROBOT_TARGETS, load_world
-    from safeio.errors import InputError
 
-    from epuck_eval.families import FAMILIES
     if args.episodes < 1:
         raise InputError(f"must be at least 1, got {args.episodes}", file="--episodes")
     if not (math.isfinite(args.budget) and args.budget > 0):
@@ -324,23 +321,17 @@ def check(args) -> None:
         raise InputError("--ros runs the ROS nodes, which are the ann controller", file="--ros")
     for name in args.family or []:
         if name != "all" and name not in FAMILIES:
-            from safeio.errors import did_you_mean
             raise InputError(f"unknown family '{name}'{did_you_mean(name, FAMILIES)}; --families lists them",
                              file="--family")
     if args.target_color:
-        from epuck_control.color import color_problem
         if color_problem(args.target_color):
             raise InputError(color_problem(args.target_color), file="--target-color")
-    from epuck_control.avoid import AvoidanceLayer
-    from epuck_control.seek import SeekLayer
     if args.avoid_network:
         AvoidanceLayer.from_file(args.avoid_network)
     if args.seek_network:
         SeekLayer.from_file(args.seek_network)
     if args.wander_network:
-        from epuck_control.wander import WanderLayer
         WanderLayer.from_file(args.wander_network)
-    from epuck_eval.targets import check_targets
     for path in world_paths(args.worlds) if args.worlds else []:
         config = load_world(path)
         if not args.target_color:
@@ -352,7 +343,6 @@ def check(args) -> None:
 
 
 def tasks_for(args, folder: Path) -> list[dict]:
-    from epuck_eval.families import FAMILIES, write_family
     worlds: list[tuple[str, str, list[int]]] = []          # (file, family, noise seeds)
     seeds = list(range(args.seeds))
     for name in (list(FAMILIES) if "all" in (args.family or []) else args.family or []):
@@ -388,7 +378,6 @@ def run_tasks(tasks: list[dict], workers: int, desc: str) -> list[dict]:
                     rows.append(run_episode(t, runners))
                     bar.update()
         else:
-            import multiprocessing as mp
             with mp.get_context("fork").Pool(workers) as pool:
                 for row in pool.imap(run_episode, tasks, chunksize=1):
                     rows.append(row)
@@ -402,11 +391,9 @@ def run_tasks(tasks: list[dict], workers: int, desc: str) -> list[dict]:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if args.families:
-        from epuck_eval.families import FAMILIES
         for name, (text, _) in FAMILIES.items():
             print(f"{name:<12} {text}")
         return 0
-    from safeio.errors import InputError
     try:
         check(args)
     except InputError as err:

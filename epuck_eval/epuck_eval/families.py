@@ -20,6 +20,11 @@ import numpy as np
 import yaml
 
 from epuck_common.epuck import BODY_RADIUS
+from epuck_control.color import DEFAULT_THRESHOLD, color_weights, parse_color
+from epuck_eval.shortest_path import shortest_path_length
+from epuck_sim_node.world import World
+from epuck_sim_node.world_config import COLORS, parse_world
+from safeio.yamlfile import parse_yaml
 
 SEEKABLE = ("red", "blue", "yellow", "cyan", "magenta")       # targets of the colours family
 OTHER_COLOURS = ("red", "blue", "yellow", "orange", "purple", "white", "black", "cyan", "brown")
@@ -30,8 +35,6 @@ CLEAR = 0.1                    # m between the robot's start and anything
 def looks_like(colour: str, target: str) -> bool:
     """True when a block of `colour` would pass the seek layer's test for `target` (the
     other blocks of a world must not: orange reads as red and as yellow, purple as magenta)."""
-    from epuck_sim_node.world_config import COLORS
-    from epuck_control.color import DEFAULT_THRESHOLD, color_weights, parse_color
     v = 255 * float(np.asarray(COLORS[colour]) @ color_weights(parse_color(target)))
     return v > 0.8 * DEFAULT_THRESHOLD
 
@@ -208,11 +211,7 @@ FAMILIES: dict[str, tuple[str, Callable[[np.random.Generator], Layout]]] = {
 
 def generate(family: str, seed: int, i: int) -> dict:
     """World i of a family, as a world-file document (reachable target guaranteed)."""
-    from epuck_sim_node.world import World
-    from epuck_sim_node.world_config import parse_world
-    from safeio.yamlfile import parse_yaml
 
-    from epuck_eval.shortest_path import shortest_path_length
     k = list(FAMILIES).index(family)
     rng = np.random.default_rng([seed, k, i])
     for attempt in range(50):
@@ -242,3 +241,14 @@ def write_family(folder: Path, family: str, seed: int, count: int) -> list[Path]
         path.write_text(to_yaml(generate(family, seed, i)))
         out.append(path)
     return out
+
+
+def robots_world(robots: int, seed: int, blocks: int | None = None, comment: str = "") -> str:
+    """The text of a generated world for several robots, each with a target block of its
+    own colour placed from `seed`: a 1 m arena for one or two robots, 1.5 m for more, with
+    `blocks` other blocks (default 4 or 6).  `--robots N` of the launcher and of evaluate."""
+    side = 1.0 if robots <= 2 else 1.5
+    blocks = (4 if robots <= 2 else 6) if blocks is None else blocks
+    return (f"# {comment}\n" if comment else "") + (
+        f"arena: {{width: {side}, height: {side}, wall_thickness: 0.02, wall_height: 0.1}}\n"
+        f"random: {{blocks: {blocks}, robots: {robots}, seed: {seed}}}\n")

@@ -40,6 +40,8 @@ def _groups(rows: np.ndarray, marks: list[int], near: float = 0.05) -> list[tupl
     return groups
 
 
+# Long on purpose: one picture drawn back to front (walls, blocks, reach region, trails,
+# marks, legend), each layer a few lines that share the axes and the colours.
 def draw(world: World, outcome, file: Path, names: list[str] | None = None) -> Path:
     """The picture of a run: `outcome` one robot's Outcome, or a list of them (one per
     robot, named by `names`, each trail in its own colour)."""

@@ -16,6 +16,8 @@ import math
 import numpy as np
 
 from epuck_common import epuck
+from epuck_sim_node.geometry import shape_corners
+from epuck_sim_node.world import TARGET
 
 RESOLUTION = 0.01          # m per cell
 STEPS = [(dx, dy) for dx in (-2, -1, 0, 1, 2) for dy in (-2, -1, 0, 1, 2)
@@ -55,9 +57,7 @@ class _Grid:
     def __init__(self, world, robot: int = 0, resolution: float = RESOLUTION) -> None:
         from scipy.sparse import coo_matrix
 
-        from epuck_sim_node.world import TARGET
 
-        from epuck_sim_node.geometry import shape_corners
 
         c = self.config = world.config
         r = world.robots[robot]

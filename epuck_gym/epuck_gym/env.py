@@ -31,13 +31,16 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from epuck_control.avoid import FRONT
-from epuck_control.ir import binary_inputs as ir_inputs
 from epuck_common import epuck
+from epuck_control.avoid import FRONT
+from epuck_control.color import DEFAULT_COLOR, color_weights, parse_color
+from epuck_control.color import binary_inputs as v_inputs
+from epuck_control.ir import binary_inputs as ir_inputs
+from epuck_eval.shortest_path import DistanceField
+from epuck_eval.targets import target_color
+from epuck_gym.worlds import TRAINING_SEED, check, world_set
+from epuck_sim_node import topdown
 from epuck_sim_node.simulation import Simulation
-from epuck_control.color import DEFAULT_COLOR, binary_inputs as v_inputs, color_weights, parse_color
-
-from epuck_gym.worlds import TRAINING_SEED, world_set
 
 OBSERVATIONS = ("sensors", "report")
 
@@ -51,13 +54,12 @@ class Reward:
 
 
 class EpuckSeekEnv(gym.Env):
-    metadata = {"render_modes": ["rgb_array"], "render_fps": round(1 / 0.064)}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": round(1 / epuck.CONTROL_PERIOD)}
 
     def __init__(self, families: list[str] | tuple[str, ...] | None = None, worlds: list[str] | None = None,
                  world_seed: int = TRAINING_SEED, world_count: int = 50, budget_s: float = 60.0,
                  observation: str = "sensors", target_color: str | None = None, reward: Reward = Reward(),
                  render_mode: str | None = None) -> None:
-        from epuck_gym.worlds import check
         if observation not in OBSERVATIONS:
             raise ValueError(f"observation must be one of {', '.join(OBSERVATIONS)}, not {observation!r}")
         problem = check(tuple(families), ()) if families and not worlds else None
@@ -67,7 +69,7 @@ class EpuckSeekEnv(gym.Env):
             raise ValueError("budget_s and world_count must be positive")
         self.worlds = world_set(families, world_seed, worlds)
         self.world_count = len(self.worlds) or world_count
-        self.budget_steps = max(1, round(budget_s / 0.064))
+        self.budget_steps = max(1, round(budget_s / epuck.CONTROL_PERIOD))
         self.observation, self.target_color, self.reward_config = observation, target_color, reward
         self.render_mode = render_mode
         self.action_space = spaces.Box(-epuck.MAX_WHEEL_SPEED, epuck.MAX_WHEEL_SPEED, (2,), np.float32)
@@ -82,13 +84,11 @@ class EpuckSeekEnv(gym.Env):
     # ---- gymnasium API ---------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        from epuck_eval.targets import target_color
         k = int((options or {}).get("world", self.np_random.integers(self.world_count)))
         cfg = self.worlds.config(k)
         self.sim = Simulation(cfg, seed=int(self.np_random.integers(2**31 - 1)))
         world = self.sim.world
         if cfg.random is not None and cfg.random.seed is None:      # the layout follows the noise seed
-            from epuck_eval.shortest_path import DistanceField
             self.distance = DistanceField(world)
         else:
             self.distance = self.worlds.distance(k)
@@ -123,7 +123,6 @@ class EpuckSeekEnv(gym.Env):
 
     def render(self):
         if self.render_mode == "rgb_array" and self.sim is not None:
-            from epuck_sim_node import topdown
             return topdown.render(self.sim.world, px_per_m=200)
         return None
 

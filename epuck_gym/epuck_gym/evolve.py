@@ -20,11 +20,18 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 import time
 from importlib import resources
 from pathlib import Path
 from typing import Sequence
+
+from ann_core import serialize
+from ann_core.cli import main as ann_core_main
+from epuck_eval.compare import compare as paired
+from epuck_eval.compare import format_table, to_json
+from epuck_eval.evaluate import main as evaluate_main
 
 
 def _packaged(*parts: str) -> str:
@@ -58,7 +65,6 @@ def main(argv: list[str] | None = None) -> int:
                         f"{' '.join(map(str, HELD_OUT_SEEDS))}; one set of 270 episodes cannot tell the networks' "
                         "success and collisions apart)")
     args = p.parse_args(argv)
-    from ann_core.cli import main as ann_core_main
 
     out = Path(args.out)
     if args.compare_only:
@@ -66,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
         if missing:
             print(f"error: {out}: no {' and no '.join(missing)} to compare (evolve them first)", file=sys.stderr)
             return 2
-        return compare(out, args.episodes, args.seeds, args.workers, args.held_out_seeds)
+        return compare_with_reports(out, args.episodes, args.seeds, args.workers, args.held_out_seeds)
     out.mkdir(parents=True, exist_ok=True)
     extra = ["--backend", args.backend] + (["--address", args.address] if args.address else [])
     extra += (["--workers", str(args.workers)] if args.workers else []) + (["--resume"] if args.resume else [])
@@ -95,13 +101,12 @@ def main(argv: list[str] | None = None) -> int:
           f"{out / 'evolve.json'}")
     if args.no_compare:
         return 0
-    return compare(out, args.episodes, args.seeds, args.workers, args.held_out_seeds)
+    return compare_with_reports(out, args.episodes, args.seeds, args.workers, args.held_out_seeds)
 
 
 def summarize(out: Path, wall: float, backend: str) -> dict:
     """evolve.json: the run's wall time and steps, and each network's fitness at the start
     and at the end, on its training and its validation episodes."""
-    from ann_core import serialize
     summary = {"wall_time_s": round(wall, 1), "backend": backend, "networks": {}}
     for name in ("avoidance", "seek"):
         evo = serialize.load(out / f"{name}.net.yml").meta["evolution"]
@@ -117,7 +122,6 @@ def summarize(out: Path, wall: float, backend: str) -> dict:
 def _changed(case: str, changes: dict, out: Path) -> str:
     """A copy of a case with other counts (beside the networks it makes; the copy's first
     line says so)."""
-    import re
     text = Path(case).read_text()
     for key, value in changes.items():
         text = re.sub(rf"^(\s+{key}: )\d+", rf"\g<1>{value}", text, flags=re.M)
@@ -135,13 +139,11 @@ HELD_OUT_SEEDS = (0, 7, 21, 33, 41, 55, 63, 77)
 COMPARED = {"full": [], "no-reflex": ["--no-reflex"]}
 
 
-def compare(out: Path, episodes: int, seeds: int, workers: int | None,
+def compare_with_reports(out: Path, episodes: int, seeds: int, workers: int | None,
             world_seeds: Sequence[int] = HELD_OUT_SEEDS) -> int:
     """The full controller, with and without the reflex, with the report's networks and with
     the evolved ones, on the same held-out worlds: each set of `world_seeds`, pooled (each
     row weighted by its episodes; the sets' own rows under `per_set`)."""
-    from epuck_eval.compare import compare as paired, format_table, to_json
-    from epuck_eval.evaluate import main as evaluate_main
     common = ["--family", "all", "--episodes", str(episodes), "--seeds", str(seeds), "--controller", "ann"] + (
         ["--workers", str(workers)] if workers else [])
     keys = ("success_rate", "spl", "collisions_per_episode", "mean_time_with_failures_s")

@@ -44,15 +44,25 @@ from functools import lru_cache
 
 import numpy as np
 
-from epuck_control.settings import REFLEX, SEEK_WEIGHT
+from ann_core.episodes import VALIDATION
 from epuck_common.epuck import CONTROL_PERIOD as CONTROL_PERIOD_S
+from epuck_control.avoid import INPUTS as AVOID_INPUTS
+from epuck_control.color import DEFAULT_COLOR, SECTORS
+from epuck_control.networks import load_layer_network, packaged
+from epuck_control.settings import REFLEX, SEEK_WEIGHT
+from epuck_control.wander import INPUTS as WANDER_INPUTS
+from epuck_eval.controllers import AnnController
+from epuck_eval.episode import run_fast
+from epuck_eval.evaluate import spl
+from epuck_eval.families import FAMILIES
+from epuck_eval.targets import target_color
+from epuck_gym.worlds import TRAINING_FAMILIES, check, world_set
 
 OPTIONS = {
-    "families": ["open-2", "open-6", "open-10", "colors", "behind", "facing-wall", "corridor", "movable"],
+    "families": list(TRAINING_FAMILIES),
     # where validation episodes (ann_core's `validation:`) come from: every family in turn,
     # as `evaluate --family all` weighs them, other worlds than the training ones
-    "validation_families": ["open-2", "open-6", "open-10", "arena-2m", "colors", "behind", "facing-wall",
-                            "corridor", "movable"],
+    "validation_families": list(FAMILIES),
     "worlds": [],                 # world files, folders or globs instead of families
     "world_seed": 1000,
     "budget_s": 60.0,
@@ -78,16 +88,11 @@ CONTROLLERS = {"full": REFLEX, "no-reflex": False}
 
 @lru_cache(maxsize=8)
 def _worlds(families: tuple, seed: int, files: tuple):
-    from epuck_gym.worlds import world_set
     return world_set(families if not files else None, seed, files or None)
 
 
 @lru_cache(maxsize=16)
 def _network(path: str, what: str):
-    from epuck_control.avoid import INPUTS as AVOID_INPUTS
-    from epuck_control.networks import load_layer_network, packaged
-    from epuck_control.color import SECTORS
-    from epuck_control.wander import INPUTS as WANDER_INPUTS
     sizes = {"avoidance": (len(AVOID_INPUTS), 2), "seek": (SECTORS, 2), "wander": (len(WANDER_INPUTS), 2)}[what]
     return load_layer_network(path or packaged(what), *sizes, what)
 
@@ -104,7 +109,6 @@ class ControllerFitness:
                 f"episodes (epuck_gym/fitness.py)")
 
     def check(self, options: dict) -> str | None:
-        from epuck_gym.worlds import check
         problem = check(tuple(options["families"]), tuple(options["worlds"]))
         if problem:
             return f"{'worlds' if options['worlds'] else 'families'}: {problem}"
@@ -142,13 +146,7 @@ class ControllerFitness:
         return sum(score for score, _ in runs) / len(runs), sum(steps for _, steps in runs)
 
     def _run(self, net, episode: int, options: dict, reflex: bool) -> tuple[float, int]:
-        from epuck_eval.controllers import AnnController
-        from epuck_eval.episode import run_fast
-        from epuck_eval.evaluate import spl
-        from epuck_eval.targets import target_color
-        from epuck_control.color import DEFAULT_COLOR
 
-        from ann_core.episodes import VALIDATION
         if episode >= VALIDATION:
             worlds = _worlds(tuple(options["validation_families"]), int(options["world_seed"]) + 1, ())
             episode -= VALIDATION

@@ -12,8 +12,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 
+from epuck_eval.evaluate import world_paths
+from epuck_eval.families import FAMILIES, generate, to_yaml
+from epuck_eval.shortest_path import DistanceField
+from epuck_eval.targets import check_targets
 from epuck_sim_node.world import World
 from epuck_sim_node.world_config import WorldConfig, load_world, parse_world
+from safeio.yamlfile import parse_yaml
 
 # The families an evolution trains on by default: every family but the 2 m arena (its long
 # episodes cost the most and teach nothing the 1 m ones do not)
@@ -57,7 +62,6 @@ class WorldSet:
 
 def check(families=(), files=()) -> str | None:
     """What is wrong with a choice of worlds, or None."""
-    from epuck_eval.families import FAMILIES
     for name in families:
         if name not in FAMILIES:
             return f"unknown family '{name}' (one of {', '.join(FAMILIES)})"
@@ -69,9 +73,7 @@ def check(families=(), files=()) -> str | None:
 def world_set(families=None, seed: int = TRAINING_SEED, files=None) -> WorldSet:
     """A WorldSet from families or world files/folders/globs (InputError for bad files)."""
     if files:
-        from epuck_eval.evaluate import world_paths
         paths = tuple(str(p) for p in world_paths(list(files)))
-        from epuck_eval.targets import check_targets
         for p in paths:                  # refuse a bad file now, with its one-line error
             check_targets(p, load_world(p))
         return WorldSet(families=(), seed=seed, files=paths)
@@ -82,13 +84,10 @@ def world_set(families=None, seed: int = TRAINING_SEED, files=None) -> WorldSet:
 def _config(ws: WorldSet, k: int) -> WorldConfig:
     if ws.files:
         return load_world(ws.files[k % len(ws.files)])
-    from epuck_eval.families import generate, to_yaml
-    from safeio.yamlfile import parse_yaml
     family, i = ws.family_world(k)
     return parse_world(parse_yaml(to_yaml(generate(family, ws.seed, i)), ws.label(k) + ".yml"))
 
 
 @lru_cache(maxsize=256)
 def _distance(ws: WorldSet, k: int):
-    from epuck_eval.shortest_path import DistanceField
     return DistanceField(World(_config(ws, k), seed=0))

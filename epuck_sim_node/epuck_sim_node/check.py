@@ -7,10 +7,9 @@ from __future__ import annotations
 
 import sys
 
-from safeio.errors import check_each
-
 from epuck_sim_node.world import World
 from epuck_sim_node.world_config import load_world
+from safeio.errors import check_each
 
 
 def describe(path: str) -> str:

@@ -26,14 +26,12 @@ from epuck_common.conversions import stamp, stamp_ns, yaw_zw
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
 from epuck_common.wire import WireMessage, shared_slot
-from safeio.errors import InputError
-
 from epuck_sim_node import topdown
 from epuck_sim_node.simulation import Simulation
 from epuck_sim_node.stepper import Action, StepperConfig
 from epuck_sim_node.world import MAX_SEED, SimSettings, World
 from epuck_sim_node.world_config import load_world
-
+from safeio.errors import InputError
 
 # Lockstep: wall seconds before an unanswered frame is sent again.
 LOCKSTEP_RESEND = 0.2

@@ -17,8 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from epuck_common import epuck
-
-from epuck_sim_node.stepper import Steppers, StepperConfig
+from epuck_sim_node.stepper import StepperConfig, Steppers
 from epuck_sim_node.world import IrReading, SimSettings, World
 from epuck_sim_node.world_config import WorldConfig
 

@@ -5,13 +5,14 @@ and reports.  Image rows run from the arena's top (+y) down, columns from -x to 
 """
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import numpy as np
 
 from epuck_common import epuck
-
 from epuck_sim_node.world import World
+from safeio import atomic
 
 ROBOT_COLOR = np.array([0.25, 0.25, 0.3])
 TRAIL_COLOR = np.array([0.85, 0.2, 0.6])
@@ -23,6 +24,8 @@ TARGET_RING = np.array([0.0, 0.55, 0.0])
 MAX_SIDE_PX = 1600
 
 
+# Long on purpose: one image painted back to front (floor, walls, blocks, target ring,
+# trail, robot) with the same pixel transform; split, every piece would take it again.
 def render(world: World, px_per_m: float = 400.0, trail: bool = True,
            path: list[tuple[float, float]] | None = None,
            pose: tuple[float, float, float] | None = None) -> np.ndarray:
@@ -127,13 +130,11 @@ def _draw_polyline(img, pts, x0, y0, px_per_m, color) -> None:
 
 def save_png(world: World, file: str | Path, px_per_m: float = 400.0, **kwargs) -> Path:
     """Write the top-down picture to a PNG file, atomically (kwargs as for `render`)."""
-    import io
 
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.image as mpimg
 
-    from safeio import atomic
     buf = io.BytesIO()
     mpimg.imsave(buf, render(world, px_per_m, **kwargs), format="png")
     return atomic.write_bytes(file, buf.getvalue())

@@ -20,7 +20,6 @@ import numpy as np
 import pymunk
 
 from epuck_common import epuck
-
 from epuck_sim_node.camera import CameraModel
 from epuck_sim_node.raycast import PolygonCaster
 from epuck_sim_node.world_config import Block, WorldConfig, with_seed_layout

@@ -39,8 +39,8 @@ from typing import Any
 
 import numpy as np
 
-from safeio import fields as F
 from epuck_common.epuck import BODY_RADIUS
+from safeio import fields as F
 from safeio.errors import InputError, did_you_mean
 from safeio.yamlfile import Source, read_yaml
 
@@ -198,7 +198,24 @@ def parse_world(src: Source) -> WorldConfig:
         raise src.error("", "the file is empty")
     top = F.mapping(src, "", src.data)
     F.check_keys(src, "", top, TOP_KEYS)
-    kw: dict[str, Any] = {"file": src.file}
+    kw: dict[str, Any] = {"file": src.file, **_arena(src, top)}
+    kw["walls"] = _walls(src, top)
+    kw["blocks"] = _blocks(src, top)
+    kw.update(_robot_and_more(src, top))
+    if top.get("random") is not None:
+        kw["random"] = _random(src, top, len(kw["blocks"]))
+    if top.get("robots") is not None:
+        if "robot" in top or "target" in top:
+            raise src.error("robots", "with robots: each robot has its pose and target; leave out robot: and target:")
+        kw["robot_specs"] = _robots(src, top["robots"])
+    cfg = WorldConfig(**kw)
+    _check_geometry(src, cfg)
+    return cfg
+
+
+def _arena(src: Source, top: dict) -> dict[str, Any]:
+    """The arena's sides, walls and colours, as WorldConfig's keywords."""
+    kw: dict[str, Any] = {}
     if "arena" in top:
         arena = F.mapping(src, "arena", top["arena"])
         F.check_keys(src, "arena", arena, ("width", "height", "wall_thickness", "wall_height", "wall_color"))
@@ -212,6 +229,10 @@ def parse_world(src: Source) -> WorldConfig:
     for key in ("floor_color", "background_color"):
         if key in top:
             kw[key] = _color(src, key, top[key])
+    return kw
+
+
+def _walls(src: Source, top: dict) -> tuple[Wall, ...]:
     walls = []
     for i, raw in enumerate(_list(src, "walls", top.get("walls"), MAX_WALLS)):
         p = f"walls.{i}"
@@ -227,7 +248,10 @@ def parse_world(src: Source) -> WorldConfig:
         walls.append(Wall(a[0], a[1], b[0], b[1],
                           _positive(src, f"{p}.thickness", w.get("thickness", 0.02), 1.0),
                           _color(src, f"{p}.color", w.get("color", "gray"))))
-    kw["walls"] = tuple(walls)
+    return tuple(walls)
+
+
+def _blocks(src: Source, top: dict) -> tuple[Block, ...]:
     blocks: list[Block] = []
     names: set[str] = set()
     for i, raw in enumerate(_list(src, "blocks", top.get("blocks"), MAX_BLOCKS)):
@@ -252,7 +276,12 @@ def parse_world(src: Source) -> WorldConfig:
                             F.boolean(src, f"{p}.movable", b.get("movable", False)),
                             _positive(src, f"{p}.height", b.get("height", 0.05), MAX_OBJECT_HEIGHT),
                             _positive(src, f"{p}.mass", b.get("mass", 0.2), MAX_MASS)))
-    kw["blocks"] = tuple(blocks)
+    return tuple(blocks)
+
+
+def _robot_and_more(src: Source, top: dict) -> dict[str, Any]:
+    """The one robot's pose and target, the reach distance, the sensors' noise and scaling."""
+    kw: dict[str, Any] = {}
     if "robot" in top:
         r = F.mapping(src, "robot", top["robot"])
         F.check_keys(src, "robot", r, ("pose",))
@@ -270,29 +299,26 @@ def parse_world(src: Source) -> WorldConfig:
             raise src.error("camera_noise", f"must be in 0..{MAX_CAMERA_NOISE:g}, got {kw['camera_noise']}")
     if "ir_color_scaling" in top:
         kw["ir_color_scaling"] = F.boolean(src, "ir_color_scaling", top["ir_color_scaling"])
-    if top.get("random") is not None:
-        r = F.mapping(src, "random", top["random"])
-        F.check_keys(src, "random", r, ("blocks", "seed", "robots"))
-        seed = r.get("seed")
-        n = F.positive_int(src, "random.blocks", r.get("blocks", 5), minimum=0)
-        if n + len(blocks) > MAX_BLOCKS:
-            raise src.error("random.blocks", f"at most {MAX_BLOCKS} blocks in all, got {len(blocks)} + {n}")
-        k = F.positive_int(src, "random.robots", r.get("robots", 0), minimum=0)
-        if k > MAX_ROBOTS:
-            raise src.error("random.robots", f"at most {MAX_ROBOTS} robots, got {k}")
-        if k > len(ROBOT_TARGETS):
-            raise src.error("random.robots", f"at most {len(ROBOT_TARGETS)} generated robots (one target "
-                                             f"colour each: {', '.join(ROBOT_TARGETS)}), got {k}")
-        if k and "robots" in top:
-            raise src.error("random.robots", "give robots: or random.robots, not both")
-        kw["random"] = RandomSpec(n, None if seed is None else F.positive_int(src, "random.seed", seed, minimum=0), k)
-    if top.get("robots") is not None:
-        if "robot" in top or "target" in top:
-            raise src.error("robots", "with robots: each robot has its pose and target; leave out robot: and target:")
-        kw["robot_specs"] = _robots(src, top["robots"])
-    cfg = WorldConfig(**kw)
-    _check_geometry(src, cfg)
-    return cfg
+    return kw
+
+
+def _random(src: Source, top: dict, listed: int) -> RandomSpec:
+    """random: the blocks and robots placed from a seed (`listed` blocks given already)."""
+    r = F.mapping(src, "random", top["random"])
+    F.check_keys(src, "random", r, ("blocks", "seed", "robots"))
+    seed = r.get("seed")
+    n = F.positive_int(src, "random.blocks", r.get("blocks", 5), minimum=0)
+    if n + listed > MAX_BLOCKS:
+        raise src.error("random.blocks", f"at most {MAX_BLOCKS} blocks in all, got {listed} + {n}")
+    k = F.positive_int(src, "random.robots", r.get("robots", 0), minimum=0)
+    if k > MAX_ROBOTS:
+        raise src.error("random.robots", f"at most {MAX_ROBOTS} robots, got {k}")
+    if k > len(ROBOT_TARGETS):
+        raise src.error("random.robots", f"at most {len(ROBOT_TARGETS)} generated robots (one target "
+                                         f"colour each: {', '.join(ROBOT_TARGETS)}), got {k}")
+    if k and "robots" in top:
+        raise src.error("random.robots", "give robots: or random.robots, not both")
+    return RandomSpec(n, None if seed is None else F.positive_int(src, "random.seed", seed, minimum=0), k)
 
 
 def _robots(src: Source, value: Any) -> tuple[RobotSpec, ...]:

@@ -14,6 +14,7 @@ import shutil
 from pathlib import Path
 from typing import Iterable, Iterator, NamedTuple
 
+from epuck_common import cdr
 from epuck_common.tf_tree import Transform
 from safeio.errors import InputError
 
@@ -24,8 +25,7 @@ TF_TYPE = "tf2_msgs/msg/TFMessage"
 
 def typestore():
     """The message definitions of ROS 2 Jazzy, as rosbags ships them (one per process)."""
-    from epuck_common.cdr import typestore
-    return typestore()
+    return cdr.typestore()
 
 
 def check_new_bag(path: str | Path, what: str = "bag") -> Path:
@@ -46,8 +46,7 @@ def check_new_bag(path: str | Path, what: str = "bag") -> Path:
 
 def qos(reliable: bool, transient_local: bool, depth: int = 10):
     """A rosbags QoS record (what the metadata lists as the topic's offered profile)."""
-    from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness, QosReliability,
-                                    QosTime)
+    from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
     infinite = QosTime(9223372036, 854775807)              # RMW_DURATION_INFINITE, as rosbag2 writes it
     return Qos(QosHistory.KEEP_LAST, depth,
                QosReliability.RELIABLE if reliable else QosReliability.BEST_EFFORT,

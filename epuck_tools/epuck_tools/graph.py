@@ -20,8 +20,8 @@ import statistics
 import sys
 import time
 
+from epuck_common.node_main import make_executor
 from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
-
 from epuck_tools.topic_tap import message_class  # noqa: F401  (the Python class of a type name)
 
 DISCOVERY = 10.0         # wall s at most to let the graph fill in before answering
@@ -73,7 +73,6 @@ class Inspector:
         import rclpy
         from rclpy.signals import SignalHandlerOptions
 
-        from epuck_common.node_main import make_executor
         rclpy.init(signal_handler_options=SignalHandlerOptions.NO)     # Ctrl-C: KeyboardInterrupt
         self.node = rclpy.create_node("_epuck_inspect")
         self.executor = make_executor()
@@ -125,7 +124,7 @@ class Inspector:
         raise LookupError(f"topic {topic} is not being published (see `topics`)")
 
     def subscribe(self, topic: str, callback) -> None:
-        from rclpy.qos import qos_profile_sensor_data   # best effort: matches any publisher
+        from rclpy.qos import qos_profile_sensor_data  # best effort: matches any publisher
         self.node.create_subscription(message_class(self.topic_type(topic)), topic, callback,
                                       qos_profile_sensor_data)
 

@@ -14,7 +14,11 @@ import argparse
 import math
 import sys
 
+from epuck_common import topics
+from epuck_common.node_main import run_node
 from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
+from epuck_tools import bag
+from safeio.errors import InputError
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -32,23 +36,19 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from epuck_tools.recorder_node import Recorder    # heavy: loads rclpy
     args = build_parser().parse_args(argv)
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         print(f"error: --duration: must be a positive number of seconds, got {args.duration}", file=sys.stderr)
         return 2
-    from safeio.errors import InputError
 
-    from epuck_tools import bag
     try:
         bag.check_new_bag(args.bag)
     except InputError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     keep_dds_local(DEFAULT_DOMAIN)
-    from epuck_common import topics
-    from epuck_common.node_main import run_node
 
-    from epuck_tools.recorder import Recorder
     wanted = None
     if args.topics:
         wanted = list(args.topics) + ([] if args.wall_time or topics.CLOCK in args.topics else [topics.CLOCK])

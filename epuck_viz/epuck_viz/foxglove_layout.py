@@ -15,8 +15,8 @@ import foxglove.layouts as fl
 
 from epuck_common import frames, topics
 from epuck_common.epuck import IR_NAMES
-
 from epuck_viz.live_view import SCENE_TOPIC, TF_TOPIC
+from safeio import atomic
 
 
 def layout(namespace: str = "") -> fl.Layout:
@@ -69,7 +69,6 @@ def main(argv=None) -> int:
     args = sys.argv[1:] if argv is None else argv
     text = layout_json()
     if args:
-        from safeio import atomic
         print(f"wrote {atomic.write_text(args[0], text)}")
     else:
         sys.stdout.write(text)

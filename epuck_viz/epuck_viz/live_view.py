@@ -12,7 +12,9 @@ It binds 127.0.0.1 unless another address is asked for.  Open it in Foxglove wit
 """
 from __future__ import annotations
 
+import argparse
 import math
+import sys
 
 import foxglove
 from nav_msgs.msg import Odometry
@@ -24,10 +26,14 @@ from sensor_msgs.msg import Range
 from epuck_common import topics
 from epuck_common.conversions import planar_pose, stamp_ns
 from epuck_common.epuck import IR_NAMES
-
+from epuck_common.node_main import run_node
+from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
+from epuck_sim_node.world import World
+from epuck_sim_node.world_config import load_world
 from epuck_tools import bag
-from epuck_viz.scene import Scene
 from epuck_tools.topic_tap import TopicTap
+from epuck_viz.scene import Scene
+from safeio.errors import InputError
 
 DEFAULT_PORT = 8765            # foxglove_bridge's
 DEFAULT_HOST = "127.0.0.1"
@@ -101,7 +107,6 @@ class LiveView(Node):
 
 
 def build_parser():
-    import argparse
     p = argparse.ArgumentParser(prog="python -m epuck_viz.live_view",
                                 description="Serve a running system to Foxglove (the launcher's --foxglove, standalone).")
     p.add_argument("--world", help="the world file the simulator runs (default: the packaged default world)")
@@ -112,18 +117,14 @@ def build_parser():
     return p
 
 
-def check_port(port: int) -> str | None:
+def check_port(port: int, option: str = "--foxglove") -> None:
     if not 0 <= port <= 65535:
-        return f"--foxglove: a port is 0..65535 (0: any free one), got {port}"
-    return None
+        raise InputError(f"a port is 0..65535 (0: any free one), got {port}", file=option)
 
 
 def start(world_file: str | None, seed: int, port: int, host: str, namespace: str = "", context=None) -> LiveView:
     """A LiveView of the world the simulator builds from (world_file, seed); InputError for
     a bad world or an address that cannot be served."""
-    from epuck_sim_node.world import World
-    from epuck_sim_node.world_config import load_world
-    from safeio.errors import InputError
     world = World(load_world(world_file), seed=seed)
     try:
         return LiveView(world, port=port, host=host, namespace=namespace or None, context=context)
@@ -132,14 +133,12 @@ def start(world_file: str | None, seed: int, port: int, host: str, namespace: st
 
 
 def main(argv=None) -> int:
-    import sys
 
-    from epuck_common.node_main import run_node
-    from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
     args = build_parser().parse_args(argv)
-    problem = check_port(args.port)
-    if problem:
-        print(f"error: {problem.replace('--foxglove', '--port')}", file=sys.stderr)
+    try:
+        check_port(args.port, "--port")
+    except InputError as err:
+        print(f"error: {err}", file=sys.stderr)
         return 2
     keep_dds_local(DEFAULT_DOMAIN)
     return run_node(lambda: start(args.world, args.seed, args.port, args.host, args.namespace))

@@ -20,9 +20,8 @@ import foxglove.messages as fm
 import numpy as np
 
 from epuck_common import epuck, frames, tf_tree
-from epuck_sim_node.world import TARGET, WALL, World
-
 from epuck_sim_node.geometry import grown, shape_corners
+from epuck_sim_node.world import TARGET, WALL, World
 
 TRAIL_STEP = 0.005           # m between two trail points
 TRAIL_POINTS = 20_000        # at most (100 m of trail)

@@ -9,6 +9,8 @@ import os
 import tempfile
 from pathlib import Path
 
+from safeio.errors import InputError
+
 
 def write_bytes(path: str | Path, data: bytes) -> Path:
     path = Path(path)
@@ -38,7 +40,6 @@ def check_target(path: str | Path, what: str, suffix: str | None = None) -> Path
     """Check, before any work, that `path` can be written as an output file: a file name
     (not empty, not a folder), with `suffix` if given, in a folder that exists or can be
     made and is writable.  Raises InputError naming the option `what`."""
-    from safeio.errors import InputError
 
     text = str(path)
     if not text.strip():

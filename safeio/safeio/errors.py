@@ -7,6 +7,7 @@ loader could find it, the line.  The command line prints `str(err)` and exits 2.
 from __future__ import annotations
 
 import difflib
+import sys
 from typing import Iterable
 
 
@@ -32,7 +33,6 @@ class InputError(Exception):
 def check_each(files, describe) -> int:
     """`check FILE...` for any kind of file: "FILE: ok, <describe(FILE)>" on stdout, or the
     file's one-line error on stderr; exit code 0, or 2 when any file is bad."""
-    import sys
     code = 0
     for path in files:
         try:

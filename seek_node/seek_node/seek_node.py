@@ -9,12 +9,11 @@ from sensor_msgs.msg import Image, JointState
 
 from epuck_common import qos, suggestion, topics
 from epuck_common.cdr import raw_subscription
-from epuck_control.networks import packaged
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
-
-from epuck_control.seek import SeekLayer
 from epuck_control.color import DEFAULT_COLOR, DEFAULT_THRESHOLD, color_problem, image_rgb
+from epuck_control.networks import packaged
+from epuck_control.seek import SeekLayer
 
 
 class SeekNode(Node):

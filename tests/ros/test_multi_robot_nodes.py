@@ -2,7 +2,6 @@
 lockstep over every robot, and the launcher with --robots."""
 from __future__ import annotations
 
-
 import pytest
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
@@ -10,16 +9,7 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import Range
 
 from epuck_common import epuck, qos
-
-FACING = """\
-arena: {width: 1.0, height: 1.0}
-blocks:
-  - {name: green, pose: [0.4, 0.4], color: green}
-  - {name: red, pose: [-0.4, 0.4], color: red}
-robots:
-  - {name: left, pose: [-0.05, 0.0, 0.0], color: brown, target: green}
-  - {name: right, pose: [0.05, 0.0, 3.14159265], color: [0.3, 0.3, 0.6], target: red}
-"""
+from helpers import FACING
 
 
 def test_the_simulator_publishes_each_robot_under_its_namespace(add_node, wait_until, tmp_path):

@@ -1,25 +1,15 @@
 """Layer 3, wander: its inputs, its trained network, the three-layer fusion, the node."""
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 from sensor_msgs.msg import Image, JointState, Range
 
 from epuck_common import qos, topics
 from epuck_control.avoid import INPUTS
+from helpers import FREE, front_ranges
 
 BLANK = np.zeros((39, 52, 3), dtype=np.uint8)
-
-FREE = np.full(6, np.inf)                            # ps5 ps6 ps7 ps0 ps1 ps2: nothing within range
-
-
-def ranges(**near: float) -> np.ndarray:
-    """(6,) front ranges, left to right, with the named sensors at these distances (m)."""
-    r = FREE.copy()
-    for name, d in near.items():
-        r[INPUTS.index(name)] = d
-    return r
 
 
 def test_the_node_joins_image_and_ranges_by_stamp_and_answers_with_the_layers_rule(add_node, spin_until):
@@ -50,5 +40,5 @@ def test_the_node_joins_image_and_ranges_by_stamp_and_answers_with_the_layers_ru
     first = spin_until(got[3], timeout=10, on_tick=lambda: publish_frame(3, FREE))
     assert list(first.name) == ["left_wheel_joint", "right_wheel_joint"]
     assert suggestion.read(first) == pytest.approx((-1.0, 1.0), abs=0.05)      # the first frame: look around
-    second = spin_until(got[6], timeout=10, on_tick=lambda: publish_frame(6, ranges(ps6=0.03)))
+    second = spin_until(got[6], timeout=10, on_tick=lambda: publish_frame(6, front_ranges(ps6=0.03)))
     assert suggestion.read(second) == pytest.approx((0.15, 0.3), abs=0.01)     # 3 s on, a wall on the left

@@ -35,7 +35,7 @@ def test_the_namespaces_are_removed_when_the_run_fails(tmp_path):
 
 
 def test_the_lockstep_run_over_two_hosts_is_the_one_host_run_byte_for_byte(tmp_path):
-    ok, line = multihost.compare(["--rtf", "0", "--seed", "3", "--duration", "8"], tmp_path)
+    ok, line = multihost.compare_with_one_host(["--rtf", "0", "--seed", "3", "--duration", "8"], tmp_path)
     assert ok, line
     one = json.loads((tmp_path / "one_host" / "trajectory.json").read_text())
     assert len(one["rows"]) == 126 and one["rows"][-1][0] == pytest.approx(8.0)   # 0 .. 8 s in 64 ms frames

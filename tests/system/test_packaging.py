@@ -91,6 +91,42 @@ def test_the_plain_logic_imports_no_ros():
     assert r.stdout.split() == []
 
 
+# Imported inside a function only where the import is heavy and the function is not always
+# called (a picture, a ROS context, an optimiser, a deserializer's type store); a module of
+# the workspace only with a `# heavy:` comment saying what it would load.
+LAZY = {"rclpy", "matplotlib", "rosbags", "tqdm", "scipy", "ray", "cma", "std_srvs", "geometry_msgs",
+        "rosgraph_msgs", "google", "foxglove", "gymnasium", "torch"}
+
+
+def functions():
+    for name in PACKAGES:
+        for f in sorted((ROOT / name / name).rglob("*.py")):
+            lines = f.read_text().splitlines()
+            for node in ast.walk(ast.parse("\n".join(lines))):
+                if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                    yield f, lines, node
+
+
+def test_no_function_is_over_60_lines_without_a_reason_next_to_it():
+    for f, lines, fn in functions():
+        if fn.end_lineno - fn.lineno + 1 > 60:
+            i, comment = fn.lineno - 2 - len(fn.decorator_list), []
+            while i >= 0 and lines[i].strip().startswith("#"):          # the comment block just above
+                comment.insert(0, lines[i].strip())
+                i -= 1
+            assert comment and comment[0].startswith("# Long on purpose:"), \
+                f"{f.relative_to(ROOT)}:{fn.lineno} {fn.name} is {fn.end_lineno - fn.lineno + 1} lines"
+
+
+def test_functions_import_only_what_is_heavy_or_must_come_late():
+    for f, lines, fn in functions():
+        for st in ast.walk(fn):
+            if isinstance(st, (ast.Import, ast.ImportFrom)):
+                top = ((st.module if isinstance(st, ast.ImportFrom) else st.names[0].name) or "").split(".")[0]
+                on_purpose = "on purpose" in lines[st.lineno - 1] or "# heavy:" in lines[st.lineno - 1]
+                assert top in LAZY or on_purpose, f"{f.relative_to(ROOT)}:{st.lineno} imports {top} in {fn.name}"
+
+
 def test_launch_files_define_a_launch_description():
     launch = sorted((ROOT / "epuck_bringup" / "launch").glob("*.launch.py"))
     assert [f.name for f in launch] == ["controller.launch.py", "epuck.launch.py"]

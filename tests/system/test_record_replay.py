@@ -15,7 +15,7 @@ import pytest
 import yaml
 
 from epuck_bringup import replay
-from epuck_tools import bag, playback
+from epuck_tools import bag, bag_frames
 from epuck_common import epuck, tf_tree
 from epuck_common.ros_env import fresh_domain
 from launch_helpers import Launched
@@ -130,7 +130,7 @@ def test_the_mcap_reader_reads_it_with_ros2msg_schemas(recorded):
 
 
 def test_the_recorded_type_hashes_are_those_on_the_wire(add_node, wait_until, tmp_path):
-    from epuck_tools.recorder import Recorder
+    from epuck_tools.recorder_node import Recorder
     from epuck_sim_node.sim_node import EpuckSimNode
     sim = add_node(EpuckSimNode)
     rec = add_node(Recorder, path=tmp_path / "hashes", topic_names=["ps0", "camera/image_raw", "odom"],
@@ -177,17 +177,17 @@ def test_a_plain_twist_two_frames_late_is_matched_but_not_to_a_frame_before_the_
     frames_ns = [0, 64, 128, 192, 256]
     replayed = {0: (0.1, 0.0), 64: (0.1, 0.5), 128: (0.2, 0.0), 192: (0.3, 0.1), 256: (0.3, 0.0)}
     # frame 64's answer reached the recorder after frame 192's clock: two frames late, matched
-    c = playback.compare([(0, (0.1, 0.0)), (192, (0.1, 0.5)), (192, (0.2, 0.0)), (256, (0.3, 0.1))],
+    c = bag_frames.compare_commands([(0, (0.1, 0.0)), (192, (0.1, 0.5)), (192, (0.2, 0.0)), (256, (0.3, 0.1))],
                          replayed, frames_ns, 1e-9, exact=False)
     assert (c.compared, c.agree, c.missing) == (4, 4, 0)
     # once frame 128 is answered, a command at 192 that only frame 64's answer would fit is a
     # disagreement (commands come in the order of their frames)
-    c = playback.compare([(0, (0.1, 0.0)), (128, (0.2, 0.0)), (192, (0.1, 0.5))], replayed, frames_ns, 1e-9,
+    c = bag_frames.compare_commands([(0, (0.1, 0.0)), (128, (0.2, 0.0)), (192, (0.1, 0.5))], replayed, frames_ns, 1e-9,
                          exact=False)
     assert (c.compared, c.agree) == (3, 2) and c.disagreements[0][1] == (0.1, 0.5)
     # three frames late is beyond LATE_FRAMES: a disagreement too
-    c = playback.compare([(0, (0.1, 0.0)), (256, (0.1, 0.5))], replayed, frames_ns, 1e-9, exact=False)
-    assert (c.compared, c.agree) == (2, 1) and playback.LATE_FRAMES == 2
+    c = bag_frames.compare_commands([(0, (0.1, 0.0)), (256, (0.1, 0.5))], replayed, frames_ns, 1e-9, exact=False)
+    assert (c.compared, c.agree) == (2, 1) and bag_frames.LATE_FRAMES == 2
 
 
 def test_plain_twist_commands_are_matched_to_their_frame_or_the_one_before():
@@ -195,12 +195,12 @@ def test_plain_twist_commands_are_matched_to_their_frame_or_the_one_before():
     replayed = {0: (0.1, 0.0), 64: (0.1, 0.5), 128: (0.2, 0.0), 192: (0.3, 0.1)}
     # the answer to frame 64 arrived after frame 128's clock; a resent frame 0 answered twice
     recorded = [(0, (0.1, 0.0)), (0, (0.1, 0.0)), (128, (0.1, 0.5)), (128, (0.2, 0.0)), (192, (0.3, 0.2))]
-    c = playback.compare(recorded, replayed, frames_ns, 1e-9, exact=False)
+    c = bag_frames.compare_commands(recorded, replayed, frames_ns, 1e-9, exact=False)
     assert (c.compared, c.agree, c.missing) == (5, 4, 0)
     [(t, rec, new)] = c.disagreements
     assert (t, rec, new) == (pytest.approx(192e-9), (0.3, 0.2), (0.3, 0.1))
     assert c.max_dw == pytest.approx(0.1)
-    exact = playback.compare(recorded, replayed, frames_ns, 1e-9, exact=True)
+    exact = bag_frames.compare_commands(recorded, replayed, frames_ns, 1e-9, exact=True)
     assert (exact.compared, exact.agree) == (5, 3)          # stamped: no slack
 
 
@@ -343,7 +343,7 @@ def test_after_its_duration_the_recorder_still_takes_the_frames_that_were_on_the
     from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import Range
 
-    from epuck_tools import recorder
+    from epuck_tools import recorder_node as recorder
     from epuck_common.conversions import stamp
 
     wall = [100.0]

@@ -10,16 +10,15 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import Image, JointState
 
-from epuck_control.avoid import INPUTS as IR_INPUTS
-from epuck_control.ir import DEFAULT_THRESHOLD as IR_THRESHOLD
 from epuck_common import qos, suggestion, topics
 from epuck_common.cdr import raw_subscription
-from epuck_control.networks import packaged
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
 from epuck_common.range_frame import RangeFrame
+from epuck_control.avoid import INPUTS as IR_INPUTS
 from epuck_control.color import DEFAULT_COLOR, DEFAULT_THRESHOLD, color_problem, image_rgb
-
+from epuck_control.ir import DEFAULT_THRESHOLD as IR_THRESHOLD
+from epuck_control.networks import packaged
 from epuck_control.wander import INPUTS, WanderLayer, WanderTiming
 
 IMAGE = "image"               # the frame's camera image, a part of the join beside the six ranges

@@ -59,14 +59,14 @@ def test_the_controller_launch_drives_another_robot_with_its_topics(robot):
 
 
 @pytest.mark.parametrize("launch, values, argument", [
-    ("epuck", {"rtf": "fast"}, "rtf:="),
-    ("epuck", {"rtf": "-1"}, "rtf:="),
-    ("epuck", {"seed": "1.5"}, "seed:="),
-    ("epuck", {"lockstep": "maybe"}, "lockstep:="),
-    ("epuck", {"seek_weight": "nan"}, "seek_weight:="),
+    ("epuck", {"rtf": "fast"}, "rtf:=fast: must be a number"),
+    ("epuck", {"rtf": "-1"}, "rtf:=-1: must be in 0..1000"),
+    ("epuck", {"seed": "1.5"}, "seed:=1.5: must be an integer"),
+    ("epuck", {"lockstep": "maybe"}, "lockstep:=maybe: must be true or false"),
+    ("epuck", {"seek_weight": "nan"}, "seek_weight:=nan: must be in 0..10"),
     ("epuck", {"world": "/no/such/world.yml"}, "world:=/no/such/world.yml"),
     ("epuck", {"params_file": "/no/such.yaml"}, "params_file:=/no/such.yaml"),
-    ("controller", {"robot": "khepera"}, "robot:="),
+    ("controller", {"robot": "khepera"}, "robot:=khepera: must be one of sim, webots, real"),
 ])
 def test_a_bad_argument_is_refused_naming_it(launch, values, argument):
     with pytest.raises(InputError) as err:

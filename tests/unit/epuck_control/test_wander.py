@@ -8,25 +8,14 @@ import pytest
 
 from epuck_control.arbiter import Arbiter, ArbiterConfig
 from epuck_control.fusion import Fusion
-from epuck_control.avoid import INPUTS
 from epuck_common import epuck
 from epuck_control.wander import FULL_TURN, WanderLayer, WanderTiming
+from helpers import FREE, front_ranges
 
 S = 1_000_000_000
 BLANK = np.zeros((39, 52, 3), dtype=np.uint8)
 GREEN = BLANK.copy()
 GREEN[15:25, 30:36] = (25, 204, 25)                  # the target, small, right of centre
-
-
-FREE = np.full(6, np.inf)                            # ps5 ps6 ps7 ps0 ps1 ps2: nothing within range
-
-
-def ranges(**near: float) -> np.ndarray:
-    """(6,) front ranges, left to right, with the named sensors at these distances (m)."""
-    r = FREE.copy()
-    for name, d in near.items():
-        r[INPUTS.index(name)] = d
-    return r
 
 
 def test_it_looks_around_at_the_start_and_again_after_exploring_and_stops_when_the_target_is_in_view():
@@ -60,14 +49,14 @@ def test_a_wall_stays_on_its_side_for_the_follow_time_and_the_newest_wall_wins()
     w = WanderLayer.from_file(timing=WanderTiming(look=1.0, explore=100.0, follow=3.0))
     side = lambda t, r: list(w.inputs(int(t * S), BLANK, r)[2:])       # noqa: E731
     assert side(0.0, FREE) == [0, 0]                                    # nothing seen yet
-    assert side(1.0, ranges(ps5=0.03)) == [1, 0]                        # a wall on the left
+    assert side(1.0, front_ranges(ps5=0.03)) == [1, 0]                        # a wall on the left
     assert side(3.9, FREE) == [1, 0]                                    # still followed ...
     assert side(4.1, FREE) == [0, 0]                                    # ... 3 s after it was last seen
-    assert side(5.0, ranges(ps1=0.02, ps2=0.02)) == [0, 1]              # now on the right
-    assert side(5.5, ranges(ps7=0.03, ps0=0.03)) == [1, 0]              # dead ahead: a tie counts as left
-    assert side(6.0, ranges(ps6=0.065)) == [1, 0]                       # 6.5 cm: out of the report's range ...
-    assert side(9.0, ranges(ps6=0.065)) == [0, 0]                       # ... (raw 100 is at 6.1 cm)
-    assert side(9.5, ranges(ps2=-np.inf)) == [0, 1]                     # too close to measure: near
+    assert side(5.0, front_ranges(ps1=0.02, ps2=0.02)) == [0, 1]              # now on the right
+    assert side(5.5, front_ranges(ps7=0.03, ps0=0.03)) == [1, 0]              # dead ahead: a tie counts as left
+    assert side(6.0, front_ranges(ps6=0.065)) == [1, 0]                       # 6.5 cm: out of the report's range ...
+    assert side(9.0, front_ranges(ps6=0.065)) == [0, 0]                       # ... (raw 100 is at 6.1 cm)
+    assert side(9.5, front_ranges(ps2=-np.inf)) == [0, 1]                     # too close to measure: near
     assert list(w.inputs(int(10 * S), GREEN, FREE)) == [1, 0, 0, 1]     # the wall is kept with the target in view
 
 
@@ -77,13 +66,13 @@ def test_the_trained_network_looks_follows_and_is_quiet_as_its_case_says():
     assert left == pytest.approx(-1.0, abs=0.05) and right == pytest.approx(1.0, abs=0.05)
     quiet = Fusion().quiet
     assert all(abs(v) < quiet for v in w.suggest(2 * S, BLANK, FREE))   # exploring in the open
-    follow_left = w.suggest(3 * S, BLANK, ranges(ps6=0.03))              # a wall on the left
+    follow_left = w.suggest(3 * S, BLANK, front_ranges(ps6=0.03))              # a wall on the left
     assert follow_left == pytest.approx((0.15, 0.3), abs=0.01)          # curve back towards it
     w.restart()
     w.suggest(0, BLANK, FREE)                                           # a new run: looks first
-    follow_right = w.suggest(2 * S, BLANK, ranges(ps1=0.03))
+    follow_right = w.suggest(2 * S, BLANK, front_ranges(ps1=0.03))
     assert follow_right == pytest.approx((0.3, 0.15), abs=0.01)
-    assert all(abs(v) < quiet for v in w.suggest(3 * S, GREEN, ranges(ps1=0.03)))  # the target in view
+    assert all(abs(v) < quiet for v in w.suggest(3 * S, GREEN, front_ranges(ps1=0.03)))  # the target in view
 
 
 def test_following_curves_the_robot_back_to_the_wall_but_gives_way_to_avoidance():

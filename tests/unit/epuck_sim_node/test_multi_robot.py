@@ -15,16 +15,7 @@ from epuck_sim_node.world import World
 from epuck_sim_node.world_config import ROBOT_TARGETS, load_world, parse_world
 from safeio.errors import InputError
 from safeio.yamlfile import parse_yaml
-
-FACING = """\
-arena: {width: 1.0, height: 1.0}
-blocks:
-  - {name: green, pose: [0.4, 0.4], color: green}
-  - {name: red, pose: [-0.4, 0.4], color: red}
-robots:
-  - {name: left, pose: [-0.05, 0.0, 0.0], color: brown, target: green}
-  - {name: right, pose: [0.05, 0.0, 3.14159265], color: [0.3, 0.3, 0.6], target: red}
-"""
+from helpers import FACING
 
 
 def world_of(text: str, seed: int = 0, **settings) -> World:

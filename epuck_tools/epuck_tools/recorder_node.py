@@ -16,15 +16,14 @@ from pathlib import Path
 from typing import Iterable
 
 from nav_msgs.msg import Odometry
-from rosgraph_msgs.msg import Clock
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
+from rosgraph_msgs.msg import Clock
 
 from epuck_common import tf_tree, topics
 from epuck_common.cdr import reader
 from epuck_common.conversions import planar_pose, stamp_ns
-
 from epuck_tools import bag
 from epuck_tools.topic_tap import TopicTap
 

@@ -14,13 +14,13 @@ the order of their frames; a frame sent again is answered again).
 """
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from epuck_common import topics
-from safeio.errors import InputError
-
 from epuck_tools import bag
+from safeio.errors import InputError
 
 # A plain Twist answers a frame at most this many frames before the recorder's time of it.
 LATE_FRAMES = 2
@@ -48,8 +48,11 @@ class Recording:
     topic_types: dict[str, str]                             # played topics
 
 
+# Long on purpose: one pass over the bag, message by message, filling the frames and the
+# commands together (a second pass would read the bag twice).
 def load(path: str | Path) -> Recording:
     """Read a bag into frames and recorded commands (InputError if it has no run in it)."""
+    from epuck_tools.topic_tap import message_class    # heavy: loads rclpy
     path = Path(path)
     types = bag.topic_types(path)
     cmd = [t for t in types if t == "/" + topics.CMD_VEL or t.endswith("/" + topics.CMD_VEL)]
@@ -68,7 +71,6 @@ def load(path: str | Path) -> Recording:
         raise InputError(f"no {', '.join(missing)} in the bag: nothing to play into the controllers",
                          file=str(path))
 
-    from epuck_tools.topic_tap import message_class
     for topic, msgtype in played.items():   # they are published again: ROS names, known types
         problem = topic_name_problem(topic)
         if problem:
@@ -130,7 +132,7 @@ def _ns(stamp) -> int:
 
 
 @dataclass(frozen=True)
-class Comparison:
+class CommandComparison:
     frames: int                     # frames played
     compared: int                   # frames with a recorded and a replayed command
     agree: int                      # ... equal within the tolerance
@@ -144,13 +146,12 @@ class Comparison:
         return self.compared > 0 and self.agree == self.compared and self.missing == 0
 
 
-def compare(recorded: list[tuple[int, tuple[float, float]]], replayed: dict[int, tuple[float, float]],
-            played: list[int], tolerance: float, exact: bool = True) -> Comparison:
+def compare_commands(recorded: list[tuple[int, tuple[float, float]]], replayed: dict[int, tuple[float, float]],
+            played: list[int], tolerance: float, exact: bool = True) -> CommandComparison:
     """Each recorded command against the replayed answer to its frame; `tolerance` in m/s
     and rad/s.  exact=False (plain Twist, see above): of the frames the command can answer
     (LATE_FRAMES before its time up to it, none before the previous command's), the one
     whose answer is nearest."""
-    import bisect
     frames = sorted(played)
     max_dv = max_dw = 0.0
     bad, compared, missing = [], 0, 0
@@ -171,4 +172,4 @@ def compare(recorded: list[tuple[int, tuple[float, float]]], replayed: dict[int,
         max_dv, max_dw = max(max_dv, dv), max(max_dw, dw)
         if not (dv <= tolerance and dw <= tolerance):           # NaN never agrees
             bad.append((k * 1e-9, (v0, w0), (v1, w1)))
-    return Comparison(len(frames), compared, compared - len(bad), max_dv, max_dw, missing, bad)
+    return CommandComparison(len(frames), compared, compared - len(bad), max_dv, max_dw, missing, bad)

@@ -27,11 +27,11 @@ PACKAGES := $(patsubst %/package.xml,%,$(wildcard */package.xml))
 
 # PyPI's packages from pyproject.toml, then each workspace package editable ("compat": a
 # path entry per package folder, so a folder of the same name in the working directory
-# cannot hide the package inside it).
+# cannot hide the package inside it; setuptools below 85 still has that mode).
 $(VENV)/.installed: pyproject.toml $(PACKAGES:%=%/setup.py)
 	@echo "setting up $(VENV): Python packages from PyPI (the first time takes a minute or two)"
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	@$(PY) -m pip install --quiet --upgrade pip setuptools
+	@$(PY) -m pip install --quiet --upgrade pip 'setuptools>=77,<85'
 	@$(PY) -m pip install --quiet '.[test]'
 	@$(PY) -m pip install --quiet --no-deps --no-build-isolation --config-settings editable_mode=compat \
 		$(PACKAGES:%=-e ./%)

@@ -4,15 +4,21 @@ beyond the declaration itself).
 Users type numbers as they think of them: `-p threshold:=120` is an integer to ROS, so a
 float parameter is declared with dynamic typing and an integer is taken as that float.
 Every value is checked at start; a bad one stops the node with one line (an InputError,
-exit code 2).  A parameter changed at run time either takes effect (those declared
-`live`, through their check) or is refused with the reason (`successful=False`).
+exit code 2).  What `ros2 param describe` shows comes from the declaration: the
+description, the bounds (FloatingPointRange / IntegerRange) and `read_only` for every
+parameter that is read only at start.  A parameter changed at run time either takes effect
+(those declared `live`, through their check, from the next frame) or is refused with the
+reason (`successful=False`); setting a read-only one to the value it has succeeds, so that
+`ros2 param load` of a node's own `ros2 param dump` goes through.
 """
 from __future__ import annotations
 
 import math
 from typing import Any, Callable
 
-from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+import types
+
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
 from safeio.errors import InputError
@@ -36,6 +42,8 @@ class Params:
         `above` from below (exclusive); `check(value)` returns a reason to refuse, or None;
         `live(value)` applies a change made at run time (without it, changes are refused)."""
         kind = _kind(default)
+        # Declared with the description only, so that a bad value is refused by our check's
+        # words below; the full descriptor (bounds, read-only) is set once it passed.
         descriptor = ParameterDescriptor(description=description, dynamic_typing=kind is float)
         try:
             value = self.node.declare_parameter(name, default, descriptor).value
@@ -63,23 +71,40 @@ class Params:
         value, problem = validate(value)
         if problem:
             raise InputError(problem, file=f"{self.node.get_name()} parameters", path=name)
+        full = describe(kind, description, low, high, above, read_only=live is None)
+        full.type = self.node.get_parameter(name).type_.value
+        self.node.set_descriptor(name, full)
         self._checks[name] = (kind, validate)
         if live is not None:
             self._live[name] = live
         return value
 
     def done(self) -> None:
-        """From now on, changes at run time go through `live` or are refused."""
+        """From now on, changes at run time go through `live` or are refused; a read-only
+        parameter set to its own value is let through (rclpy itself refuses every set of a
+        read-only parameter)."""
         self.node.add_on_set_parameters_callback(self._on_set)
+        node = self.node
+        set_each, set_atomically = node.set_parameters, node.set_parameters_atomically
+
+        def set_parameters(self, parameters):
+            return [self._read_only_result(p) or set_each([p])[0] for p in parameters]
+
+        def set_parameters_atomically(self, parameters):
+            results = [(p, self._read_only_result(p)) for p in parameters]
+            refused = next((r for _, r in results if r is not None and not r.successful), None)
+            rest = [p for p, r in results if r is None]
+            return refused or (set_atomically(rest) if rest else SetParametersResult(successful=True))
+
+        node._read_only_result = types.MethodType(_read_only_result, node)
+        node.set_parameters = types.MethodType(set_parameters, node)
+        node.set_parameters_atomically = types.MethodType(set_parameters_atomically, node)
 
     def _on_set(self, params) -> SetParametersResult:
         changes = []
         for p in params:
-            if p.name not in self._checks:
-                continue                                    # use_sim_time and rclpy's own
             if p.name not in self._live:
-                return SetParametersResult(successful=False,
-                                           reason=f"{p.name} is read at start: restart the node to change it")
+                continue                                    # use_sim_time and rclpy's own
             value, problem = self._checks[p.name][1](p.value)
             if problem:
                 return SetParametersResult(successful=False, reason=f"{p.name}: {problem}")
@@ -87,3 +112,35 @@ class Params:
         for apply, value in changes:
             apply(value)
         return SetParametersResult(successful=True)
+
+
+def _read_only_result(node, p) -> SetParametersResult | None:
+    """For a read-only parameter of `node`: success when `p` sets it to its own value (the
+    number as a float equals it), else the refusal with the reason; None for the others."""
+    if not node.has_parameter(p.name) or not node.describe_parameter(p.name).read_only:
+        return None
+    now = node.get_parameter(p.name).value
+    same = p.value == now and type(p.value) is type(now) or (
+        isinstance(now, float) and isinstance(p.value, int) and not isinstance(p.value, bool) and p.value == now)
+    return SetParametersResult(successful=True) if same else SetParametersResult(
+        successful=False, reason=f"{p.name} is read at start (read-only): restart the node to change it")
+
+
+BIG = 2 ** 63 - 1
+
+
+def describe(kind: type, description: str, low: float | None, high: float | None, above: float | None,
+             read_only: bool) -> ParameterDescriptor:
+    """The descriptor `ros2 param describe` shows: the bounds as a range (an exclusive lower
+    bound as the range's start, said in additional_constraints), read-only when read at start."""
+    d = ParameterDescriptor(description=description, dynamic_typing=kind is float, read_only=read_only)
+    start = low if low is not None else above
+    if kind is float and (start is not None or high is not None):
+        d.floating_point_range = [FloatingPointRange(from_value=float("-inf") if start is None else float(start),
+                                                     to_value=float("inf") if high is None else float(high))]
+    elif kind is int and (start is not None or high is not None):
+        d.integer_range = [IntegerRange(from_value=-BIG if start is None else int(start),
+                                        to_value=BIG if high is None else int(high), step=1)]
+    if above is not None:
+        d.additional_constraints = f"more than {above:g}"
+    return d

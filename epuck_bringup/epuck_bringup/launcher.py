@@ -326,17 +326,10 @@ def check_names(args: argparse.Namespace) -> None:
 
 
 def check_outputs(args: argparse.Namespace) -> None:
-    """--report and --record: folders that can be made, checked by making sure their
-    nearest existing parent is a folder this process may write in."""
+    """--report and --record: folders that can be made, their nearest existing parent
+    shown to take a file."""
     if args.report:
-        report = Path(args.report)
-        if report.exists() and not report.is_dir():
-            raise InputError(f"{args.report} is a file; give a folder", file="--report")
-        folder = report
-        while not folder.exists():
-            folder = folder.parent
-        if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
-            raise InputError(f"cannot write in {folder}", file="--report")
+        atomic.check_folder(args.report, "--report")
     if args.record:
         check_new_bag(args.record, "--record")
 

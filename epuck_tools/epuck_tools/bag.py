@@ -16,6 +16,7 @@ from typing import Iterable, Iterator, NamedTuple
 
 from epuck_common import cdr
 from epuck_common.tf_tree import Transform
+from safeio import atomic
 from safeio.errors import InputError
 
 TF = "/tf"
@@ -36,12 +37,7 @@ def check_new_bag(path: str | Path, what: str = "bag") -> Path:
     if path.exists():
         raise InputError("exists already; give a new folder (a bag is never overwritten)", file=what,
                          path=str(path))
-    parent = path.resolve().parent
-    while not parent.exists():
-        parent = parent.parent
-    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
-        raise InputError(f"cannot write in {parent}", file=what, path=str(path))
-    return path
+    return atomic.check_folder(path, what)
 
 
 def qos(reliable: bool, transient_local: bool, depth: int = 10):

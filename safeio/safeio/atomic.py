@@ -56,3 +56,26 @@ def check_target(path: str | Path, what: str, suffix: str | None = None) -> Path
     except OSError as err:
         raise InputError(f"cannot write there: {err.strerror or err}", file=what, path=text) from None
     return path
+
+
+def check_folder(path: str | Path, what: str) -> Path:
+    """Check, before any work, that `path` is a folder (there already or to be made) that
+    takes files: its nearest existing parent is a folder a file can really be created in
+    (as root, os.access says yes to /proc and read-only mounts).  Raises InputError naming
+    the option `what`; makes nothing."""
+    path = Path(path)
+    if not str(path).strip():
+        raise InputError("an empty folder name", file=what)
+    if path.exists() and not path.is_dir():
+        raise InputError("is a file; give a folder", file=what, path=str(path))
+    parent = path.resolve()
+    while not parent.exists():
+        parent = parent.parent
+    try:
+        if not parent.is_dir():
+            raise NotADirectoryError(f"{parent} is not a folder")
+        with tempfile.TemporaryFile(dir=parent):
+            pass
+    except OSError as err:
+        raise InputError(f"cannot write in {parent}: {err.strerror or err}", file=what, path=str(path)) from None
+    return path

@@ -290,6 +290,16 @@ def test_launcher_report_that_is_a_file_or_unwritable(tmp_path):
     refused(run("-m", "epuck_bringup", "--report", f / "sub"), "--report")
 
 
+@pytest.mark.parametrize("argv, option", [
+    (["-m", "epuck_bringup", "--report", "/proc/no_such/report"], "--report"),
+    (["-m", "epuck_bringup", "--record", "/proc/no_such/bag"], "--record"),
+    (["-m", "epuck_tools.record", "/proc/no_such/bag"], "bag"),
+])
+def test_an_output_folder_that_cannot_be_made_is_refused_before_anything_starts(argv, option):
+    """/proc takes no files, though os.access says it does to root: the folder is tried."""
+    refused(run(*argv), option, "cannot write in /proc")
+
+
 @pytest.mark.parametrize("name", ["123", "my world #1.yml", "it's.yml", "true"])
 def test_any_world_file_name_works(name, tmp_path):
     f = tmp_path / name

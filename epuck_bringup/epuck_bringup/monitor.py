@@ -69,8 +69,10 @@ class RunMonitor(Node):
         t = stamp_ns(msg.header.stamp)
         last = self._last[name]
         if last is not None and t < last:
-            # The simulator was restarted: its run begins again at t = 0.
+            # The simulator was restarted: its run begins again at t = 0, and its wall time
+            # with it (a summary's real-time factor is sim over wall time of the same span).
             self.get_logger().warn("the simulator restarted: the run starts over")
+            self._t0 = time.monotonic()
             self.outcomes = {n: Outcome(world=self.world, seed=self.seed) for n in self.robots}
             self._last = {n: None for n in self.robots}
             self._recorded = {n: None for n in self.robots}

@@ -35,6 +35,7 @@ $(VENV)/.installed: pyproject.toml $(PACKAGES:%=%/setup.py)
 	@$(PY) -m pip install --quiet '.[test]'
 	@$(PY) -m pip install --quiet --no-deps --no-build-isolation --config-settings editable_mode=compat \
 		$(PACKAGES:%=-e ./%)
+	@$(PY) -m epuck_bringup.ament_prefix
 	@touch $@
 	@echo "$(VENV) is ready"
 

@@ -183,3 +183,23 @@ def test_ros2_run_finds_every_node(colcon_install):
                                timeout=60, cwd=colcon_install)
             assert r.returncode == 2, (exe, r.stdout, r.stderr)
             assert len(r.stderr.strip().splitlines()) == 1 and "use_sim_time" in r.stderr, r.stderr
+
+
+def test_the_projects_environment_is_an_ament_prefix():
+    """What `make` sets up is found as a ROS install is: the ament index under the venv lists
+    every package, each node's executable is in lib/<pkg>/, epuck_bringup's launch and
+    config files in share/, and `activate` sets AMENT_PREFIX_PATH and ROS_DISTRO."""
+    prefix = Path(sys.prefix)
+    probe = ("from ament_index_python.packages import get_packages_with_prefixes as g; "
+             "print(' '.join(sorted(g())))")
+    env = {**os.environ, "AMENT_PREFIX_PATH": str(prefix)}
+    listed = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True, text=True, timeout=60)
+    assert set(PACKAGES) <= set(listed.stdout.split()), "run make: its set-up registers the packages"
+    for package, executables in NODES.items():
+        for exe in executables:
+            assert (prefix / "lib" / package / exe).is_file(), (package, exe)
+    for f in ("launch/epuck.launch.py", "config/full_controller.yaml", "package.xml"):
+        assert (prefix / "share" / "epuck_bringup" / f).is_file(), f
+    shell = subprocess.run(["bash", "-c", f". {prefix}/bin/activate && echo $AMENT_PREFIX_PATH $ROS_DISTRO"],
+                           capture_output=True, text=True, timeout=30, env={"PATH": os.environ["PATH"]})
+    assert shell.stdout.split() == [str(prefix), "jazzy"], shell.stdout + shell.stderr

@@ -10,6 +10,7 @@ pass of the avoidance network.  Run with `make bench` (installs torch==2.13.0 in
 from __future__ import annotations
 
 import time
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +20,7 @@ from ann_core.network import generate
 
 import results
 
-PKG = Path(__file__).resolve().parents[1] / "ann_core"
+PKG = Path(str(resources.files("ann_core")))            # the package folder: its cases/ and scripts/
 EPOCHS = 200
 
 

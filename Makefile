@@ -72,10 +72,13 @@ test-fast: $(VENV)/.installed
 
 # What a ROS user gets: a fresh venv with colcon and the ROS wheels from PyPI builds the
 # workspace; the packaging tests then check its install space (ament index, executables).
-colcon-check: $(VENV)/.installed
+# CI runs the whole suite with that colcon (EPUCK_COLCON), so the workspace is built once.
+.colcon-venv/bin/colcon:
 	@rm -rf .colcon-venv && $(PYTHON) -m venv .colcon-venv
 	@.colcon-venv/bin/pip install --quiet --upgrade pip
 	@.colcon-venv/bin/pip install --quiet colcon-common-extensions ros-jazzy-ament-package catkin-pkg
+
+colcon-check: $(VENV)/.installed .colcon-venv/bin/colcon
 	EPUCK_COLCON=$(CURDIR)/.colcon-venv/bin/colcon $(PY) -m pytest -q tests/system/test_packaging.py
 
 bench: $(VENV)/.installed

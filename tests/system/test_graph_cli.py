@@ -16,6 +16,17 @@ def inspect(*args: str, timeout: float = 60.0) -> subprocess.CompletedProcess:
                           text=True, timeout=timeout)
 
 
+def inspect_all(*commands: tuple[str, ...], timeout: float = 60.0) -> list[subprocess.CompletedProcess]:
+    """Several commands run side by side; their results in order."""
+    procs = [subprocess.Popen([sys.executable, "-m", "epuck_tools.graph", *args], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True) for args in commands]
+    out = []
+    for args, proc in zip(commands, procs):
+        stdout, stderr = proc.communicate(timeout=timeout)
+        out.append(subprocess.CompletedProcess(proc.args, proc.returncode, stdout, stderr))
+    return out
+
+
 @pytest.fixture(scope="module")
 def running():
     run = Launched("--rtf", "1.0", "--duration", "120")
@@ -40,17 +51,18 @@ def test_nodes_topics_info_echo_and_hz(running):
             break
     assert nodes.stdout.split() == SYSTEM_NODES
 
-    topics = inspect("topics", "-t").stdout.splitlines()
+    # the other commands at once: each mostly waits for discovery to settle
+    topics, info, echo = inspect_all(("topics", "-t"), ("info", "/arbiter_node"), ("echo", "/avoid/wheels", "--once"))
+    topics = topics.stdout.splitlines()
     assert "/ps0 [sensor_msgs/msg/Range]" in topics and "/cmd_vel [geometry_msgs/msg/Twist]" in topics
     assert topics == sorted(topics)
 
-    info = inspect("info", "/arbiter_node").stdout
+    info = info.stdout
     subs, pubs = info.split("  Publishers:")
     assert "/avoid/wheels: sensor_msgs/msg/JointState" in subs and "/seek/wheels: sensor_msgs/msg/JointState" in subs
     assert "/wander/wheels: sensor_msgs/msg/JointState" in subs
     assert "/cmd_vel: geometry_msgs/msg/Twist" in pubs.split("  Service Servers:")[0]
 
-    echo = inspect("echo", "/avoid/wheels", "--once")
     assert echo.returncode == 0 and echo.stdout.rstrip().endswith("---")
     msg = yaml.safe_load(echo.stdout.rstrip()[:-3])
     assert msg["name"] == ["left_wheel_joint", "right_wheel_joint", "caution", "caution_out_of_view"]

@@ -24,7 +24,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from epuck_bringup.params_file import check_params_file, params_file_sets
+from epuck_bringup.params_file import check_params_file, in_any_namespace, params_file_sets
 from epuck_bringup.system import SYSTEM, RunOptions, ros_args
 from epuck_common import topics
 from epuck_common.node_main import EXECUTOR_ENV, EXECUTORS, executor_kind, make_executor
@@ -115,7 +115,11 @@ def node_commands(args: argparse.Namespace, config) -> list[Child]:
     run = RunOptions(world=args.world, seed=args.seed, rtf=args.rtf, lockstep=args.lockstep,
                      free_run=args.free_run, cmd_vel_stamped=args.cmd_vel_stamped, reflex=args.reflex,
                      seek_weight=args.seek_weight, start_paused=True)
-    params = str(Path(args.params_file).resolve()) if args.params_file else None
+    params = None
+    if args.params_file:
+        namespaced = bool(args.namespace) or config.multi_robot
+        params = (in_any_namespace(args.params_file, Path(tempfile.mkdtemp(prefix="epuck_params_"))) if namespaced
+                  else str(Path(args.params_file).resolve()))
     children = []
     for spec in SYSTEM:
         if args.nodes and spec.name not in args.nodes:

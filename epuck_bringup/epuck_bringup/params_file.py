@@ -3,6 +3,11 @@
 anything starts (InputError naming the file, the field and the line)."""
 from __future__ import annotations
 
+from pathlib import Path
+
+import yaml
+
+from safeio import atomic
 from safeio.yamlfile import read_yaml
 
 
@@ -24,3 +29,16 @@ def params_file_sets(path: str | None, name: str) -> bool:
     if not path:
         return False
     return any(name in body["ros__parameters"] for body in read_yaml(path).data.values())
+
+
+def in_any_namespace(path: str, folder: Path) -> str:
+    """The (checked) parameter file the nodes of a namespaced run get: to rcl a key that is
+    a bare node name (`arbiter_node:`) is that node in the root namespace, so under
+    --namespace, or in a robot's namespace, it would reach no node.  Such keys are written
+    as `/**/arbiter_node` (the node in any namespace) into a copy in `folder`; a file without
+    them is passed as it is."""
+    data = read_yaml(path).data
+    if all(str(key).startswith("/") for key in data):
+        return str(Path(path).resolve())
+    moved = {key if str(key).startswith("/") else f"/**/{key}": body for key, body in data.items()}
+    return str(atomic.write_text(Path(folder) / Path(path).name, yaml.safe_dump(moved, sort_keys=False)))

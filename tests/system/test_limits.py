@@ -430,6 +430,15 @@ def test_a_params_file_reaches_every_node(tmp_path):
     assert "seeking red" in r.out and "raw IR > 300 is 1" in r.out
 
 
+def test_a_params_file_of_bare_node_names_reaches_the_nodes_under_a_namespace(tmp_path):
+    f = tmp_path / "params.yml"
+    f.write_text("seek_node:\n  ros__parameters:\n    target_color: red\n")
+    r = run("-m", "epuck_bringup", "--rtf", "0", "--duration", "1", "--namespace", "/robot1", "--params-file", f,
+            timeout=60)
+    assert r.code == 0, r.out[-2000:]
+    assert "seeking red" in r.out
+
+
 def test_a_bad_params_file_is_one_line_before_anything_starts(tmp_path):
     f = tmp_path / "params.yml"
     f.write_text("seek_node:\n  target_color: red\n")

@@ -118,8 +118,7 @@ def nodes(launch_file: str, v: dict[str, str]) -> list[dict[str, Any]]:
     run = run_options(v, robot)
     sim_time = _bool("use_sim_time", v.get("use_sim_time") or ("true" if robot.sim_time else "false"))
     params_file = _file("params_file", v.get("params_file", ""))
-    color = v.get("target_color") or (target_color(cfg, cfg.robots[0]) if (cfg := load_world(run.world)).robots
-                                       and name == "sim" else None)
+    color = v.get("target_color") or (world_target(run.world) if name == "sim" else None)
     image = [] if robot.image == topics.CAMERA_IMAGE else [(topics.CAMERA_IMAGE, robot.image)]
     out = []
     for spec in SYSTEM:
@@ -133,3 +132,9 @@ def nodes(launch_file: str, v: dict[str, str]) -> list[dict[str, Any]]:
                     "parameters": ([params_file] if params_file else []) + [params],
                     "remappings": image if spec.per_robot else []})
     return out
+
+
+def world_target(world: str | None) -> str | None:
+    """The colour of the (first) robot's target block in the world the simulator will load."""
+    config = load_world(world)
+    return target_color(config, config.robots[0]) if config.robots else None

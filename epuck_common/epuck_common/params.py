@@ -16,8 +16,6 @@ from __future__ import annotations
 import math
 from typing import Any, Callable
 
-import types
-
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
@@ -87,18 +85,17 @@ class Params:
         node = self.node
         set_each, set_atomically = node.set_parameters, node.set_parameters_atomically
 
-        def set_parameters(self, parameters):
-            return [self._read_only_result(p) or set_each([p])[0] for p in parameters]
+        def set_parameters(parameters):
+            return [_read_only_result(node, p) or set_each([p])[0] for p in parameters]
 
-        def set_parameters_atomically(self, parameters):
-            results = [(p, self._read_only_result(p)) for p in parameters]
+        def set_parameters_atomically(parameters):
+            results = [(p, _read_only_result(node, p)) for p in parameters]
             refused = next((r for _, r in results if r is not None and not r.successful), None)
             rest = [p for p, r in results if r is None]
             return refused or (set_atomically(rest) if rest else SetParametersResult(successful=True))
 
-        node._read_only_result = types.MethodType(_read_only_result, node)
-        node.set_parameters = types.MethodType(set_parameters, node)
-        node.set_parameters_atomically = types.MethodType(set_parameters_atomically, node)
+        # on the instance: the parameter services call node.set_parameters_atomically
+        node.set_parameters, node.set_parameters_atomically = set_parameters, set_parameters_atomically
 
     def _on_set(self, params) -> SetParametersResult:
         changes = []

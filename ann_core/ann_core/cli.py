@@ -75,14 +75,26 @@ class Interrupt:
     wherever the main thread is when the signal comes, and one raised inside a finalizer
     (a progress bar's or a pool's `__del__`) is printed and dropped: the run went on past
     the signal.  So the signal is also remembered, and `check()`, called after every
-    episode and generation, raises it again until it is handled."""
+    episode and generation, raises it again until it is handled.  Inside `deferred()` (a
+    progress bar being built or closed: one interrupted half-way prints a traceback from its
+    finalizer) the signal is only remembered, and raised on the way out."""
 
     def __init__(self) -> None:
         self.requested = False
+        self._deferring = 0
 
     def check(self) -> None:
         if self.requested:
             raise KeyboardInterrupt
+
+    @contextlib.contextmanager
+    def deferred(self):
+        self._deferring += 1
+        try:
+            yield
+        finally:
+            self._deferring -= 1
+        self.check()
 
     @contextlib.contextmanager
     def installed(self):
@@ -92,7 +104,8 @@ class Interrupt:
 
         def on_sigint(signum, frame):
             self.requested = True
-            raise KeyboardInterrupt
+            if not self._deferring:
+                raise KeyboardInterrupt
         before = signal.signal(signal.SIGINT, on_sigint)
         try:
             yield self
@@ -132,9 +145,10 @@ class EvolutionRun:
             from tqdm import tqdm
             # reinforce: the rollouts, then the new weights without noise on the training episodes
             extra = evo.episodes if g and evo.method == "reinforce" else 0
-            bar = tqdm(total=(evo.population if g else 1) * evo.episodes + extra + evo.validation,
-                       desc=f"{step} {g}/{evo.generations}" if g else "the starting network",
-                       unit="episode", leave=False, file=sys.stderr, mininterval=0.2)
+            with interrupt.deferred():
+                bar = tqdm(total=(evo.population if g else 1) * evo.episodes + extra + evo.validation,
+                           desc=f"{step} {g}/{evo.generations}" if g else "the starting network",
+                           unit="episode", leave=False, file=sys.stderr, mininterval=0.2)
 
             def tick() -> None:
                 interrupt.check()
@@ -143,20 +157,15 @@ class EvolutionRun:
 
         def saved(net: Ann, state) -> None:
             nonlocal bar
-            g = state.generations[-1]
-            if bar is not None:
-                bar.close()
-                bar = None
-            serialize.save(net, self.out, meta={**self.meta, "evolution": state.to_meta(task)})
-            if self.args.plot:
-                fitness_curve(state, task, self.case, self.args.plot)
-            if not self.args.quiet:
-                validated = (f"  validated {g.validation:.4f} (kept: {g.validation_kept:.4f})"
-                             if g.validation is not None else "")
-                best = "fitness" if evo.method == "reinforce" else "best"    # reinforce: the new weights, no noise
-                print(f"{step} {g.index}/{evo.generations}: {best} {g.best:.4f}  mean {g.mean:.4f}  "
-                      f"best so far {g.best_so_far:.4f}{validated}", flush=True)
-            interrupt.check()                # after the save: the generation is whole
+            with interrupt.deferred():       # the generation saved whole, then a Ctrl-C raised
+                if bar is not None:
+                    bar.close()
+                    bar = None
+                serialize.save(net, self.out, meta={**self.meta, "evolution": state.to_meta(task)})
+                if self.args.plot:
+                    fitness_curve(state, task, self.case, self.args.plot)
+                if not self.args.quiet:
+                    report_generation(state.generations[-1], step, evo)
 
         resume, self.resume = self.resume, None
         try:
@@ -170,6 +179,14 @@ class EvolutionRun:
     def close(self) -> None:
         if self.backend is not None:
             self.backend.close()
+
+
+def report_generation(g, step: str, evo) -> None:
+    validated = (f"  validated {g.validation:.4f} (kept: {g.validation_kept:.4f})"
+                 if g.validation is not None else "")
+    best = "fitness" if evo.method == "reinforce" else "best"    # reinforce: the new weights, no noise
+    print(f"{step} {g.index}/{evo.generations}: {best} {g.best:.4f}  mean {g.mean:.4f}  "
+          f"best so far {g.best_so_far:.4f}{validated}", flush=True)
 
 
 def _resume_state(case: Case, out: Path):

@@ -7,7 +7,7 @@ PY     := $(VENV)/bin/python
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_DOMAIN_ID ?= 42
 
-.PHONY: help demo networks evaluate evolve test test-fast colcon-check bench docs multihost clean
+.PHONY: help viewer demo networks evaluate evolve test test-fast colcon-check bench docs multihost clean
 
 help:
 	@echo "make demo      run the robot in the default world until it reaches the green block (out/demo/)"
@@ -19,6 +19,7 @@ help:
 	@echo "make evolve    evolve the avoidance and seek networks in the simulator, compare them with the report's (out/evolve/)"
 	@echo "make bench     the benchmarks (out/bench/*.json)"
 	@echo "make docs      redraw the README's pictures from the current code (docs/*.png)"
+	@echo "make viewer    install the live view's app (npm) and Chromium; python -m epuck_viz.viewer serves it"
 	@echo "make multihost the system over two network namespaces (root), checked against one host"
 	@echo "make clean     remove .venv and out/"
 
@@ -38,6 +39,17 @@ $(VENV)/.installed: pyproject.toml $(PACKAGES:%=%/setup.py)
 	@$(PY) -m epuck_bringup.ament_prefix
 	@touch $@
 	@echo "$(VENV) is ready"
+
+# The live view's app (Foxglove Studio's web bundle from npm) and a browser to open it in
+# (Debian's Chromium), for the viewer and its test; a machine that cannot install them
+# skips that test, saying why.  Quick when both are there.
+viewer: $(VENV)/.installed
+	@command -v chromium >/dev/null || command -v chromium-browser >/dev/null || \
+		(apt-get install -y -qq chromium >/dev/null 2>&1 || (apt-get update -qq && apt-get install -y -qq chromium)) || \
+		echo "no Chromium here: the viewer's test will be skipped"
+	@command -v npm >/dev/null || (apt-get install -y -qq npm >/dev/null 2>&1 || (apt-get update -qq && apt-get install -y -qq npm)) || \
+		echo "no npm here: the viewer's test will be skipped"
+	@$(PY) -m epuck_viz.viewer --install || echo "the viewer app could not be installed: its test will be skipped"
 
 # The robot: simulator and controller as five processes, headless, until the e-puck reaches
 # the green block; metrics and a picture of the run in out/demo/.
@@ -63,7 +75,7 @@ evolve: $(VENV)/.installed
 # The quick tier first (tests/unit: no ROS, no processes; its conftest refuses both), then
 # the tests that run nodes in this process (tests/ros) and those that start processes
 # (tests/system).
-test: $(VENV)/.installed
+test: $(VENV)/.installed viewer
 	$(PY) -m pytest -q tests/unit
 	$(PY) -m pytest -q --durations=10 tests/ros tests/system
 

@@ -4,6 +4,7 @@
   docs/avoidance-network.png `python -m ann_core show ... --png`
   docs/simulator.png         the default world from above after a few steps, and the camera image
   docs/live-view.png         what the Foxglove live view of a run sends, as a client receives it
+  docs/viewer.png            the live view in a real Foxglove-protocol app, in headless Chromium
   docs/evolve.png            the shipped evolved networks: their learning curves, and the
                              comparison with the report's networks on held-out worlds
   docs/reflex.png            one cluttered world driven by the report's rule, and by the full
@@ -20,6 +21,7 @@ import math
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import threading
@@ -62,6 +64,37 @@ def _yaw(q) -> float:
     return 2 * math.atan2(q.z, q.w)
 
 
+def _launch_with_live_view(*args: str) -> tuple[subprocess.Popen, int]:
+    """The launcher with --foxglove on a free port, on a private domain; its output drained."""
+    from epuck_common.ros_env import private_domain
+
+    env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", ROS_DOMAIN_ID=private_domain())
+    run = subprocess.Popen([sys.executable, "-m", "epuck_bringup", *args, "--foxglove", "0"],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    lines: list[str] = []
+    for line in run.stdout:
+        lines.append(line)
+        m = re.search(r"Foxglove live view: ws://127\.0\.0\.1:(\d+)", line)
+        if m:
+            threading.Thread(target=lambda: [lines.append(x) for x in run.stdout], daemon=True).start()
+            return run, int(m.group(1))
+    raise RuntimeError("the launcher did not start the live view:\n" + "".join(lines[-20:]))
+
+
+def viewer_picture(file: Path) -> Path:
+    """The live view in the real app (epuck_viz.viewer: Foxglove Studio's web bundle) in a
+    headless Chromium, 14 s into a run."""
+    from epuck_viz import viewer
+
+    run, port = _launch_with_live_view("--rtf", "1", "--duration", "40")
+    try:
+        with viewer.ViewerServer(viewer.default_dir(), port=0).started() as server:
+            return viewer.screenshot(server.url(f"ws://127.0.0.1:{port}"), file, wait_s=14)
+    finally:
+        run.send_signal(signal.SIGINT)
+        run.wait()
+
+
 def live_view_picture(file: Path) -> Path:
     """Run the system with --foxglove, watch it with a Foxglove-protocol client for the whole
     run, and draw what came: the /scene from above (with the robot placed by /tf), the
@@ -72,23 +105,8 @@ def live_view_picture(file: Path) -> Path:
     from epuck_tools.bag import typestore
     from epuck_viz.foxglove_client import FoxgloveClient
     from epuck_common import tf_tree
-    from epuck_common.ros_env import private_domain
 
-    env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", ROS_DOMAIN_ID=private_domain())
-    run = subprocess.Popen([sys.executable, "-m", "epuck_bringup", "--rtf", "2", "--duration", "26", "--foxglove", "0"],
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
-    lines: list[str] = []
-    port = None
-    for line in run.stdout:
-        lines.append(line)
-        m = re.search(r"Foxglove live view: ws://127\.0\.0\.1:(\d+)", line)
-        if m:
-            port = int(m.group(1))
-            break
-    if port is None:
-        raise RuntimeError("the launcher did not start the live view:\n" + "".join(lines[-20:]))
-    drain = threading.Thread(target=lambda: [lines.append(x) for x in run.stdout], daemon=True)
-    drain.start()
+    run, port = _launch_with_live_view("--rtf", "2", "--duration", "26")
     ir = [f"/ps{i}" for i in range(8)]
     client = FoxgloveClient(f"ws://127.0.0.1:{port}")
     client.subscribe("/scene", "/tf", "/camera/image_raw", "/cmd_vel", *ir)
@@ -380,11 +398,12 @@ def main() -> int:
                     "--png", str(DOCS / "avoidance-network.png")], check=True, stdout=subprocess.DEVNULL)
     simulator_picture(DOCS / "simulator.png")
     live_view_picture(DOCS / "live-view.png")
+    viewer_picture(DOCS / "viewer.png")
     evolve_picture(DOCS / "evolve.png")
     reflex_picture(DOCS / "reflex.png")
     wall_following_picture(DOCS / "wall-following.png")
     layout_picture(DOCS / "layout.png")
-    for name in ("run.png", "avoidance-network.png", "simulator.png", "live-view.png", "evolve.png", "reflex.png",
+    for name in ("run.png", "avoidance-network.png", "simulator.png", "live-view.png", "viewer.png", "evolve.png", "reflex.png",
                  "wall-following.png", "layout.png"):
         print(f"drew docs/{name}")
     return 0

@@ -6,6 +6,7 @@ setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test']),
+    package_data={package_name: ['viewer_site/*']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/epuck_viz']),
         ('share/epuck_viz', ['package.xml']),
@@ -19,6 +20,7 @@ setup(
     entry_points={
         'console_scripts': [
             'live_view = epuck_viz.live_view:main',
+            'viewer = epuck_viz.viewer:main',
         ],
     },
 )

@@ -39,6 +39,32 @@ def layout(namespace: str = "") -> fl.Layout:
         fl.SplitItem(proportion=2, content=three_d), fl.SplitItem(proportion=1, content=right)]))
 
 
+def studio_layout(namespace: str = "", extent: float = 1.0) -> dict:
+    """The same panels in the layout format of the app `epuck_viz.viewer` hosts (Foxglove
+    Studio 1.x, also Lichtblick's): `configById` (panel id -> its config) and a mosaic of
+    splits.  `extent`: the arena's size in m, for the 3-D camera's distance."""
+    ns = namespace.rstrip("/")
+    every = {"enabled": True, "timestampMethod": "receiveTime"}
+    config = {
+        "3D!arena": {"followTf": frames.WORLD, "followMode": "follow-none",
+                     "topics": {SCENE_TOPIC: {"visible": True}},
+                     # frames as small unlabelled axes: the e-puck is 7 cm across
+                     "scene": {"transforms": {"showLabel": False, "axisScale": 0.04, "lineWidth": 0.5}},
+                     "cameraState": {"distance": 2.0 * extent, "perspective": True, "phi": 40, "thetaOffset": 0,
+                                     "target": [0, 0, 0], "targetOffset": [0, 0, 0],
+                                     "targetOrientation": [0, 0, 0, 1], "fovy": 45, "near": 0.01, "far": 100}},
+        "ImageViewPanel!camera": {"cameraTopic": f"{ns}/{topics.CAMERA_IMAGE}"},
+        "Plot!ranges": {"title": "IR ranges (m)", "showLegend": True, "legendDisplay": "left", "sidebarDimension": 90,
+                        "paths": [{"value": f"{ns}/{topics.IR[n]}.range", "label": n, **every} for n in IR_NAMES]},
+        "RawMessages!cmd_vel": {"topicPath": f"{ns}/{topics.CMD_VEL}"},
+    }
+    right = {"direction": "column", "first": "ImageViewPanel!camera", "splitPercentage": 34,
+             "second": {"direction": "column", "first": "Plot!ranges", "second": "RawMessages!cmd_vel"}}
+    return {"configById": config, "globalVariables": {}, "userNodes": {}, "linkedGlobalVariables": [],
+            "playbackConfig": {"speed": 1}, "layout": {"direction": "row", "first": "3D!arena",
+                                                        "second": right, "splitPercentage": 58}}
+
+
 def layout_json(namespace: str = "") -> str:
     """Indented, so that the file reads well and diffs well."""
     return json.dumps(json.loads(layout(namespace).to_json()), indent=2) + "\n"
@@ -51,7 +77,7 @@ def topics_named(document) -> set[str]:
     def walk(node):
         if isinstance(node, dict):
             for k, v in node.items():
-                if k in ("imageTopic", "calibrationTopic") and v:
+                if k in ("imageTopic", "calibrationTopic", "cameraTopic", "topicPath") and v:
                     found.add(v)
                 elif k == "topics" and isinstance(v, dict):
                     found.update(v)

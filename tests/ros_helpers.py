@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import itertools
 
+import yaml
+
 from builtin_interfaces.msg import Time
 from rclpy.parameter import Parameter
 from rclpy.task import Future
 from sensor_msgs.msg import Range
 
 from arbiter_node.arbiter_node import ArbiterNode
+from paths import package_dir
 from epuck_common import epuck, qos
 
 
@@ -54,8 +57,20 @@ def repeat_until(fut, action, every: int = 4):
     return tick
 
 
+def report_rule_values(node: str) -> dict:
+    """What epuck_bringup's config/report_rule.yaml sets for `node`: the report's controller
+    (the nodes' own defaults are the full controller's)."""
+    doc = yaml.safe_load((package_dir("epuck_bringup").parent / "config" / "report_rule.yaml").read_text())
+    return dict(doc[f"/**/{node}"]["ros__parameters"])
+
+
+def report_rule(node: str) -> list[Parameter]:
+    return [Parameter(k, value=v) for k, v in report_rule_values(node).items()]
+
+
 def arbiter(add_node, **params):
-    """An arbiter of the report's two layers (the wander layer's pairing: test_wander.py)."""
-    params.setdefault("wander_layer", False)
+    """An arbiter of the report's rule and two layers, unless `params` say otherwise (the
+    wander layer's pairing: test_wander.py)."""
+    params = {**report_rule_values("arbiter_node"), **params}
     over = [Parameter("use_sim_time", value=True)] + [Parameter(k, value=v) for k, v in params.items()]
     return add_node(ArbiterNode, parameter_overrides=over)

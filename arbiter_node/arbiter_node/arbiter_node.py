@@ -31,11 +31,24 @@ from epuck_common.conversions import stamp_ns
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
 from epuck_common.wire import WireMessage
-from epuck_control.arbiter import Arbiter, ArbiterConfig
+from epuck_control.arbiter import Arbiter, ArbiterConfig, replaced
 from epuck_control.fusion import MAX_SEEK_WEIGHT, Fusion
 from epuck_control.reflex import ReflexConfig
+from epuck_control.settings import REFLEX, SEEK_WEIGHT
 
-DEFAULTS = ArbiterConfig()
+# The node's defaults are the full controller (the launcher's); the report's rule is
+# config/report_rule.yaml of epuck_bringup away (reflex false, seek_weight 0.1, no wander layer).
+DEFAULTS = ArbiterConfig(fusion=Fusion(seek_weight=SEEK_WEIGHT), reflex=ReflexConfig(enabled=REFLEX))
+
+# The parameters a running arbiter takes (`ros2 param set`), from the next frame: each the
+# field of ArbiterConfig it sets.  The others (wander_layer, watchdog_period,
+# cmd_vel_stamped) shape the node's topics and timers, and are read-only.
+LIVE = {"seek_weight": ("fusion", "seek_weight"), "bias": ("fusion", "bias"),
+        "max_wheel_speed": ("fusion", "max_wheel_speed"), "quiet": ("fusion", "quiet"),
+        "wander_weight": ("fusion", "wander_weight"), "avoid_timeout": ("avoid_timeout",),
+        "seek_timeout": ("seek_timeout",), "wander_timeout": ("wander_timeout",),
+        "inhibit_limit": ("inhibit_limit",), "reflex": ("reflex", "enabled"), "reflex_hold": ("reflex", "hold"),
+        "reflex_turn": ("reflex", "turn"), "reflex_spot": ("reflex", "spot")}
 
 
 class ArbiterNode(Node):
@@ -90,6 +103,8 @@ class ArbiterNode(Node):
                              "ticks, at most this often)", above=0.0, high=10.0)
         self.stamped = p.declare("cmd_vel_stamped", False,
                                  "publish geometry_msgs/TwistStamped (the Webots e-puck driver on Jazzy)")
+        for name in LIVE:
+            p.make_live(name, self._retune(name))
         p.done()
         self.arbiter = Arbiter(config, log=self._log)
         # the last frame's command: (stamp ns, serialized message, how many subscribers had matched)
@@ -113,6 +128,13 @@ class ArbiterNode(Node):
                                f"(output 1 -> left wheel), stop after {config.avoid_timeout:g} s without "
                                f"avoidance; cmd_vel as {'TwistStamped' if self.stamped else 'Twist'}"
                                f"{'; safety reflex on' if config.reflex.enabled else ''}")
+
+    def _retune(self, name: str):
+        """The `live` of parameter `name`: its field of the arbiter's config, from the next frame."""
+        def apply(value) -> None:
+            self.arbiter.reconfigure(replaced(self.arbiter.config, LIVE[name], value))
+            self.get_logger().info(f"{name} = {value} from the next frame")
+        return apply
 
     def _log(self, level: str, text: str) -> None:
         # one call site per severity: rclpy refuses to change a call site's severity

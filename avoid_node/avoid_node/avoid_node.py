@@ -21,7 +21,8 @@ from epuck_common.range_frame import RangeFrame
 from epuck_control.avoid import INPUTS, AvoidanceLayer
 from epuck_control.ir import DEFAULT_THRESHOLD
 from epuck_control.networks import packaged
-from epuck_control.sweep import Sweep
+from epuck_control.settings import REFLEX
+from epuck_control.sweep import REFLEX_MEMORY, Sweep
 from safeio.errors import InputError
 
 ODOM = "odom"                 # the frame's odometry pose, a part of the join beside the six ranges
@@ -34,8 +35,9 @@ class AvoidNode(Node):
         path = params.declare("network", packaged("avoidance"),
                               "trained avoidance network (6 inputs, 2 outputs); default: the shipped one")
         threshold = params.declare("threshold", DEFAULT_THRESHOLD, "raw IR value above which a sensor counts "
-                                   "as 1 (the report's 100, about 0.061 m)", above=0.0, high=4095.0)
-        d = Sweep()
+                                   "as 1 (the report's 100, about 0.061 m); a change takes effect at the next frame",
+                                   above=0.0, high=4095.0, live=self._set_threshold)
+        d = Sweep(memory=REFLEX_MEMORY if REFLEX else 0.0)   # the full controller's (the report's: 0)
         sweep = Sweep(far=params.declare("caution_far", d.far, "m of free way ahead at which the caution "
                                          "starts rising from 0 (the arbiter's safety reflex)", above=0.0, high=1.0),
                       near=params.declare("caution_near", d.near, "m of free way ahead at which the caution "
@@ -62,6 +64,10 @@ class AvoidNode(Node):
         self.get_logger().info(f"network {path}; inputs {' '.join(INPUTS)} (raw IR > {threshold:g} is 1)"
                                + (f"; the caution remembers {sweep.memory:g} s of ray points (odom)"
                                   if self.odom else ""))
+
+    def _set_threshold(self, threshold: float) -> None:
+        self.layer.threshold = threshold
+        self.get_logger().info(f"raw IR > {threshold:g} is 1 from the next frame")
 
     def _on_odom(self, msg) -> None:
         pose = planar_pose(msg.pose.pose)

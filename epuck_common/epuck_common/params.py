@@ -77,6 +77,14 @@ class Params:
             self._live[name] = live
         return value
 
+    def make_live(self, name: str, live: Callable[[Any], None]) -> None:
+        """`name`, declared before, takes changes at run time through `live` (as if declared
+        with it): for a node whose parameters map onto its logic's fields in a table."""
+        self._live[name] = live
+        descriptor = self.node.describe_parameter(name)
+        descriptor.read_only = False
+        self.node.set_descriptor(name, descriptor)
+
     def done(self) -> None:
         """From now on, changes at run time go through `live` or are refused; a read-only
         parameter set to its own value is let through (rclpy itself refuses every set of a

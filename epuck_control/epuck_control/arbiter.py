@@ -25,6 +25,7 @@ the robot's way, and turns one held way.
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -52,6 +53,13 @@ class ArbiterConfig:
     reflex: ReflexConfig = field(default_factory=ReflexConfig)
 
 
+def replaced(config, path: tuple[str, ...], value):
+    """`config` (nested frozen dataclasses) with the field at `path` (outer name first) set to
+    `value`: `replaced(c, ("fusion", "seek_weight"), 0.3)`."""
+    inner = value if len(path) == 1 else replaced(getattr(config, path[0]), path[1:], value)
+    return dataclasses.replace(config, **{path[0]: inner})
+
+
 class Arbiter:
     def __init__(self, config: ArbiterConfig = ArbiterConfig(), log: Callable[[str, str], None] = lambda level, text: None) -> None:
         self.config = config
@@ -61,6 +69,14 @@ class Arbiter:
         self._join = StampJoin(parts=3 if config.wander else 2)
         self._reflex = Reflex(config.reflex)
         self._start_run()
+
+    def reconfigure(self, config: ArbiterConfig) -> None:
+        """Weights, timeouts and the reflex changed while running: from the next frame on.
+        Whether the wander layer is paired is fixed (the join's parts)."""
+        if config.wander != self.config.wander:
+            raise ValueError("the wander layer's pairing is fixed at start")
+        self.config = config
+        self._reflex.config = config.reflex
 
     def _start_run(self) -> None:
         self._first_ns: int | None = None        # stamp of the first avoidance suggestion

@@ -1,10 +1,11 @@
-"""The full controller's settings: what the launcher, the in-process runner, the evaluation
-and the evolution run unless told otherwise.
+"""The full controller's settings: what the nodes (their parameters' defaults), the
+launcher, the in-process runner, the evaluation and the evolution run unless told otherwise.
 
-Run alone, each node keeps the report's rule; the full controller adds the arbiter's
-safety reflex, with a second of the avoidance layer's caution memory (`sweep.REFLEX_MEMORY`),
-and the seek layer at weight 0.6 in the fusion (README, "The full controller");
-`--no-reflex --seek-weight 0.1` gives the report's fusion back.
+The full controller adds to the report's rule the arbiter's safety reflex, with a second of
+the avoidance layer's caution memory (`sweep.REFLEX_MEMORY`), and the seek layer at weight
+0.6 in the fusion (docs/controller.md); `--no-reflex --seek-weight 0.1` (the launcher) or
+epuck_bringup's config/report_rule.yaml (nodes started one by one) gives the report's back.
+The plain classes (Fusion, ReflexConfig, Sweep) keep the report's values as their defaults.
 """
 from __future__ import annotations
 

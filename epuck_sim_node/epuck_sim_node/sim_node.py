@@ -3,7 +3,9 @@
 The node owns time: every control period it steps the world, publishes `/clock`, then the
 sensor frame (eight Range, the camera Image and CameraInfo, odometry, ground truth), all
 stamped with the world's time.  Its own timer runs on the steady clock, paced by the
-real-time factor, so it never waits for the clock it publishes.
+real-time factor, so it never waits for the clock it publishes.  It is the clock, so it
+does not follow `/clock`: `use_sim_time: true` (a launch file's global setting, say) is
+turned back to false with a warning at start, and refused at run time.
 """
 from __future__ import annotations
 
@@ -15,6 +17,8 @@ from geometry_msgs.msg import Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rcl_interfaces.msg import SetParametersResult
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import CameraInfo, Image, Range
 from std_msgs.msg import Bool, Float64, UInt32
@@ -33,6 +37,7 @@ from epuck_sim_node.world import MAX_SEED, SimSettings, World
 from epuck_sim_node.world_config import load_world
 from safeio.errors import InputError
 
+SIM_TIME_REASON = "this node is the clock (it publishes /clock, paced by wall time)"
 # Lockstep: wall seconds before an unanswered frame is sent again.
 LOCKSTEP_RESEND = 0.2
 # Free-running at real_time_factor 0: wall seconds between steps (at most 64x real time).
@@ -69,10 +74,11 @@ class EpuckSimNode(Node):
                                      "sim seconds without a command before the wheels stop", above=0.0, high=3600.0)
         self.topdown_period = p.declare("topdown_period", 1.0,
                                         "sim seconds between top-down images on sim/topdown; 0: never",
-                                        low=0.0, high=3600.0)
+                                        low=0.0, high=3600.0, live=lambda v: setattr(self, "topdown_period", v))
         start_paused = p.declare("start_paused", False, "wait at t = 0 until sim/pause is called with false "
                                  "(lets a launcher start the run once every node is up)")
         p.done()
+        self._not_on_sim_time()
         self.settings = SimSettings(control_period=self.control_period, ir_noise=noise, camera_noise=noise)
         self.config = load_world(self.world_file or None)
         self._next_config = None          # a world set at run time, for the next reset
@@ -93,6 +99,14 @@ class EpuckSimNode(Node):
             f"real-time factor {self.rtf or 'max'}{', lockstep' if self.lockstep else ''}"
             f"{', paused until sim/pause false' if start_paused else ''}; "
             f"cmd_vel as {'TwistStamped' if stamped else 'Twist'}")
+
+    def _not_on_sim_time(self) -> None:
+        if self.get_parameter("use_sim_time").value:
+            self.set_parameters([Parameter("use_sim_time", value=False)])
+            self.get_logger().warn(f"use_sim_time: true ignored: {SIM_TIME_REASON}")
+        self.add_on_set_parameters_callback(lambda params: next(
+            (SetParametersResult(successful=False, reason=f"use_sim_time: {SIM_TIME_REASON}")
+             for q in params if q.name == "use_sim_time" and q.value), SetParametersResult(successful=True)))
 
     @property
     def world(self):

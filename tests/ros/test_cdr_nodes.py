@@ -15,13 +15,13 @@ from epuck_control.avoid import INPUTS
 from epuck_common import qos, suggestion, topics
 from epuck_common.conversions import stamp
 
-from ros_helpers import arbiter, first, repeat_until
+from ros_helpers import arbiter, first, repeat_until, report_rule
 
 
 def test_a_layer_given_undecodable_bytes_warns_and_answers_the_next_frame(add_node, spin_until, capfd):
     """Bytes published raw under a topic's type are what a peer with another definition of
     the type sends: the node logs it and answers the next good frame."""
-    add_node(AvoidNode)
+    add_node(AvoidNode, parameter_overrides=report_rule("avoid_node"))
     probe = add_node("probe")
     pubs = {n: probe.create_publisher(Range, topics.IR[n], qos.RELIABLE) for n in INPUTS}
     out = first(probe, JointState, topics.AVOID_SUGGESTION)

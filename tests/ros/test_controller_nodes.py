@@ -20,11 +20,11 @@ from epuck_control.networks import packaged
 from seek_node.seek_node import SeekNode
 
 from helpers import image_for
-from ros_helpers import arbiter, first, ranges, repeat_until, send_frame
+from ros_helpers import arbiter, first, ranges, repeat_until, report_rule, send_frame
 
 
 def test_avoid_node_answers_a_complete_frame_with_its_stamp(add_node, spin_until):
-    add_node(AvoidNode)
+    add_node(AvoidNode, parameter_overrides=report_rule("avoid_node"))
     probe = add_node("probe")
     pubs = ranges(probe)
     t = Time(sec=2, nanosec=560_000_000)
@@ -38,7 +38,7 @@ def test_avoid_node_answers_a_complete_frame_with_its_stamp(add_node, spin_until
 
 
 def test_avoid_node_waits_for_all_six_readings(add_node, wait_until, executor):
-    add_node(AvoidNode)
+    add_node(AvoidNode, parameter_overrides=report_rule("avoid_node"))
     probe = add_node("probe")
     pubs = ranges(probe)
     got = []
@@ -55,7 +55,7 @@ def test_avoid_node_waits_for_all_six_readings(add_node, wait_until, executor):
 
 
 def test_avoid_node_survives_nan_ranges(add_node, spin_until):
-    add_node(AvoidNode)
+    add_node(AvoidNode, parameter_overrides=report_rule("avoid_node"))
     probe = add_node("probe")
     pubs = ranges(probe)
     out = first(probe, JointState, "avoid/wheels")
@@ -319,3 +319,23 @@ def test_seek_node_takes_a_new_target_colour_at_run_time(add_node, spin_until):
     [ok] = node.set_parameters([Parameter("target_color", value="red")])
     assert ok.successful and node.get_parameter("target_color").value == "red"
     assert answer(8) == pytest.approx(tuple(net.run(np.zeros(5))))      # green is no target any more
+
+
+def test_the_arbiters_weights_change_at_run_time_from_the_next_frame(add_node, spin_until):
+    node = arbiter(add_node)
+    probe = add_node("probe")
+    avoid = probe.create_publisher(JointState, "avoid/wheels", qos.RELIABLE)
+    seek = probe.create_publisher(JointState, "seek/wheels", qos.RELIABLE)
+
+    def command(sec: int):
+        t = Time(sec=sec)
+        out = first(probe, Twist, "cmd_vel")
+
+        def send():
+            seek.publish(suggestion.make(t, 1.0, 0.3))
+            avoid.publish(suggestion.make(t, 0.2, 0.0))
+        [cmd] = spin_until(out, timeout=10.0, on_tick=repeat_until(out, send))
+        return cmd.linear.x, cmd.angular.z
+    assert command(5) == pytest.approx(Fusion(seek_weight=0.1).twist((0.2, 0.0), (1.0, 0.3)))
+    assert node.set_parameters([Parameter("seek_weight", value=0.6), Parameter("bias", value=0.0)])[0].successful
+    assert command(6) == pytest.approx(Fusion(seek_weight=0.6, bias=0.0).twist((0.2, 0.0), (1.0, 0.3)))

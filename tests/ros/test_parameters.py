@@ -24,6 +24,12 @@ NODES = {
     "arbiter_node": (ArbiterNode, []),
 }
 RCLPY_OWN = {"use_sim_time", "start_type_description_service"}
+# what takes effect at run time (the rest shapes topics, timers or the loaded networks)
+LIVE = {"epuck_sim": {"seed", "world", "topdown_period"}, "avoid_node": {"threshold"},
+        "seek_node": {"target_color"}, "wander_node": {"target_color"},
+        "arbiter_node": {"seek_weight", "bias", "max_wheel_speed", "quiet", "wander_weight", "avoid_timeout",
+                         "seek_timeout", "wander_timeout", "inhibit_limit", "reflex", "reflex_hold",
+                         "reflex_turn", "reflex_spot"}}
 
 
 def client_of(add_node, name):
@@ -55,8 +61,7 @@ def test_every_parameter_is_described_bounded_and_read_only_when_read_at_start(a
     names = [n for n in spin_until(client.list_parameters()).result.names if n not in RCLPY_OWN]
     described = spin_until(client.describe_parameters(names)).descriptors
     assert names and all(d.description for d in described)
-    live = {d.name for d in described if not d.read_only}
-    assert live <= {"seed", "target_color", "world"}, live            # what takes effect at run time
+    assert {d.name for d in described if not d.read_only} == LIVE[name]
     numbers = [d for d in described if d.type in (ParameterType.PARAMETER_DOUBLE, ParameterType.PARAMETER_INTEGER)]
     assert numbers and all(d.floating_point_range or d.integer_range for d in numbers), \
         [d.name for d in numbers if not (d.floating_point_range or d.integer_range)]
@@ -65,10 +70,28 @@ def test_every_parameter_is_described_bounded_and_read_only_when_read_at_start(a
 def test_a_read_only_parameter_set_to_another_value_is_refused_with_the_reason(add_node, spin_until):
     node, client = client_of(add_node, "arbiter_node")
     assert spin_until(_ready(client), timeout=10)
-    [same, other] = spin_until(client.set_parameters([Parameter("seek_weight", value=node.get_parameter(
-        "seek_weight").value), Parameter("bias", value=0.5)])).results
+    [same, other] = spin_until(client.set_parameters([Parameter("watchdog_period", value=node.get_parameter(
+        "watchdog_period").value), Parameter("wander_layer", value=False)])).results
     assert same.successful
-    assert not other.successful and "read at start" in other.reason and node.get_parameter("bias").value != 0.5
+    assert not other.successful and "read at start" in other.reason and node.get_parameter("wander_layer").value
+
+
+def test_a_live_parameter_out_of_its_bounds_is_refused_and_the_old_value_kept(add_node, spin_until):
+    node, client = client_of(add_node, "arbiter_node")
+    assert spin_until(_ready(client), timeout=10)
+    [bad] = spin_until(client.set_parameters([Parameter("seek_weight", value=-1.0)])).results
+    assert not bad.successful and "seek_weight out of range" in bad.reason        # rclpy checks the bounds
+    assert node.get_parameter("seek_weight").value == node.arbiter.config.fusion.seek_weight == 0.6
+
+
+def test_the_simulator_is_the_clock_whatever_use_sim_time_says(add_node, spin_until, capfd):
+    node = add_node(EpuckSimNode, parameter_overrides=[*NODES["epuck_sim"][1], Parameter("use_sim_time", value=True)])
+    assert node.get_parameter("use_sim_time").value is False
+    assert "use_sim_time: true ignored: this node is the clock" in capfd.readouterr().err
+    client = AsyncParameterClient(add_node("probe"), "epuck_sim")
+    assert spin_until(_ready(client), timeout=10)
+    [refused] = spin_until(client.set_parameters([Parameter("use_sim_time", value=True)])).results
+    assert not refused.successful and "this node is the clock" in refused.reason
 
 
 def _ready(client):

@@ -9,11 +9,11 @@ from sensor_msgs.msg import JointState, Range
 from avoid_node.avoid_node import AvoidNode
 from epuck_common import epuck, qos, suggestion
 
-from ros_helpers import arbiter, first, ranges, repeat_until
+from ros_helpers import arbiter, first, ranges, repeat_until, report_rule
 
 
 def test_avoid_node_sends_the_caution_and_the_arbiter_node_acts_on_it(add_node, spin_until):
-    add_node(AvoidNode)
+    add_node(AvoidNode, parameter_overrides=report_rule("avoid_node"))
     arbiter(add_node, reflex=True)
     probe = add_node("probe")
     pubs = ranges(probe)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from epuck_eval.targets import target_color
 from epuck_sim_node.simulation import Simulation
-from epuck_sim_node.world import World
+from epuck_sim_node.world import SimSettings, World
 from epuck_sim_node.world_config import WorldConfig, load_world
 
 DEFAULT_BUDGET = 120.0          # s of sim time
@@ -83,12 +83,12 @@ def command_of(controller, frame) -> tuple[float, float]:
 
 
 def run_fast(world_file: str | Path | WorldConfig | None, seed: int, controller, budget_s: float = DEFAULT_BUDGET,
-             until_target: bool = True) -> Outcome:
+             until_target: bool = True, settings: SimSettings = SimSettings()) -> Outcome:
     """The simulator node's frame loop (`Simulation`) with the controller called directly
     (the world: a file, None for the default one, or a parsed WorldConfig)."""
     t0 = time.perf_counter()
     cfg = world_file if isinstance(world_file, WorldConfig) else load_world(world_file)
-    sim = Simulation(cfg, seed)
+    sim = Simulation(cfg, seed, settings)
     out = Outcome(world=str(cfg.file if isinstance(world_file, WorldConfig) else world_file or cfg.file), seed=seed)
     steps = round(budget_s / sim.settings.control_period)
     while not out.observe(sim.world, steps, until_target):

@@ -31,6 +31,7 @@ from epuck_common.node_main import run_node
 from epuck_common.params import Params
 from epuck_common.wire import WireMessage, shared_slot
 from epuck_sim_node import topdown
+from epuck_sim_node.odometry import DEFAULT_NOISE as DEFAULT_ODOMETRY_NOISE, pose_covariance_6x6, twist_covariance_6x6
 from epuck_sim_node.simulation import Simulation
 from epuck_sim_node.stepper import Action, StepperConfig
 from epuck_sim_node.world import MAX_SEED, SimSettings, World
@@ -59,7 +60,12 @@ class EpuckSimNode(Node):
         self.rtf = p.declare("real_time_factor", 1.0, "sim time per wall time, 0.01..1000; 0: as fast as "
                              "possible", low=0.0, high=1000.0,
                              check=lambda x: None if x == 0 or x >= 0.01 else "must be 0 or at least 0.01")
-        noise = p.declare("sensor_noise", True, "IR (and camera, if the world sets it) noise on/off")
+        noise = p.declare("sensor_noise", True, "IR, odometry (and camera, if the world sets it) noise on/off")
+        # in m after 1 m, not as the variance per metre k: a dump of 1e-06 would load back as
+        # a string (rclpy reads YAML's 1.0e-06 as one), 0.001 as the float it is
+        odometry_noise = p.declare("odometry_noise", math.sqrt(DEFAULT_ODOMETRY_NOISE),
+                                   "m: the spread (standard deviation) of a wheel's measured travel after 1 m "
+                                   "of it (0: exact); odom's covariance follows from it", low=0.0, high=0.1)
         lockstep = p.declare("lockstep", False, "advance only after the command answering the last sensor "
                              "frame arrived (always on at real_time_factor 0 unless free_run)")
         free_run = p.declare("free_run", False, "at real_time_factor 0: step without waiting for commands, "
@@ -79,7 +85,8 @@ class EpuckSimNode(Node):
                                  "(lets a launcher start the run once every node is up)")
         p.done()
         self._not_on_sim_time()
-        self.settings = SimSettings(control_period=self.control_period, ir_noise=noise, camera_noise=noise)
+        self.settings = SimSettings(control_period=self.control_period, ir_noise=noise, camera_noise=noise,
+                                    odometry_noise=odometry_noise ** 2 if noise else 0.0)
         self.config = load_world(self.world_file or None)
         self._next_config = None          # a world set at run time, for the next reset
         self._checked = ("", None)        # (path, config) of the last world file that passed its check
@@ -308,7 +315,8 @@ class RobotIO:
                      topics.CAMERA_IMAGE, frames.CAMERA, data=("data", f"{n_bytes}s"))
         odom_fields = dict(xy=("pose.pose.position.x", "dd"), zw=("pose.pose.orientation.z", "dd"),
                            vx=("twist.twist.linear.x", "d"), wz=("twist.twist.angular.z", "d"))
-        odom = wire(Odometry(child_frame_id=prefix + frames.BASE_LINK), topics.ODOM, frames.ODOM, **odom_fields)
+        odom = wire(Odometry(child_frame_id=prefix + frames.BASE_LINK), topics.ODOM, frames.ODOM, **odom_fields,
+                    pose_cov=("pose.covariance.0", "d" * 36), twist_cov=("twist.covariance.0", "d" * 36))
         front_first = epuck.FRONT_SIX + tuple(n for n in epuck.IR_NAMES if n not in epuck.FRONT_SIX)
         ranges = {n: wire(Range(radiation_type=Range.INFRARED, field_of_view=epuck.IR_APERTURE,
                                 min_range=float(epuck.IR_TABLE_DISTANCE[0]), max_range=epuck.IR_MAX_RANGE),
@@ -323,7 +331,7 @@ class RobotIO:
         self._stamp = shared_slot([tpl for _, tpl in self.messages if "stamp" in tpl], "stamp")
         self._ranges = [tpl.slot("range") for tpl in self.ranges]
         self._image = image.slot("data")
-        self._odom = [odom.slot(k) for k in ("xy", "zw", "vx", "wz")]
+        self._odom = [odom.slot(k) for k in ("xy", "zw", "vx", "wz", "pose_cov", "twist_cov")]
         self._truth = [truth.slot(k) for k in ("xy", "zw", "vx", "wz")]
         self._collisions, self._distance, self._reached = (m.slot("data") for m in (collisions, distance, reached))
 
@@ -361,12 +369,14 @@ def camera_info(cam) -> CameraInfo:
 
 
 def odometry(robot) -> tuple[tuple[float, ...], ...]:
-    """(x, y), (qz, qw), (v,), (omega,) of the wheel odometry.  REP 105: the odom frame
-    starts where the robot started (Robot.odometry_pose)."""
+    """(x, y), (qz, qw), (v,), (omega,) and the pose's and the twist's covariances (36
+    each) of the wheel odometry.  REP 105: the odom frame starts where the robot started
+    (Robot.odometry_pose)."""
     th0, th = robot.spec.pose[2], robot.odom[2]
     x, y, _ = robot.odometry_pose()
     v, omega = robot.odom_twist
-    return (x, y), yaw_zw(th - th0), (v,), (omega,)
+    return (x, y), yaw_zw(th - th0), (v,), (omega,), pose_covariance_6x6(robot.odom_cov), \
+        twist_covariance_6x6(*robot.odom_twist_cov)
 
 
 def ground_truth(robot) -> tuple[tuple[float, ...], ...]:

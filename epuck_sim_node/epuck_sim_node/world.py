@@ -21,6 +21,7 @@ import pymunk
 
 from epuck_common import epuck
 from epuck_sim_node.camera import CameraModel
+from epuck_sim_node.odometry import DEFAULT_NOISE as DEFAULT_ODOMETRY_NOISE, noisy_travel, propagate, twist_covariance
 from epuck_sim_node.raycast import PolygonCaster
 from epuck_sim_node.world_config import Block, WorldConfig, with_seed_layout
 
@@ -33,6 +34,7 @@ RAY_FILTER = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ ROBOT_CATE
 
 # Seeds are ROS integer parameters: int64.
 MAX_SEED = 2**63 - 1
+ODOMETRY_STREAM = 0x0D0                # the odometry noise's generator: [seed, this, robot index]
 
 
 _SET_VELOCITY = pymunk.Body.velocity.fset
@@ -45,6 +47,7 @@ class SimSettings:
     physics_dt: float = 0.008                          # s per pymunk sub-step (at most): 1 mm at full speed
     ir_noise: bool = True
     camera_noise: bool = True                          # the world file gives its size
+    odometry_noise: float = DEFAULT_ODOMETRY_NOISE     # m, k of odometry.py (0: exact wheel odometry)
 
 
 def _wall_box(a, b, half: float, outward: bool) -> list[tuple[float, float]]:
@@ -118,7 +121,11 @@ class Robot:
                                   and f.name == spec.target), None)
         self.wheels = np.zeros(2)          # commanded (left, right), rad/s
         self.odom = tuple(map(float, spec.pose))   # wheel odometry x, y, yaw
-        self.odom_twist = (0.0, 0.0)       # v, omega from the wheels
+        self.odom_twist = (0.0, 0.0)       # v, omega from the wheels (as measured)
+        self.odom_cov = np.zeros((3, 3))   # of the odometry's x, y, yaw in the odom frame
+        self.odom_twist_cov = (0.0, 0.0, 0.0)      # var v, var omega, cov (this frame's)
+        # a stream of its own: the other noise draws are the same with and without it
+        self._odom_rng = np.random.default_rng([world.seed, ODOMETRY_STREAM, index])
         self.collisions = 0                # with walls, blocks and other robots
         self.touching: set[pymunk.Shape] = set()
         self.begun: set[pymunk.Shape] = set()
@@ -166,6 +173,18 @@ class Robot:
         self._touching_before = set(self.touching)
         self.begun.clear()
         self.odom_twist = (self._v, self._omega)
+        k = self.world.settings.odometry_noise
+        if k > 0.0:
+            self._measure(k, self.world.settings.control_period)
+
+    def _measure(self, k: float, period: float) -> None:
+        """The frame's wheel travels as the encoders count them, and the covariance grown."""
+        r = epuck.WHEEL_RADIUS
+        dl, dr = noisy_travel(float(self.wheels[0]) * r * period, float(self.wheels[1]) * r * period, k,
+                              self._odom_rng)
+        self.odom_twist = ((dr + dl) / (2 * period), (dr - dl) / (epuck.AXLE_LENGTH * period))
+        self.odom_cov = propagate(self.odom_cov, self.odom[2] - self.spec.pose[2], dl, dr, k)
+        self.odom_twist_cov = twist_covariance(dl, dr, k, period)
 
     def drive(self, dt: float) -> None:
         """One physics sub-step's drive: the control body moves along the robot's heading
@@ -178,6 +197,7 @@ class Robot:
         _SET_VELOCITY(self.control, (v * math.cos(heading), v * math.sin(heading)))
         _SET_ANGULAR_VELOCITY(self.control, omega)
         x, y, th = self.odom
+        v, omega = self.odom_twist          # as measured
         mid = th + omega * dt / 2          # midpoint rule: exact for arcs up to O(dt^3)
         self.odom = (x + v * dt * math.cos(mid), y + v * dt * math.sin(mid), th + omega * dt)
 

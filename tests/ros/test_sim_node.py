@@ -3,6 +3,7 @@ import math
 import threading
 import time
 
+import numpy as np
 import pytest
 from geometry_msgs.msg import Twist, TwistStamped
 from nav_msgs.msg import Odometry
@@ -14,6 +15,7 @@ from sensor_msgs.msg import CameraInfo, Image, Range
 from std_srvs.srv import SetBool, Trigger
 
 from epuck_common import epuck, qos
+from epuck_sim_node import odometry
 from epuck_sim_node.sim_node import EpuckSimNode
 from epuck_sim_node.world_config import load_world
 from paths import package_dir
@@ -119,9 +121,13 @@ def test_ground_truth_and_odometry_follow_the_robot(add_node, spin_until):
     spin_until(odom, timeout=10.0)
     last = odom.result()[-1]
     assert last.header.frame_id == "odom" and last.child_frame_id == "base_link"
-    assert last.twist.twist.angular.z == pytest.approx(1.0)
+    # the wheels' turn as the encoders measured it: off by the noise the covariance says
+    assert abs(last.twist.twist.angular.z - 1.0) < 5 * math.sqrt(last.twist.covariance[35])
     yaw = 2 * math.atan2(last.pose.pose.orientation.z, last.pose.pose.orientation.w)
     assert yaw > 0.5                                       # it turned left
+    first, cov = odom.result()[0].pose.covariance, last.pose.covariance.reshape(6, 6)
+    assert np.allclose(cov, cov.T) and np.all(np.linalg.eigvalsh(cov) > 0)
+    assert cov[5, 5] > first[35] and cov[0, 0] > 0          # the heading's uncertainty grows as it turns
     g = truth.result()[-1]
     assert g.header.frame_id == "world"
 
@@ -288,8 +294,11 @@ def test_every_published_message_is_the_frame_built_field_by_field(add_node, wai
     odom.pose.pose.position.x, odom.pose.pose.position.y, _ = robot.odometry_pose()
     odom.pose.pose.orientation = yaw_quaternion(robot.odom[2] - robot.spec.pose[2])
     odom.twist.twist.linear.x, odom.twist.twist.angular.z = robot.odom_twist
+    odom.pose.covariance = odometry.pose_covariance_6x6(robot.odom_cov)
+    odom.twist.covariance = odometry.twist_covariance_6x6(*robot.odom_twist_cov)
     assert got["odom"] == expect(odom, "odom")
-    assert odom.twist.twist.angular.z == pytest.approx(0.7, abs=1e-6)
+    # the commanded turn as the encoders counted it: within the noise its covariance says
+    assert abs(odom.twist.twist.angular.z - 0.7) < 5 * math.sqrt(robot.odom_twist_cov[1]) < 0.1
     x, y, th = robot.pose
     vx, vy, wz = robot.velocity
     truth = Odometry(child_frame_id="base_link")

@@ -368,8 +368,10 @@ def test_run_time_changes_take_effect_or_are_refused_with_a_reason(add_node):
         assert not r.successful and "restart the node" in r.reason
     arb = add_node(ArbiterNode)
     [r] = arb.set_parameters([Parameter("seek_weight", value=0.5)])
-    assert not r.successful and "read at start" in r.reason
-    assert arb.get_parameter("seek_weight").value == 0.1
+    assert r.successful and arb.arbiter.config.fusion.seek_weight == 0.5           # a weight: live
+    [r] = arb.set_parameters([Parameter("wander_layer", value=False)])
+    assert not r.successful and "read at start" in r.reason                        # the topics: not
+    assert arb.get_parameter("wander_layer").value is True and arb.arbiter.config.wander
 
 
 # ---- 9. the ann_core command line -----------------------------------------------------------

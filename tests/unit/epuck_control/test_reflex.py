@@ -13,6 +13,7 @@ from epuck_control.reflex import Reflex, ReflexConfig
 from epuck_control.avoid import INPUTS
 from epuck_control.sweep import Caution, Sweep
 from epuck_common import epuck
+from epuck_sim_node.world import SimSettings
 
 from paths import ROOT
 
@@ -147,6 +148,12 @@ def test_while_held_a_turn_on_the_spot_turns_the_held_way_and_a_drive_is_left_al
     assert off(1 * S // 10, (-1.0, 1.0), 0.0) == (-1.0, 1.0)           # spot 0: never
 
 
+# The two situations below were found, and are replayed, with exact wheel odometry: the
+# caution's memory moves its ray points by the odometry, and the odometry's noise (a draw
+# of its own per frame) sends these runs elsewhere after a few seconds.
+EXACT_ODOMETRY = SimSettings(odometry_noise=0.0)
+
+
 def test_a_robot_in_a_corner_gets_out_instead_of_rocking_between_avoidance_and_reflex():
     # the avoidance layer says "right" in the frames where the caution is 0, the reflex's
     # held direction "left" in the others: without the held turn on the spot the robot
@@ -160,8 +167,8 @@ def test_a_robot_in_a_corner_gets_out_instead_of_rocking_between_avoidance_and_r
     with tempfile.TemporaryDirectory() as tmp:
         world = str(write_family(Path(tmp), "behind", 33, 2)[1])
         runs = {spot: run_fast(world, 1, AnnController(reflex=True, arbiter=ArbiterConfig(
-            fusion=Fusion(seek_weight=0.6), reflex=ReflexConfig(enabled=True, spot=spot))), 60.0)
-            for spot in (0.0, ReflexConfig().spot)}
+            fusion=Fusion(seek_weight=0.6), reflex=ReflexConfig(enabled=True, spot=spot))), 60.0,
+            settings=EXACT_ODOMETRY) for spot in (0.0, ReflexConfig().spot)}
     assert not runs[0.0].reached_target and time_stuck(runs[0.0].trajectory) > 20.0
     held = runs[ReflexConfig().spot]
     assert held.reached_target and time_stuck(held.trajectory) == 0.0 and held.collisions == 0
@@ -222,7 +229,7 @@ def test_the_reflex_keeps_a_robot_turning_to_the_target_off_the_corridor_end_bes
         with tempfile.TemporaryDirectory() as tmp:
             world = Path(tmp) / "corridor.yml"
             world.write_text(to_yaml(generate("corridor", 77, 6)))
-            return run_fast(str(world), 0, controllers.make("ann", **nets), 30.0)
+            return run_fast(str(world), 0, controllers.make("ann", **nets), 30.0, settings=EXACT_ODOMETRY)
     safe = episode()
     assert safe.reached_target and safe.collisions == 0
     both = AvoidanceLayer.suggest_all

@@ -11,7 +11,7 @@ from epuck_sim_node.world import SimSettings, World
 from epuck_sim_node.world_config import Block, Wall, WorldConfig, load_world, parse_world, with_seed_layout
 from safeio.yamlfile import parse_yaml
 
-QUIET = SimSettings(ir_noise=False, camera_noise=False)
+QUIET = SimSettings(ir_noise=False, camera_noise=False, odometry_noise=0.0)
 
 
 def empty(size=2.0, pose=(0.0, 0.0, 0.0), **kw) -> WorldConfig:

@@ -1,0 +1,74 @@
+"""The wheel odometry's noise and the covariance it carries (nav_msgs/Odometry's).
+
+The e-puck counts its wheels' steps; what the count misses is slip.  As in Siegwart and
+Nourbakhsh's model (Introduction to Autonomous Mobile Robots, 5.2.4), each wheel's travel
+in a frame, Δs_l and Δs_r, is measured with a zero-mean error of variance k |Δs|,
+independent between the wheels and between frames, so the error grows with the square
+root of the distance driven (k = 1e-6 m: 1 mm after 1 m of one wheel, some 1.5 degrees
+of heading after 1 m straight: a stepper-driven e-puck on a clean floor).  The pose
+covariance P (x, y, yaw; 3 x 3) then grows by
+
+    P <- F P F^T + G diag(k |Δs_r|, k |Δs_l|) G^T
+
+with F = d(pose')/d(pose) and G = d(pose')/d(Δs_r, Δs_l) at the frame's mid heading.
+The twist's covariance is the frame's own: v and omega from the two noisy travels.
+(Collisions push the body as well; that error is not in P, as a real robot's is not.)
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from epuck_common import epuck
+
+# m: variance of a wheel's measured travel per metre of it (k above)
+DEFAULT_NOISE = 1e-6
+B = epuck.AXLE_LENGTH
+
+
+def noisy_travel(dl: float, dr: float, k: float, rng: np.random.Generator) -> tuple[float, float]:
+    """The two wheels' travels (m) as measured: each off by N(0, k |Δs|)."""
+    n = rng.standard_normal(2)
+    return dl + math.sqrt(k * abs(dl)) * float(n[0]), dr + math.sqrt(k * abs(dr)) * float(n[1])
+
+
+def propagate(P: np.ndarray, yaw: float, dl: float, dr: float, k: float) -> np.ndarray:
+    """P (3, 3) after a frame that drove the wheels Δs_l, Δs_r from heading `yaw`."""
+    ds, dth = (dr + dl) / 2, (dr - dl) / B
+    m = yaw + dth / 2
+    c, s = math.cos(m), math.sin(m)
+    F = np.array([[1.0, 0.0, -ds * s], [0.0, 1.0, ds * c], [0.0, 0.0, 1.0]])
+    h = ds / (2 * B)
+    G = np.array([[c / 2 - h * s, c / 2 + h * s],            # columns: d/dΔs_r, d/dΔs_l
+                  [s / 2 + h * c, s / 2 - h * c],
+                  [1 / B, -1 / B]])
+    Q = np.diag([k * abs(dr), k * abs(dl)])
+    return F @ P @ F.T + G @ Q @ G.T
+
+
+def twist_covariance(dl: float, dr: float, k: float, period: float) -> tuple[float, float, float]:
+    """(var v, var omega, cov(v, omega)) of the frame's twist, v = (Δs_r + Δs_l) / 2T,
+    omega = (Δs_r - Δs_l) / (b T)."""
+    vr, vl = k * abs(dr) / period ** 2, k * abs(dl) / period ** 2
+    return (vr + vl) / 4, (vr + vl) / B ** 2, (vr - vl) / (2 * B)
+
+
+def pose_covariance_6x6(P: np.ndarray) -> list[float]:
+    """Odometry.pose.covariance (row-major 6 x 6: x, y, z, roll, pitch, yaw) of the planar
+    P: z, roll and pitch are the floor's, known (a tiny variance keeps the matrix usable
+    by a filter that inverts it)."""
+    out = np.zeros((6, 6))
+    idx = [0, 1, 5]
+    out[np.ix_(idx, idx)] = P
+    out[2, 2] = out[3, 3] = out[4, 4] = 1e-9
+    return out.ravel().tolist()
+
+
+def twist_covariance_6x6(var_v: float, var_w: float, cov_vw: float) -> list[float]:
+    """Odometry.twist.covariance (vx, vy, vz, wx, wy, wz): the diff drive's vy, vz, wx, wy
+    are 0 by construction (tiny variances)."""
+    out = np.zeros((6, 6))
+    out[0, 0], out[5, 5], out[0, 5], out[5, 0] = var_v, var_w, cov_vw, cov_vw
+    out[1, 1] = out[2, 2] = out[3, 3] = out[4, 4] = 1e-9
+    return out.ravel().tolist()

@@ -34,6 +34,8 @@ RAY_FILTER = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ ROBOT_CATE
 
 # Seeds are ROS integer parameters: int64.
 MAX_SEED = 2**63 - 1
+TRAIL_STEP = 0.002                   # m between the trail's points
+TRAIL_POINTS = 20_000                # 40 m of driving at TRAIL_STEP, then thinned
 ODOMETRY_STREAM = 0x0D0                # the odometry noise's generator: [seed, this, robot index]
 
 
@@ -205,7 +207,19 @@ class Robot:
         # A contact counts once: when it begins in a step without having been there before.
         new = {s for s in self.begun if s not in self._touching_before}
         self.collisions += sum(1 for s in new if self.world.surface(s).kind in (WALL, BLOCK, ROBOT))
-        self.trail.append(self.pose[:2])
+        self._extend_trail()
+
+    def _extend_trail(self) -> None:
+        """The path driven, for pictures: a point every TRAIL_STEP of driving; past
+        TRAIL_POINTS every other point is dropped, so that an hour's run keeps its whole
+        path, coarser, in bounded memory."""
+        x, y = self.pose[:2]
+        last = self.trail[-1]
+        if math.hypot(x - last[0], y - last[1]) < TRAIL_STEP:
+            return
+        self.trail.append((x, y))
+        if len(self.trail) > TRAIL_POINTS:
+            self.trail = self.trail[::-2][::-1]            # the newest point kept
 
 
 class World:

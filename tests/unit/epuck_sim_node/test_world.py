@@ -253,3 +253,18 @@ def test_camera_caster_agrees_with_pymunk_ray_casts():
                 continue
             assert d == pytest.approx(hit.alpha * 2.0, abs=1e-9)
             assert polys[k] is hit.shape
+
+
+def test_the_trail_keeps_the_whole_path_in_bounded_memory(monkeypatch):
+    from epuck_sim_node import world as world_module
+    monkeypatch.setattr(world_module, "TRAIL_POINTS", 50)
+    w = World(empty(size=3.0, pose=(0.0, 0.0, 0.0)), settings=QUIET)
+    drive(w, 3.0, 6.0, 30.0)                                  # circles, some 7 m of them
+    trail = np.array(w.trail)
+    assert 25 <= len(trail) <= 50
+    assert tuple(trail[0]) == (0.0, 0.0) and np.allclose(trail[-1], w.pose[:2], atol=world_module.TRAIL_STEP)
+    steps = np.hypot(*np.diff(trail, axis=0).T)
+    assert steps.min() >= world_module.TRAIL_STEP * 0.999     # a point per TRAIL_STEP at least
+    still = World(empty(), settings=QUIET)
+    drive(still, 0.0, 0.0, 5.0)
+    assert len(still.trail) == 1                              # standing still adds nothing

@@ -23,10 +23,12 @@ class SeekNode(Node):
         path = params.declare("network", packaged("seek"),
                               "trained seek network (5 inputs, 2 outputs); default: the shipped one")
         threshold = params.declare("threshold", DEFAULT_THRESHOLD, "relative colour value V (0..255) above "
-                                   "which an image sector counts as 1", low=0.0, high=255.0)
+                                   "which an image sector counts as 1; a change takes effect at the next image",
+                                   low=0.0, high=255.0, check=self._threshold_problem, live=self._set_threshold)
         color = params.declare("target_color", DEFAULT_COLOR, "colour to drive to: a name (green, red, blue, "
                                "yellow, cyan, magenta) or 'r,g,b' in 0..1; a change takes effect at the next image",
-                               check=lambda text: color_problem(text, threshold), live=self._set_color)
+                               check=lambda text: color_problem(text, self.layer.threshold if hasattr(self, "layer")
+                                                                else threshold), live=self._set_color)
         params.done()
         self.layer = SeekLayer.from_file(path, color, threshold)
         self.writer = suggestion.Writer(inhibition=True)
@@ -36,6 +38,14 @@ class SeekNode(Node):
                          event_callbacks=qos.no_event_handlers_sub())
         self.get_logger().info(f"network {path}; seeking {color} "
                                f"(V = rgb . {self.layer.weights.round(3).tolist()} > {threshold:g})")
+
+    def _threshold_problem(self, threshold: float) -> str | None:
+        # at start the colour's own check sees the threshold; at run time the colour sought must stay visible
+        return color_problem(self.layer.target_color, threshold) if hasattr(self, "layer") else None
+
+    def _set_threshold(self, threshold: float) -> None:
+        self.layer.threshold = threshold
+        self.get_logger().info(f"V > {threshold:g} counts from the next image")
 
     def _set_color(self, color: str) -> None:
         if color == self.layer.target_color:

@@ -26,7 +26,7 @@ NODES = {
 RCLPY_OWN = {"use_sim_time", "start_type_description_service"}
 # what takes effect at run time (the rest shapes topics, timers or the loaded networks)
 LIVE = {"epuck_sim": {"seed", "world", "topdown_period"}, "avoid_node": {"threshold"},
-        "seek_node": {"target_color"}, "wander_node": {"target_color"},
+        "seek_node": {"target_color", "threshold"}, "wander_node": {"target_color", "threshold", "ir_threshold"},
         "arbiter_node": {"seek_weight", "bias", "max_wheel_speed", "quiet", "wander_weight", "avoid_timeout",
                          "seek_timeout", "wander_timeout", "inhibit_limit", "reflex", "reflex_hold",
                          "reflex_turn", "reflex_spot"}}
@@ -103,3 +103,12 @@ def _ready(client):
             done.set_result(True)
     client.node.create_timer(0.05, poll)
     return done
+
+
+def test_a_colour_threshold_set_at_run_time_is_checked_against_the_colour_sought(add_node, spin_until):
+    node, client = client_of(add_node, "seek_node")
+    assert spin_until(_ready(client), timeout=10)
+    [ok, too_high] = spin_until(client.set_parameters([Parameter("threshold", value=120.0),
+                                                       Parameter("threshold", value=255.0)])).results  # green: V at most 255
+    assert ok.successful and not too_high.successful and "never be in view" in too_high.reason
+    assert node.layer.threshold == node.get_parameter("threshold").value == 120.0

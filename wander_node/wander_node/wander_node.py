@@ -32,12 +32,15 @@ class WanderNode(Node):
         path = p.declare("network", packaged("wander"),
                          f"trained wander network ({len(INPUTS)} inputs, 2 outputs); default: the shipped one")
         threshold = p.declare("threshold", DEFAULT_THRESHOLD, "relative colour value V (0..255) above which "
-                              "the target is in view", low=0.0, high=255.0)
+                              "the target is in view; a change takes effect at the next frame", low=0.0, high=255.0,
+                              check=self._threshold_problem, live=lambda v: setattr(self.layer, "threshold", v))
         color = p.declare("target_color", DEFAULT_COLOR, "the colour that counts as the target in view (as seek_node's; "
                           "a change takes effect at the next frame)",
-                          check=lambda text: color_problem(text, threshold), live=self._set_color)
+                          check=lambda text: color_problem(text, self.layer.threshold if hasattr(self, "layer")
+                                                           else threshold), live=self._set_color)
         ir_threshold = p.declare("ir_threshold", IR_THRESHOLD, "raw IR value above which a sensor sees a wall "
-                                 "(as avoid_node's threshold)", above=0.0, high=4095.0)
+                                 "(as avoid_node's threshold); a change takes effect at the next frame",
+                                 above=0.0, high=4095.0, live=lambda v: setattr(self.layer, "ir_threshold", v))
         look = p.declare("look_time", d.look, "sim s of turning on the spot each time it looks around "
                          "(1.3: one whole turn at full speed)", above=0.0, high=60.0)
         explore = p.declare("explore_time", d.explore, "sim s of driving on between two looks",
@@ -55,6 +58,10 @@ class WanderNode(Node):
         self.get_logger().info(f"network {path}; with {color} out of view, looks around for {look:g} s "
                                f"every {look + explore:g} s and follows a wall for {follow:g} s after it "
                                f"was last seen")
+
+    def _threshold_problem(self, threshold: float) -> str | None:
+        # at start the colour's own check sees the threshold; at run time the colour sought must stay visible
+        return color_problem(self.layer.target_color, threshold) if hasattr(self, "layer") else None
 
     def _set_color(self, color: str) -> None:
         if color == self.layer.target_color:

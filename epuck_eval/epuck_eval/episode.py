@@ -99,13 +99,13 @@ def run_fast(world_file: str | Path | WorldConfig | None, seed: int, controller,
 
 
 def run_fast_robots(world_file: str | Path | None, seed: int, make_controller, budget_s: float = DEFAULT_BUDGET,
-                    until_target: bool = True) -> list[Outcome]:
+                    until_target: bool = True, settings: SimSettings = SimSettings()) -> list[Outcome]:
     """A world with several robots: `make_controller(target_colour)` gives each robot its
     own controller.  With until_target, a robot that has reached its target stands still
     (its episode is over) while the others drive on; the run ends when all are over."""
     t0 = time.perf_counter()
     cfg = load_world(world_file)
-    sim = Simulation(cfg, seed)
+    sim = Simulation(cfg, seed, settings)
     robots = sim.world.robots
     controllers = [make_controller(target_color(sim.world.config, r.spec)) for r in robots]
     outs = [Outcome(world=str(world_file or cfg.file), seed=seed) for _ in robots]

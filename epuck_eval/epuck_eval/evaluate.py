@@ -53,7 +53,7 @@ from epuck_eval.episode import DEFAULT_BUDGET, Outcome, run_fast, run_fast_robot
 from epuck_eval.families import FAMILIES, robots_world, write_family
 from epuck_eval.shortest_path import shortest_path_length
 from epuck_eval.targets import check_targets, target_color
-from epuck_sim_node.world import World
+from epuck_sim_node.world import ENGINES, SimSettings, World
 from epuck_sim_node.world_config import ROBOT_TARGETS, load_world
 from safeio import atomic
 from safeio.errors import InputError, did_you_mean
@@ -67,6 +67,8 @@ random: {{blocks: {blocks}, seed: {layout}}}
 STUCK_WINDOW = 2.0          # s
 STUCK_MOVE = 0.01           # m
 STUCK_TURN = 0.3            # rad
+
+DEFAULT_ENGINE = "compiled"     # the fast path's sensors (epuck_sim_node/compiled.py); the rows are the same
 
 
 def episode_seed(seed: int, i: int) -> int:
@@ -161,7 +163,8 @@ def run_episode(task: dict, runners=None) -> dict:
     else:
         controller = make(task["controller"], color, task.get("avoid_network"), task.get("seek_network"),
                           task.get("wander_network"), **arbiter)
-        out = run_fast(task["world"], task["seed"], controller, task["budget"])
+        out = run_fast(task["world"], task["seed"], controller, task["budget"],
+                       settings=SimSettings(engine=task.get("engine", DEFAULT_ENGINE)))
     return result_row(task, out, L, color)
 
 
@@ -293,6 +296,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seek-weight", type=float, default=SEEK_WEIGHT,
                    help=f"the ann controllers' weight of the seek layer (the arbiter's seek_weight; "
                         f"default {SEEK_WEIGHT:g}, the report's {Fusion().seek_weight:g})")
+    p.add_argument("--engine", choices=ENGINES, default=DEFAULT_ENGINE,
+                   help="the fast path's sensors: compiled (numba, the default) or reference (pymunk's and "
+                        "numpy's rays); the same episodes either way")
     p.add_argument("--robots", type=int, default=1, metavar="N",
                    help="N robots per episode in one arena, each seeking its own colour (default 1)")
     return p
@@ -362,7 +368,7 @@ def tasks_for(args, folder: Path) -> list[dict]:
                               "budget": args.budget, "ros": args.ros, "target_color": args.target_color,
                               "avoid_network": args.avoid_network, "seek_network": args.seek_network,
                               "wander_network": args.wander_network, "reflex": args.reflex,
-                              "seek_weight": args.seek_weight})
+                              "seek_weight": args.seek_weight, "engine": args.engine})
     return tasks
 
 
@@ -431,7 +437,7 @@ def main_robots(args) -> int:
                 colors: list[str] = []
                 outs = run_fast_robots(world, seed, lambda color, c=controller: colors.append(color) or make(
                                            c, color, reflex=args.reflex, seek_weight=args.seek_weight),
-                                       args.budget)
+                                       args.budget, settings=SimSettings(engine=args.engine))
                 for k, out in enumerate(outs):
                     row = result_row({"label": world.name, "family": "generated", "seed": seed}, out, math.inf,
                                      colors[k])

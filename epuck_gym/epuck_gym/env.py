@@ -20,7 +20,9 @@ info: distance_m (that path's length from here), collisions, reached, world, ste
 Worlds: generated families (`families`, default every training family, from `world_seed`)
 or `worlds` (files, folders, globs); `reset` picks one with the environment's generator, or
 `options={"world": k}` picks world k.  `reset(seed=...)` is deterministic: the world and the
-sensor noise follow from the seed.  Vectorised over processes with
+sensor noise follow from the seed.  `engine`: the simulator's sensors, "compiled" (numba,
+the default) or "reference" (pymunk's and numpy's rays), the same episodes either way.
+Vectorised over processes with
 `gymnasium.make_vec("EpuckSeek-v0", num_envs=N, vectorization_mode="async")`.
 """
 from __future__ import annotations
@@ -41,6 +43,7 @@ from epuck_eval.targets import target_color
 from epuck_gym.worlds import TRAINING_SEED, check, world_set
 from epuck_sim_node import topdown
 from epuck_sim_node.simulation import Simulation
+from epuck_sim_node.world import ENGINES, SimSettings
 
 OBSERVATIONS = ("sensors", "report")
 
@@ -59,7 +62,7 @@ class EpuckSeekEnv(gym.Env):
     def __init__(self, families: list[str] | tuple[str, ...] | None = None, worlds: list[str] | None = None,
                  world_seed: int = TRAINING_SEED, world_count: int = 50, budget_s: float = 60.0,
                  observation: str = "sensors", target_color: str | None = None, reward: Reward = Reward(),
-                 render_mode: str | None = None) -> None:
+                 render_mode: str | None = None, engine: str = "compiled") -> None:
         if observation not in OBSERVATIONS:
             raise ValueError(f"observation must be one of {', '.join(OBSERVATIONS)}, not {observation!r}")
         problem = check(tuple(families), ()) if families and not worlds else None
@@ -67,6 +70,9 @@ class EpuckSeekEnv(gym.Env):
             raise ValueError(problem)
         if budget_s <= 0 or world_count < 1:
             raise ValueError("budget_s and world_count must be positive")
+        if engine not in ENGINES:
+            raise ValueError(f"engine must be one of {', '.join(ENGINES)}, not {engine!r}")
+        self.settings = SimSettings(engine=engine)
         self.worlds = world_set(families, world_seed, worlds)
         self.world_count = len(self.worlds) or world_count
         self.budget_steps = max(1, round(budget_s / epuck.CONTROL_PERIOD))
@@ -86,7 +92,7 @@ class EpuckSeekEnv(gym.Env):
         super().reset(seed=seed)
         k = int((options or {}).get("world", self.np_random.integers(self.world_count)))
         cfg = self.worlds.config(k)
-        self.sim = Simulation(cfg, seed=int(self.np_random.integers(2**31 - 1)))
+        self.sim = Simulation(cfg, seed=int(self.np_random.integers(2**31 - 1)), settings=self.settings)
         world = self.sim.world
         if cfg.random is not None and cfg.random.seed is None:      # the layout follows the noise seed
             self.distance = DistanceField(world)

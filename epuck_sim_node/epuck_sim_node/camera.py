@@ -48,6 +48,14 @@ class CameraModel:
         offsets = (self.width / 2) - (np.arange(self.width) + 0.5)      # pixels left of centre
         return np.arctan(offsets / self.focal_px)
 
+    def rows(self, depth: np.ndarray, top: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(width,) the image rows where each column's object starts and ends (fractional)."""
+        cy = self.height / 2
+        f = self.focal_px
+        # depth >= CAMERA_NEAR where something was hit and inf elsewhere, so a column that
+        # sees nothing gets row_top = row_bottom = cy (no object rows) without a test.
+        return cy - f * (top - self.z) / depth, cy + f * self.z / depth
+
     def render(self, depth: np.ndarray, top: np.ndarray, color: np.ndarray,
                floor: np.ndarray, background: np.ndarray, as_float: bool = True) -> np.ndarray:
         """The image (height, width, 3) in 0..1 floats, or (`as_float` false) as uint8
@@ -57,12 +65,7 @@ class CameraModel:
         where nothing was hit; top (width,): height of the object hit (m); color (width, 3):
         its colour (top and color of a column that hit nothing are not used).
         """
-        cy = self.height / 2
-        f = self.focal_px
-        # depth >= CAMERA_NEAR where something was hit and inf elsewhere, so a column that
-        # sees nothing gets row_top = row_bottom = cy (no object rows) without a test.
-        row_top = cy - f * (top - self.z) / depth
-        row_bottom = cy + f * self.z / depth
+        row_top, row_bottom = self.rows(depth, top)
         rows = self._row_centres                                      # (height, 1)
         # Each pixel indexes a palette: 0 background, 1 floor, 2 + c the object of column c
         # (one 2-D index and one take: much cheaper than broadcasting over the RGB axis).

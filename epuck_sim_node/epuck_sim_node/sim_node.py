@@ -34,7 +34,7 @@ from epuck_sim_node import topdown
 from epuck_sim_node.odometry import DEFAULT_NOISE as DEFAULT_ODOMETRY_NOISE, pose_covariance_6x6, twist_covariance_6x6
 from epuck_sim_node.simulation import Simulation
 from epuck_sim_node.stepper import Action, StepperConfig
-from epuck_sim_node.world import MAX_SEED, SimSettings, World
+from epuck_sim_node.world import ENGINES, MAX_SEED, SimSettings, World
 from epuck_sim_node.world_config import load_world
 from safeio.errors import InputError
 
@@ -55,17 +55,9 @@ class EpuckSimNode(Node):
         self.seed = p.declare("seed", 0, "seed of all randomness (sensor noise, generated worlds); "
                               "a new value takes effect at the next sim/reset", low=0, high=MAX_SEED,
                               live=self._set_seed)
-        self.control_period = p.declare("control_period", epuck.CONTROL_PERIOD,
-                                        "sim time per step and sensor frame, s", above=0.0, high=1.0)
         self.rtf = p.declare("real_time_factor", 1.0, "sim time per wall time, 0.01..1000; 0: as fast as "
                              "possible", low=0.0, high=1000.0,
                              check=lambda x: None if x == 0 or x >= 0.01 else "must be 0 or at least 0.01")
-        noise = p.declare("sensor_noise", True, "IR, odometry (and camera, if the world sets it) noise on/off")
-        # in m after 1 m, not as the variance per metre k: a dump of 1e-06 would load back as
-        # a string (rclpy reads YAML's 1.0e-06 as one), 0.001 as the float it is
-        odometry_noise = p.declare("odometry_noise", math.sqrt(DEFAULT_ODOMETRY_NOISE),
-                                   "m: the spread (standard deviation) of a wheel's measured travel after 1 m "
-                                   "of it (0: exact); odom's covariance follows from it", low=0.0, high=0.1)
         lockstep = p.declare("lockstep", False, "advance only after the command answering the last sensor "
                              "frame arrived (always on at real_time_factor 0 unless free_run)")
         free_run = p.declare("free_run", False, "at real_time_factor 0: step without waiting for commands, "
@@ -83,10 +75,10 @@ class EpuckSimNode(Node):
                                         low=0.0, high=3600.0, live=lambda v: setattr(self, "topdown_period", v))
         start_paused = p.declare("start_paused", False, "wait at t = 0 until sim/pause is called with false "
                                  "(lets a launcher start the run once every node is up)")
+        self.settings = self._declare_settings(p)
+        self.control_period = self.settings.control_period
         p.done()
         self._not_on_sim_time()
-        self.settings = SimSettings(control_period=self.control_period, ir_noise=noise, camera_noise=noise,
-                                    odometry_noise=odometry_noise ** 2 if noise else 0.0)
         self.config = load_world(self.world_file or None)
         self._next_config = None          # a world set at run time, for the next reset
         self._checked = ("", None)        # (path, config) of the last world file that passed its check
@@ -106,6 +98,23 @@ class EpuckSimNode(Node):
             f"real-time factor {self.rtf or 'max'}{', lockstep' if self.lockstep else ''}"
             f"{', paused until sim/pause false' if start_paused else ''}; "
             f"cmd_vel as {'TwistStamped' if stamped else 'Twist'}")
+
+    @staticmethod
+    def _declare_settings(p: Params) -> SimSettings:
+        """The world's own settings: the period, the sensors' noise, their engine."""
+        control_period = p.declare("control_period", epuck.CONTROL_PERIOD,
+                                   "sim time per step and sensor frame, s", above=0.0, high=1.0)
+        noise = p.declare("sensor_noise", True, "IR, odometry (and camera, if the world sets it) noise on/off")
+        # in m after 1 m, not as the variance per metre k: a dump of 1e-06 would load back as
+        # a string (rclpy reads YAML's 1.0e-06 as one), 0.001 as the float it is
+        odometry_noise = p.declare("odometry_noise", math.sqrt(DEFAULT_ODOMETRY_NOISE),
+                                   "m: the spread (standard deviation) of a wheel's measured travel after 1 m "
+                                   "of it (0: exact); odom's covariance follows from it", low=0.0, high=0.1)
+        engine = p.declare("engine", "compiled", "the sensors' rays: compiled (numba) or reference (pymunk's "
+                           "and numpy's); the same frames either way",
+                           check=lambda v: None if v in ENGINES else f"must be one of {', '.join(ENGINES)}, got {v!r}")
+        return SimSettings(control_period=control_period, ir_noise=noise, camera_noise=noise,
+                           odometry_noise=odometry_noise ** 2 if noise else 0.0, engine=engine)
 
     def _not_on_sim_time(self) -> None:
         if self.get_parameter("use_sim_time").value:

@@ -20,7 +20,7 @@ import numpy as np
 import pymunk
 
 from epuck_common import epuck
-from epuck_sim_node.camera import CameraModel
+from epuck_sim_node.camera import CameraModel, to_uint8
 from epuck_sim_node.odometry import DEFAULT_NOISE as DEFAULT_ODOMETRY_NOISE, noisy_travel, propagate, twist_covariance
 from epuck_sim_node.raycast import PolygonCaster
 from epuck_sim_node.world_config import Block, WorldConfig, with_seed_layout
@@ -34,6 +34,7 @@ RAY_FILTER = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ ROBOT_CATE
 
 # Seeds are ROS integer parameters: int64.
 MAX_SEED = 2**63 - 1
+ENGINES = ("reference", "compiled")    # pymunk's and numpy's rays, or compiled.py's
 TRAIL_STEP = 0.002                   # m between the trail's points
 TRAIL_POINTS = 20_000                # 40 m of driving at TRAIL_STEP, then thinned
 ODOMETRY_STREAM = 0x0D0                # the odometry noise's generator: [seed, this, robot index]
@@ -50,6 +51,7 @@ class SimSettings:
     ir_noise: bool = True
     camera_noise: bool = True                          # the world file gives its size
     odometry_noise: float = DEFAULT_ODOMETRY_NOISE     # m, k of odometry.py (0: exact wheel odometry)
+    engine: str = "compiled"                           # the sensors' rays: ENGINES (compiled.py)
 
 
 def _wall_box(a, b, half: float, outward: bool) -> list[tuple[float, float]]:
@@ -254,6 +256,12 @@ class World:
         self._colors = np.array([self.surfaces[p].color for p in polys] + [r.spec.color for r in self.robots])
         for kind in (WALL, BLOCK, TARGET, ROBOT):
             self.space.on_collision(ROBOT, kind, begin=self._on_begin, separate=self._on_separate)
+        if settings.engine not in ENGINES:
+            raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {settings.engine!r}")
+        self._kernels = None
+        if settings.engine == "compiled":
+            from epuck_sim_node import compiled     # heavy: numba
+            self._kernels = compiled
 
     # The first robot's state, as a one-robot world has it.
     body = property(lambda self: self.robots[0].body)
@@ -385,6 +393,8 @@ class World:
     def ir_hits(self, robot: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """(8,) distances (m, inf when nothing within the table's range) and (8,) the red
         component of what each ray hit (for Webots' colour scaling)."""
+        if self._kernels is not None:
+            return self._ir_hits_compiled(robot)
         r = self.robots[robot]
         bx, by, th = r.pose
         c, s = math.cos(th), math.sin(th)
@@ -400,6 +410,39 @@ class World:
                 dist[i] = hit.alpha * epuck.IR_MAX_RANGE
                 red[i] = self.surface(hit.shape).color[0]
         return dist, red
+
+    def _ir_hits_compiled(self, robot: int) -> tuple[np.ndarray, np.ndarray]:
+        """ir_hits with compiled.py's rays: the sensors' origins and directions as above."""
+        bx, by, th = self.robots[robot].pose
+        c, s = math.cos(th), math.sin(th)
+        n = len(epuck.IR_SENSORS)
+        ox, oy, rx, ry = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+        for i, sensor in enumerate(epuck.IR_SENSORS):
+            ox[i], oy[i] = bx + c * sensor.x - s * sensor.y, by + s * sensor.x + c * sensor.y
+            rx[i], ry[i] = math.cos(th + sensor.heading), math.sin(th + sensor.heading)
+        dist, who = self._cast_compiled(ox, oy, rx, ry, epuck.IR_MAX_RANGE, robot, ir=True)
+        return dist, np.where(who >= 0, self._colors[who, 0], 1.0)
+
+    def _cast_compiled(self, ox, oy, rx, ry, length: float, me: int, ir: bool):
+        """(n,) first hits and (n,) their shapes (robots after the polygons) of rays i from
+        (ox[i], oy[i]) along (rx[i], ry[i]): the polygons, then the other robots' discs."""
+        self._caster.refresh()
+        dist, who = np.empty(len(rx)), np.empty(len(rx), dtype=np.int64)
+        self._kernels.first_hits(ox, oy, rx, ry, length, *self._caster.edges(), ir, dist, who)
+        base = len(self.surfaces)
+        for k, other in enumerate(self.robots):
+            if k != me:
+                cx, cy = other.body.position
+                self._kernels.disc_hits(ox, oy, rx, ry, length if ir else math.inf, float(cx), float(cy),
+                                        epuck.BODY_RADIUS, base + k, ir, dist, who)
+        return dist, who
+
+    def _paint_compiled(self, depth: np.ndarray, top: np.ndarray, color: np.ndarray) -> np.ndarray:
+        row_top, row_bottom = self.camera.rows(depth, top)
+        palette = to_uint8(np.concatenate([self._background[None, :], self._floor[None, :], color]))
+        image = np.empty((self.camera.height, self.camera.width, 3), dtype=np.uint8)
+        self._kernels.paint(row_top, row_bottom, palette, image)
+        return image
 
     def read_ir(self, robot: int = 0) -> "IrReading":
         """One reading of a robot's eight sensors (one draw of the noise)."""
@@ -421,11 +464,16 @@ class World:
         """(39, 52, 3) uint8 RGB image from a robot's camera."""
         bx, by, th = self.robots[robot].pose
         origin = (bx + self.camera.x * math.cos(th), by + self.camera.x * math.sin(th))
-        self._caster.refresh()
         angles = th + self._angles
-        dist, owner = self._caster.cast(origin, angles, self._camera_reach)
-        if len(self.robots) > 1:
-            dist, owner = self._other_robots(robot, origin, angles, dist, owner)
+        if self._kernels is not None:
+            n = len(angles)
+            dist, owner = self._cast_compiled(np.full(n, origin[0]), np.full(n, origin[1]), np.cos(angles),
+                                              np.sin(angles), self._camera_reach, robot, ir=False)
+        else:
+            self._caster.refresh()
+            dist, owner = self._caster.cast(origin, angles, self._camera_reach)
+            if len(self.robots) > 1:
+                dist, owner = self._other_robots(robot, origin, angles, dist, owner)
         # Where nothing was hit (owner -1, dist inf) top and color are whatever index -1
         # gives: the image does not use them there (depth is inf).
         top = self._heights[owner]
@@ -433,6 +481,8 @@ class World:
         # A little distance shading so that faces read as solid objects.
         color = self._colors[owner] * (1.0 - 0.3 * np.minimum(dist / 1.5, 1.0))[:, None]
         if not (self.settings.camera_noise and self.config.camera_noise > 0):
+            if self._kernels is not None:
+                return self._paint_compiled(depth, top, color)
             return self.camera.render(depth, top, color, self._floor, self._background, as_float=False)
         img = self.camera.render(depth, top, color, self._floor, self._background)
         img *= 255.0

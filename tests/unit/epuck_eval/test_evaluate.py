@@ -138,3 +138,13 @@ def test_families_are_listed(capsys):
     assert main(["--families"]) == 0
     listed = [line.split()[0] for line in capsys.readouterr().out.splitlines()]
     assert listed == list(FAMILIES)
+
+
+def test_either_engine_gives_the_same_rows(tmp_path):
+    docs = []
+    for engine in ("reference", "compiled"):
+        out = tmp_path / f"{engine}.json"
+        assert main(["--family", "open-6", "--family", "movable", "--episodes", "2", "--seeds", "1", "--budget",
+                     "40", "--workers", "1", "--engine", engine, "--json", str(out)]) == 0
+        docs.append(json.loads(out.read_text()))
+    assert docs[0]["results"] == docs[1]["results"] and docs[0]["spl"] == docs[1]["spl"]

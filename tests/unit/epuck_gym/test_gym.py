@@ -194,3 +194,19 @@ def test_a_family_named_twice_comes_up_twice_as_often_with_worlds_of_its_own():
     assert len(set(labels)) == 9
     assert sum(label.startswith("open-10") for label in labels) == 6
     assert labels[:3] == ["open-10_1000_000", "corridor_1000_000", "open-10_1000_001"]
+
+
+def test_the_reference_engine_gives_the_same_episode():
+    envs = [gym.make("EpuckSeek-v0", engine=e) for e in ("reference", "compiled")]
+    check_env(envs[0].unwrapped)
+    first = [env.reset(seed=4)[0] for env in envs]
+    assert np.array_equal(first[0]["camera"], first[1]["camera"])
+    rng = np.random.default_rng(0)
+    for _ in range(60):
+        action = rng.uniform(-6.0, 6.0, 2).astype(np.float32)
+        steps = [env.step(action) for env in envs]
+        (o_ref, r_ref, *_), (o_com, r_com, *_) = steps
+        assert np.array_equal(o_ref["camera"], o_com["camera"]) and np.array_equal(o_ref["ir"], o_com["ir"])
+        assert r_ref == r_com
+    with pytest.raises(ValueError, match="engine must be one of"):
+        EpuckSeekEnv(engine="fast")

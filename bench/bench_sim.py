@@ -6,7 +6,14 @@ Measured in one run, each on the packaged default world with the robot driving:
   node                  EpuckSimNode stepping and publishing every topic, nobody listening
   ir-sim                one differential-drive robot, an 8-beam 2-D lidar of the IR range,
                         the same arena and blocks, the same 64 ms step
-Real-time factor = sim time / wall time.  Run with `make bench`.
+Real-time factor = sim time / wall time.  And the two engines of the sensors side by side
+(epuck_sim_node/compiled.py against pymunk's and numpy's rays):
+  fast_path             one frame of the fast path (world step, IR, camera, the full
+                        controller) on either engine: the median of 5 rounds taken in turns
+                        (reference, compiled, reference, ...), every round kept
+  blocks                a frame's cost (world step, IR, camera) on the compiled engine
+                        against the number of blocks, at the default world's density
+Run with `make bench`.
 """
 from __future__ import annotations
 
@@ -18,8 +25,15 @@ from epuck_common.ros_env import keep_dds_local, private_domain
 
 keep_dds_local(private_domain())
 
+import statistics  # noqa: E402
+
 from epuck_common import epuck  # noqa: E402
-from epuck_sim_node.world import World  # noqa: E402
+from epuck_eval import controllers  # noqa: E402
+from epuck_eval.episode import command_of  # noqa: E402
+from epuck_sim_node.simulation import Simulation  # noqa: E402
+from epuck_sim_node.world import ENGINES, SimSettings, World  # noqa: E402
+from epuck_sim_node.world_config import parse_world  # noqa: E402
+from safeio.yamlfile import parse_yaml  # noqa: E402
 from epuck_sim_node.world_config import load_world  # noqa: E402
 
 import results  # noqa: E402
@@ -51,6 +65,61 @@ def world_loop(camera: bool):
             w.set_wheel_speeds(5.0 + turn, 5.0 - turn)
             w.step()
     return run
+
+
+def fast_path_loop(engine: str):
+    def run(steps):
+        sim, controller = Simulation(load_world(), 0, SimSettings(engine=engine)), controllers.make("ann")
+        for _ in range(steps):
+            sim.command(*command_of(controller, sim.frame()))
+            sim.step()
+    return run
+
+
+def rounds_us(loops: dict, rounds: int = 5, steps: int = STEPS) -> dict:
+    """us per step of each loop in every round, the loops taking turns within a round."""
+    out = {name: [] for name in loops}
+    for _ in range(rounds):
+        for name, fn in loops.items():
+            t0 = time.perf_counter()
+            fn(steps)
+            out[name].append((time.perf_counter() - t0) / steps * 1e6)
+    return out
+
+
+def blocks_world(n: int):
+    """n blocks at random at the default world's density (6 blocks a square metre)."""
+    side = max(1.0, round((n / 6) ** 0.5, 2))
+    text = f"arena: {{width: {side}, height: {side}}}\nrandom: {{blocks: {n}, seed: 1}}\n"
+    return parse_world(parse_yaml(text, f"blocks-{n}.yml"))
+
+
+def frame_us_by_blocks(counts=(4, 16, 64, 200, 500), steps: int = 300) -> dict:
+    out = {}
+    for n in counts:
+        w = World(blocks_world(n), 0, SimSettings(engine="compiled"))
+        w.set_wheel_speeds(3.0, 3.5)
+        w.read_ir(), w.camera_image(), w.step()           # loaded and warm
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            w.read_ir()
+            w.camera_image()
+            w.step()
+        out[str(n)] = round((time.perf_counter() - t0) / steps * 1e6, 1)
+    return out
+
+
+def engines() -> dict:
+    per_round = rounds_us({e: fast_path_loop(e) for e in ENGINES})
+    ref, com = (statistics.median(per_round[e]) for e in ENGINES)
+    blocks = frame_us_by_blocks()
+    print(f"fast path, one frame: reference {ref:.0f} us, compiled {com:.0f} us ({ref / com:.2f}x; medians of "
+          f"5 rounds in turns)")
+    print("frame (step, IR, camera) on the compiled engine by blocks: "
+          + ", ".join(f"{n}: {us:.0f} us" for n, us in blocks.items()))
+    return {"fast_path": {"reference_frame_us": round(ref, 1), "compiled_frame_us": round(com, 1),
+                          "speedup": round(ref / com, 3), "rounds_us": per_round},
+            "blocks": blocks}
 
 
 def node_loop(steps):
@@ -130,7 +199,8 @@ def main() -> None:
     if base is None:
         print("ir-sim is not installed: `pip install ir-sim` to measure the peer")
     results.write("sim", {"steps": STEPS, "real_time_factor": {k: round(v, 1) for k, v in results_of.items()},
-                          "node_to_irsim": round(results_of["node, all topics"] / base, 3) if base else None})
+                          "node_to_irsim": round(results_of["node, all topics"] / base, 3) if base else None,
+                          **engines()})
 
 
 if __name__ == "__main__":

@@ -14,6 +14,9 @@ face whose plane the ray starts behind is not hit; the camera's rays take every 
 raycast.py does.  Discs (other robots): a ray
 o + t r meets a disc (c, R) at t = b - sqrt(b^2 - |o - c|^2 + R^2), b = r . (c - o).
 
+The world casts through a uniform grid over the edges (grid_hits, below: each ray looks
+only at the cells it crosses), with first_hits over every edge as its oracle.
+
 The directions (cos, sin of each ray's angle) come from the caller, computed by numpy as
 the reference computes them, so both engines start from the same numbers; the camera's
 image is painted from the same object rows (CameraModel.rows) and the same uint8 palette.
@@ -95,3 +98,144 @@ def paint(row_top: np.ndarray, row_bottom: np.ndarray, palette: np.ndarray, imag
         for x in range(image.shape[1]):
             k = 2 + x if row_top[x] <= centre < row_bottom[x] else (1 if centre >= row_bottom[x] else 0)
             image[y, x, 0], image[y, x, 1], image[y, x, 2] = palette[k, 0], palette[k, 1], palette[k, 2]
+
+
+# ---- a uniform grid over the edges: rays look only at the cells they cross ---------------
+# With many blocks most edges are far from any one ray; the grid (cells of CELL m) lists
+# each edge in every cell its bounding box overlaps, and each shape in every cell its own
+# box overlaps (for the inside test).  A ray walks its cells in order (Amanatides and Woo)
+# and stops once its best hit is nearer than the cell it is leaving: the same hit, edge for
+# edge, as first_hits over all edges (the oracle in the tests).
+
+CELL = 0.1            # m
+MARGIN = 1e-9         # m: a hit this close to a cell's far side looks into the next cell too
+
+
+@njit(cache=True)
+def _cells(lo: float, hi: float, origin: float, n: int) -> tuple[int, int]:
+    a = int(math.floor((lo - origin) / CELL))
+    b = int(math.floor((hi - origin) / CELL))
+    return max(a, 0), min(b, n - 1)
+
+
+@njit(cache=True)
+def _csr(boxes: np.ndarray, x0: float, y0: float, nx: int, ny: int) -> tuple[np.ndarray, np.ndarray]:
+    """Cell -> the items whose box (n, 4: xmin, ymin, xmax, ymax) overlaps it, as (start
+    (nx*ny + 1,), items) arrays."""
+    counts = np.zeros(nx * ny + 1, dtype=np.int64)
+    for k in range(boxes.shape[0]):
+        i0, i1 = _cells(boxes[k, 0], boxes[k, 2], x0, nx)
+        j0, j1 = _cells(boxes[k, 1], boxes[k, 3], y0, ny)
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                counts[j * nx + i + 1] += 1
+    start = np.cumsum(counts)
+    items = np.empty(start[-1], dtype=np.int64)
+    fill = start[:-1].copy()
+    for k in range(boxes.shape[0]):
+        i0, i1 = _cells(boxes[k, 0], boxes[k, 2], x0, nx)
+        j0, j1 = _cells(boxes[k, 1], boxes[k, 3], y0, ny)
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                items[fill[j * nx + i]] = k
+                fill[j * nx + i] += 1
+    return start, items
+
+
+def build_grid(p: np.ndarray, e: np.ndarray, owner: np.ndarray):
+    """The grid of edges p + u e (E, 2) of shapes `owner` (E,), each shape's edges together."""
+    a, b = p, p + e
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    x0, y0 = lo[:, 0].min() - CELL, lo[:, 1].min() - CELL
+    nx = int((hi[:, 0].max() - x0) / CELL) + 2
+    ny = int((hi[:, 1].max() - y0) / CELL) + 2
+    edge_start, edges = _csr(np.hstack([lo, hi]), x0, y0, nx, ny)
+    n_shapes = int(owner.max()) + 1
+    first = np.searchsorted(owner, np.arange(n_shapes + 1))          # shape k: edges first[k]:first[k + 1]
+    shape_boxes = np.array([[lo[first[k]:first[k + 1], 0].min(), lo[first[k]:first[k + 1], 1].min(),
+                             hi[first[k]:first[k + 1], 0].max(), hi[first[k]:first[k + 1], 1].max()]
+                            for k in range(n_shapes)])
+    shape_start, shapes = _csr(shape_boxes, x0, y0, nx, ny)
+    return (np.array([x0, y0]), np.array([nx, ny]), edge_start, edges, shape_start, shapes,
+            first.astype(np.int64))
+
+
+@njit(cache=True, error_model="numpy")
+def _edge_t(px: float, py: float, ex: float, ey: float, ox: float, oy: float, rx: float, ry: float,
+            as_pymunk: bool) -> float:
+    """first_hits' test of one ray against one edge: its t, or inf."""
+    qx, qy = px - ox, py - oy
+    qxe = qx * ey - qy * ex
+    if as_pymunk and qxe > 0.0:
+        return INF
+    inv = 1.0 / (rx * ey + ry * -ex)
+    t = qxe * inv
+    u = (rx * -qy + ry * qx) * inv
+    return t if t >= 0.0 and u >= 0.0 and u <= 1.0 else INF
+
+
+@njit(cache=True)
+def _inside(ox: float, oy: float, k: int, p: np.ndarray, e: np.ndarray, first: np.ndarray) -> bool:
+    for j in range(first[k], first[k + 1]):
+        if (p[j, 0] - ox) * e[j, 1] - (p[j, 1] - oy) * e[j, 0] < 0.0:
+            return False
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _walk(ox: float, oy: float, rx: float, ry: float, length: float, p: np.ndarray, e: np.ndarray,
+          as_pymunk: bool, corner: np.ndarray, size: np.ndarray, edge_start: np.ndarray,
+          edges: np.ndarray) -> tuple[float, int]:
+    """(t, edge) of one ray's first hit over the cells it crosses ((inf, -1): none)."""
+    nx, ny = size[0], size[1]
+    ci, cj = int(math.floor((ox - corner[0]) / CELL)), int(math.floor((oy - corner[1]) / CELL))
+    sx, sy = (1 if rx > 0.0 else -1), (1 if ry > 0.0 else -1)
+    tx = ((corner[0] + (ci + (sx > 0)) * CELL) - ox) / rx if rx != 0.0 else INF
+    ty = ((corner[1] + (cj + (sy > 0)) * CELL) - oy) / ry if ry != 0.0 else INF
+    dx, dy = (CELL / abs(rx) if rx != 0.0 else INF), (CELL / abs(ry) if ry != 0.0 else INF)
+    best, edge = INF, -1
+    while 0 <= ci < nx and 0 <= cj < ny:
+        c = cj * nx + ci
+        for k in range(edge_start[c], edge_start[c + 1]):
+            j = edges[k]
+            t = _edge_t(p[j, 0], p[j, 1], e[j, 0], e[j, 1], ox, oy, rx, ry, as_pymunk)
+            if t < best or (t == best and t < INF and j < edge):     # the first edge on a tie
+                best, edge = t, j
+        leave = min(tx, ty)
+        if best < leave - MARGIN or leave > length:
+            break
+        if tx < ty:
+            ci, tx = ci + sx, tx + dx
+        else:
+            cj, ty = cj + sy, ty + dy
+    return best, edge
+
+
+@njit(cache=True, error_model="numpy")
+def grid_hits(ox: np.ndarray, oy: np.ndarray, rx: np.ndarray, ry: np.ndarray, length: float, p: np.ndarray,
+              e: np.ndarray, owner: np.ndarray, as_pymunk: bool, dist: np.ndarray, who: np.ndarray,
+              corner: np.ndarray, size: np.ndarray, edge_start: np.ndarray, edges: np.ndarray,
+              shape_start: np.ndarray, shapes: np.ndarray, first: np.ndarray) -> None:
+    """first_hits, through the grid of build_grid (its arrays after `who`); a ray that starts
+    outside the grid is cast against every edge."""
+    nx, ny = size[0], size[1]
+    for i in range(rx.shape[0]):
+        ci, cj = int(math.floor((ox[i] - corner[0]) / CELL)), int(math.floor((oy[i] - corner[1]) / CELL))
+        if not (0 <= ci < nx and 0 <= cj < ny):
+            first_hits(ox[i:i + 1], oy[i:i + 1], rx[i:i + 1], ry[i:i + 1], length, p, e, owner, as_pymunk,
+                       dist[i:i + 1], who[i:i + 1])
+            continue
+        if as_pymunk:                                    # inside a shape: a hit at 0, the lowest shape
+            c, found = cj * nx + ci, -1
+            for k in range(shape_start[c], shape_start[c + 1]):
+                s = shapes[k]
+                if (found < 0 or s < found) and _inside(ox[i], oy[i], s, p, e, first):
+                    found = s
+            if found >= 0:
+                dist[i], who[i] = 0.0, found
+                continue
+        best, edge = _walk(ox[i], oy[i], rx[i], ry[i], length, p, e, as_pymunk, corner, size, edge_start, edges)
+        if best > length or edge < 0:
+            dist[i], who[i] = INF, -1
+        else:
+            dist[i], who[i] = best, owner[edge]

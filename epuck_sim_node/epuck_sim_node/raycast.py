@@ -41,6 +41,11 @@ class PolygonCaster:
         cross[0, :len(p)], cross[1, :len(p)] = e[:, 1], -e[:, 0]
         return p, e, np.array(owner, dtype=int), cross
 
+    @property
+    def moving(self) -> bool:
+        """Some shape can move (a pushed block): its edges are re-read each refresh."""
+        return self._moving
+
     def edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(E, 2) edge starts, (E, 2) edge vectors, (E,) each edge's shape: for compiled.py."""
         return self._p, self._e, self._owner

@@ -258,7 +258,7 @@ class World:
             self.space.on_collision(ROBOT, kind, begin=self._on_begin, separate=self._on_separate)
         if settings.engine not in ENGINES:
             raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {settings.engine!r}")
-        self._kernels = None
+        self._kernels, self._grid, self._grid_step = None, None, -1
         if settings.engine == "compiled":
             from epuck_sim_node import compiled     # heavy: numba
             self._kernels = compiled
@@ -426,9 +426,11 @@ class World:
     def _cast_compiled(self, ox, oy, rx, ry, length: float, me: int, ir: bool):
         """(n,) first hits and (n,) their shapes (robots after the polygons) of rays i from
         (ox[i], oy[i]) along (rx[i], ry[i]): the polygons, then the other robots' discs."""
-        self._caster.refresh()
+        if self._grid is None or (self._caster.moving and self._grid_step != self.steps):
+            self._caster.refresh()                   # the edges and their grid, once a step
+            self._grid, self._grid_step = self._kernels.build_grid(*self._caster.edges()), self.steps
         dist, who = np.empty(len(rx)), np.empty(len(rx), dtype=np.int64)
-        self._kernels.first_hits(ox, oy, rx, ry, length, *self._caster.edges(), ir, dist, who)
+        self._kernels.grid_hits(ox, oy, rx, ry, length, *self._caster.edges(), ir, dist, who, *self._grid)
         base = len(self.surfaces)
         for k, other in enumerate(self.robots):
             if k != me:

@@ -67,3 +67,28 @@ def test_runs_on_either_engine_are_the_same_run(tmp_path, family):
            (ref.reached_target, ref.collisions, ref.time_to_target_s)
     a, b = np.array(ref.trajectory), np.array(com.trajectory)
     assert a.shape == b.shape and np.allclose(a, b, rtol=0, atol=1e-6)
+
+
+@pytest.mark.parametrize("blocks", [0, 16, 200])
+def test_the_grid_finds_the_hits_of_every_edge_ray_by_ray(blocks):
+    from epuck_sim_node import compiled
+    from epuck_sim_node.world_config import parse_world
+    from safeio.yamlfile import parse_yaml
+    side = max(1.0, round((blocks / 6) ** 0.5, 2))
+    cfg = parse_world(parse_yaml(f"arena: {{width: {side}, height: {side}}}\nrandom: {{blocks: {blocks}, seed: 2}}\n",
+                                 "dense.yml"))
+    world = World(cfg, 0, SimSettings(engine="compiled"))
+    p, e, owner = world._caster.edges()
+    grid = compiled.build_grid(p, e, owner)
+    rng = np.random.default_rng(blocks)
+    n = 3000
+    ox, oy = (rng.uniform(-0.6 * side, 0.6 * side, n) for _ in range(2))      # some outside the arena
+    angle = rng.uniform(-np.pi, np.pi, n)
+    rx, ry = np.cos(angle), np.sin(angle)
+    for as_pymunk, length in ((True, 0.07), (False, 3.0 * side)):
+        every = np.empty(n), np.empty(n, dtype=np.int64)
+        cells = np.empty(n), np.empty(n, dtype=np.int64)
+        compiled.first_hits(ox, oy, rx, ry, length, p, e, owner, as_pymunk, *every)
+        compiled.grid_hits(ox, oy, rx, ry, length, p, e, owner, as_pymunk, *cells, *grid)
+        assert np.array_equal(every[0], cells[0]) and np.array_equal(every[1], cells[1])
+        assert np.isfinite(every[0]).sum() > n // 20                       # rays that hit something

@@ -94,10 +94,10 @@ def blocks_world(n: int):
     return parse_world(parse_yaml(text, f"blocks-{n}.yml"))
 
 
-def frame_us_by_blocks(counts=(4, 16, 64, 200, 500), steps: int = 300) -> dict:
+def frame_us_by_blocks(counts=(4, 16, 64, 200, 500), steps: int = 300, engine: str = "compiled") -> dict:
     out = {}
     for n in counts:
-        w = World(blocks_world(n), 0, SimSettings(engine="compiled"))
+        w = World(blocks_world(n), 0, SimSettings(engine=engine))
         w.set_wheel_speeds(3.0, 3.5)
         w.read_ir(), w.camera_image(), w.step()           # loaded and warm
         t0 = time.perf_counter()
@@ -112,14 +112,16 @@ def frame_us_by_blocks(counts=(4, 16, 64, 200, 500), steps: int = 300) -> dict:
 def engines() -> dict:
     per_round = rounds_us({e: fast_path_loop(e) for e in ENGINES})
     ref, com = (statistics.median(per_round[e]) for e in ENGINES)
-    blocks = frame_us_by_blocks()
+    blocks, blocks_reference = frame_us_by_blocks(), frame_us_by_blocks(engine="reference")
     print(f"fast path, one frame: reference {ref:.0f} us, compiled {com:.0f} us ({ref / com:.2f}x; medians of "
           f"5 rounds in turns)")
-    print("frame (step, IR, camera) on the compiled engine by blocks: "
-          + ", ".join(f"{n}: {us:.0f} us" for n, us in blocks.items()))
+    print("frame (step, IR, camera) by blocks, compiled: " + ", ".join(f"{n}: {us:.0f} us" for n, us in blocks.items())
+          + f" (200 / 16: {blocks['200'] / blocks['16']:.2f}x); reference: "
+          + ", ".join(f"{n}: {us:.0f} us" for n, us in blocks_reference.items()))
     return {"fast_path": {"reference_frame_us": round(ref, 1), "compiled_frame_us": round(com, 1),
                           "speedup": round(ref / com, 3), "rounds_us": per_round},
-            "blocks": blocks}
+            "blocks": blocks, "blocks_reference": blocks_reference,
+            "blocks_200_to_16": round(blocks["200"] / blocks["16"], 3)}
 
 
 def node_loop(steps):

@@ -9,7 +9,10 @@
   evaluate  episodes per second of the evaluation's fast path, next to its --ros path
 The peer, measured in the same run the same way: `minimal_chain.py`, four processes shaped
 like the report's two-layer frame with no computation, and the same chain with a third
-layer (five processes, the shape of today's system with its wander layer).  The project's
+layer (five processes, the shape of today's system with its wander layer); and the fair
+chain (`--work`): those five processes doing the project's computation with its own
+classes (the simulation, the three layers, the arbiter), so that the ratio measures what
+the project's nodes add beyond their work.  The project's
 nodes are started as the launcher starts them (a process each, five), without the
 launcher's own process; and also as the report's two layers (no wander node, the arbiter
 with `wander_layer:=false`: four processes, the minimal chain's shape).  Prints ratios;
@@ -39,7 +42,9 @@ CHAIN = [[sys.executable, str(HERE / "minimal_chain.py"), role] for role in ("ra
 # ranges (the wander layer), and a pair that waits for three suggestions; five processes.
 CHAIN_3 = [[sys.executable, str(HERE / "minimal_chain.py"), *role] for role in
            (["ranges"], ["image"], ["both"], ["pair", "--layers", "3"], ["source"])]
-CHAINS = {"minimal_chain": CHAIN, "minimal_chain_3_layers": CHAIN_3}
+# The fair chain: the five processes doing the project's computation (minimal_chain.py --work).
+CHAIN_FAIR = [c + ["--work"] for c in CHAIN_3]
+CHAINS = {"minimal_chain": CHAIN, "minimal_chain_3_layers": CHAIN_3, "fair_chain": CHAIN_FAIR}
 
 
 def _busy(stop_at: float) -> None:
@@ -164,6 +169,21 @@ def chain_lockstep(seconds: float = 20.0, chain=CHAIN) -> float:
     return clock_rate([c + ["--lockstep", "--seconds", str(seconds + 30)] for c in chain], seconds)
 
 
+def fair_lockstep_rounds(rounds: int = 5, seconds: float = 15.0) -> dict:
+    """The project's five processes and the fair chain at full lockstep speed, in turns
+    (project, chain, project, ...): every round's rates, and the median of their ratios (a
+    ratio moves by up to 2x between runs on this machine)."""
+    from epuck_bringup.system import RunOptions
+    out = []
+    for _ in range(rounds):
+        project = clock_rate(project_nodes(RunOptions(rtf=0.0, lockstep=True)), seconds)
+        fair = chain_lockstep(seconds, chain=CHAIN_FAIR)
+        out.append({"project_rtf": round(project, 2), "fair_chain_rtf": round(fair, 2),
+                    "ratio": round(project / fair, 3)})
+        print(f"  round {len(out)}: project {project:.1f}x, fair chain {fair:.1f}x: {project / fair:.2f}", flush=True)
+    return {"rounds": out, "ratio_median": float(np.median([r["ratio"] for r in out]))}
+
+
 def evaluation_speed(episodes: int = 8) -> tuple[float, float]:
     """Episodes per second of the evaluation's two paths, run as `evaluate` runs them (the
     target colour known, the --ros path's episodes on one Runner: its nodes go on from one
@@ -239,7 +259,12 @@ def pct(ms: np.ndarray) -> dict:
             "p99_ms": round(float(np.percentile(ms, 99)), 3)}
 
 
-def main() -> None:
+def main(argv=None) -> None:
+    if "--fair-only" in (sys.argv[1:] if argv is None else argv):
+        fair = fair_lockstep_rounds()
+        print(f"lockstep, the project against the fair chain: median ratio {fair['ratio_median']:.2f} (target >= 0.8)")
+        results.write("system_fair", {"lockstep_fair": fair})
+        return
     from epuck_bringup.system import SYSTEM
     n = len(SYSTEM)
     r: dict = {"project_processes": n, "project_2_layers_processes": n - 1, "minimal_chain_processes": len(CHAIN),
@@ -254,22 +279,29 @@ def main() -> None:
         r[key]["p99_ratio"] = round(p["p99_ms"] / c["p99_ms"], 3)
         r[key]["p99_ratio_3_layers"] = round(p["p99_ms"] / c3["p99_ms"], 3)
         r[key]["p99_ratio_2_layers"] = round(p2["p99_ms"] / c["p99_ms"], 3)
+        r[key]["p99_ratio_fair_chain"] = round(p["p99_ms"] / r[key]["fair_chain"]["p99_ms"], 3)
         print(f"{key}: project ({n} processes) p50 {p['p50_ms']:.2f} / p99 {p['p99_ms']:.2f} ms; minimal chain "
               f"p50 {c['p50_ms']:.2f} / p99 {c['p99_ms']:.2f} ms: p99 {r[key]['p99_ratio']:.2f}x (target <= 1.25x); "
               f"its 3-layer shape p50 {c3['p50_ms']:.2f} / p99 {c3['p99_ms']:.2f} ms: "
               f"p99 {r[key]['p99_ratio_3_layers']:.2f}x; the project's two layers ({n - 1} processes, the chain's "
-              f"shape) p50 {p2['p50_ms']:.2f} / p99 {p2['p99_ms']:.2f} ms: p99 {r[key]['p99_ratio_2_layers']:.2f}x")
+              f"shape) p50 {p2['p50_ms']:.2f} / p99 {p2['p99_ms']:.2f} ms: p99 {r[key]['p99_ratio_2_layers']:.2f}x; "
+              f"the fair chain (the project's work) p99 {r[key]['fair_chain']['p99_ms']:.2f} ms: "
+              f"p99 {r[key]['p99_ratio_fair_chain']:.2f}x (target <= 1.25x)")
     each, each_2, one = project_lockstep()
-    chain, chain3 = chain_lockstep(), chain_lockstep(chain=CHAIN_3)
+    chain, chain3, fair = chain_lockstep(), chain_lockstep(chain=CHAIN_3), chain_lockstep(chain=CHAIN_FAIR)
     r["lockstep"] = {"project_processes_rtf": round(each, 2), "project_2_layers_processes_rtf": round(each_2, 2),
                      "project_one_process_rtf": round(one, 2),
                      "minimal_chain_rtf": round(chain, 2), "ratio_to_chain": round(each / chain, 3),
                      "ratio_2_layers_to_chain": round(each_2 / chain, 3),
-                     "minimal_chain_3_layers_rtf": round(chain3, 2), "ratio_to_chain_3_layers": round(each / chain3, 3)}
+                     "minimal_chain_3_layers_rtf": round(chain3, 2), "ratio_to_chain_3_layers": round(each / chain3, 3),
+                     "fair_chain_rtf": round(fair, 2)}
+    r["lockstep"]["fair_rounds"] = fair_lockstep_rounds()
+    r["lockstep"]["ratio_to_fair_chain"] = round(r["lockstep"]["fair_rounds"]["ratio_median"], 3)
     print(f"lockstep at full speed: project ({n} processes) {each:.1f}x real time, minimal chain {chain:.1f}x "
           f"({each / chain:.2f} of it; target >= 0.8), its 3-layer shape {chain3:.1f}x ({each / chain3:.2f}); "
           f"the project's two layers ({n - 1} processes) {each_2:.1f}x ({each_2 / chain:.2f} of the chain); "
-          f"one process {one:.1f}x (target >= 60x)")
+          f"one process {one:.1f}x (target >= 60x); against the fair chain (five processes doing the project's "
+          f"work), the median of 5 rounds in turns: {r['lockstep']['ratio_to_fair_chain']:.2f} (target >= 0.8)")
     fast, ros = evaluation_speed()
     r["evaluate"] = {"fast_episodes_per_s": round(fast, 3), "ros_episodes_per_s": round(ros, 3),
                      "ros_to_fast": round(ros / fast, 3)}
@@ -283,4 +315,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    main()          # --fair-only: the lockstep rounds against the fair chain alone (system_fair.json)

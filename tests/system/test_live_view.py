@@ -39,8 +39,12 @@ def live(add_node, wait_until):
     return sim, view
 
 
-def test_the_client_gets_the_scene_the_transforms_the_camera_and_ros_topics(live, executor):
+def test_the_client_gets_the_scene_the_transforms_the_camera_and_ros_topics(live, executor, wait_until):
     sim, view = live
+    # Connect once the view has its channels: a channel added while a client is being
+    # connected can reach it in the advertise snapshot yet be unknown to its session
+    # (foxglove-sdk 0.30: "attempted to subscribe to unknown channel").
+    wait_until(lambda: {"/camera/image_raw", "/ps0", "/sim/ground_truth"} <= set(view.channels), timeout=20)
     client = FoxgloveClient(f"ws://127.0.0.1:{view.port}")
     import threading
     stop = threading.Event()

@@ -52,8 +52,9 @@ def register(prefix: Path, packages: dict[str, Path]) -> list[str]:
         (index / name).touch()
         share = prefix / "share" / name
         share.mkdir(parents=True, exist_ok=True)
-        for item in ["package.xml", "launch", "config"]:
-            _link(share / item, folder / item)
+        _link(share / "package.xml", folder / "package.xml")
+        for item in ["launch", "config"]:
+            _link_files(share / item, folder / item)
         lib = prefix / "lib" / name
         lib.mkdir(parents=True, exist_ok=True)
         for ep in metadata.distribution(name).entry_points.select(group="console_scripts"):
@@ -65,6 +66,20 @@ def _link(link: Path, target: Path) -> None:
     if target.exists() and not (link.is_symlink() and link.resolve() == target.resolve()):
         link.unlink(missing_ok=True)
         link.symlink_to(target)
+
+
+def _link_files(folder: Path, target: Path) -> None:
+    """`folder` a real folder of links to the files of `target`: `ros2 launch` finds a launch
+    file by walking the package's share folder, and os.walk does not enter linked folders."""
+    if not target.is_dir():
+        return
+    if folder.is_symlink():
+        folder.unlink()
+    folder.mkdir(parents=True, exist_ok=True)
+    for path in target.rglob("*"):
+        if path.is_file():
+            (folder / path.relative_to(target)).parent.mkdir(parents=True, exist_ok=True)
+            _link(folder / path.relative_to(target), path)
 
 
 def extend_activate(prefix: Path) -> None:

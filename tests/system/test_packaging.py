@@ -200,6 +200,10 @@ def test_the_projects_environment_is_an_ament_prefix():
             assert (prefix / "lib" / package / exe).is_file(), (package, exe)
     for f in ("launch/epuck.launch.py", "config/full_controller.yaml", "package.xml"):
         assert (prefix / "share" / "epuck_bringup" / f).is_file(), f
+    # as `ros2 launch PKG FILE` finds the file (launch_ros' get_share_file_path_from_package):
+    # os.walk of the share folder, which does not enter linked folders
+    walked = {name for _, _, files in os.walk(prefix / "share" / "epuck_bringup") for name in files}
+    assert {"epuck.launch.py", "controller.launch.py", "full_controller.yaml", "report_rule.yaml"} <= walked
     shell = subprocess.run(["bash", "-c", f". {prefix}/bin/activate && echo $AMENT_PREFIX_PATH $ROS_DISTRO"],
                            capture_output=True, text=True, timeout=30, env={"PATH": os.environ["PATH"]})
     assert shell.stdout.split() == [str(prefix), "jazzy"], shell.stdout + shell.stderr

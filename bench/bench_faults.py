@@ -28,7 +28,6 @@ keep_dds_local(private_domain())
 import results  # noqa: E402
 
 FLOOD_HZ = 1000.0
-PAGE_KB = 4
 
 
 def rss_mb(pid: int) -> float | None:
@@ -106,7 +105,11 @@ class Probe:
 
 def phase(probe: Probe, pid: int, seconds: float, flood: bool) -> dict:
     rss0, cpu0, t0 = rss_mb(pid), cpu_s(pid), time.monotonic()
-    sent = probe.flood(seconds) if flood else time.sleep(seconds) or 0
+    if flood:
+        sent = probe.flood(seconds)
+    else:
+        sent = 0
+        time.sleep(seconds)
     t1 = time.monotonic()
     return {"frames_per_s": probe.rate(t0, t1), "rss_start_mb": rss0, "rss_end_mb": rss_mb(pid),
             "sim_cpu_share": (cpu_s(pid) - cpu0) / (t1 - t0), "commands_sent_per_s": sent / (t1 - t0)}

@@ -68,7 +68,7 @@ STUCK_WINDOW = 2.0          # s
 STUCK_MOVE = 0.01           # m
 STUCK_TURN = 0.3            # rad
 
-DEFAULT_ENGINE = "compiled"     # the fast path's sensors (epuck_sim_node/compiled.py); the rows are the same
+DEFAULT_ENGINE = SimSettings.engine     # the fast path's sensors (epuck_sim_node/compiled.py); the rows are the same
 
 
 def episode_seed(seed: int, i: int) -> int:

@@ -43,7 +43,7 @@ from epuck_eval.targets import target_color
 from epuck_gym.worlds import TRAINING_SEED, check, world_set
 from epuck_sim_node import topdown
 from epuck_sim_node.simulation import Simulation
-from epuck_sim_node.world import ENGINES, SimSettings
+from epuck_sim_node.world import SimSettings, engine_problem
 
 OBSERVATIONS = ("sensors", "report")
 
@@ -62,7 +62,7 @@ class EpuckSeekEnv(gym.Env):
     def __init__(self, families: list[str] | tuple[str, ...] | None = None, worlds: list[str] | None = None,
                  world_seed: int = TRAINING_SEED, world_count: int = 50, budget_s: float = 60.0,
                  observation: str = "sensors", target_color: str | None = None, reward: Reward = Reward(),
-                 render_mode: str | None = None, engine: str = "compiled") -> None:
+                 render_mode: str | None = None, engine: str = SimSettings.engine) -> None:
         if observation not in OBSERVATIONS:
             raise ValueError(f"observation must be one of {', '.join(OBSERVATIONS)}, not {observation!r}")
         problem = check(tuple(families), ()) if families and not worlds else None
@@ -70,8 +70,9 @@ class EpuckSeekEnv(gym.Env):
             raise ValueError(problem)
         if budget_s <= 0 or world_count < 1:
             raise ValueError("budget_s and world_count must be positive")
-        if engine not in ENGINES:
-            raise ValueError(f"engine must be one of {', '.join(ENGINES)}, not {engine!r}")
+        problem = engine_problem(engine)
+        if problem:
+            raise ValueError(f"engine {problem}")
         self.settings = SimSettings(engine=engine)
         self.worlds = world_set(families, world_seed, worlds)
         self.world_count = len(self.worlds) or world_count

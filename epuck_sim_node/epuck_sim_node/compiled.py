@@ -33,6 +33,21 @@ INF = math.inf
 
 
 @njit(cache=True, error_model="numpy")
+def _edge_t(px: float, py: float, ex: float, ey: float, ox: float, oy: float, rx: float, ry: float,
+            as_pymunk: bool) -> float:
+    """One ray (o + t r) against one edge (p + u e): its t, or inf (no hit; with `as_pymunk`
+    also when the origin is behind the face's plane)."""
+    qx, qy = px - ox, py - oy
+    qxe = qx * ey - qy * ex
+    if as_pymunk and qxe > 0.0:
+        return INF
+    inv = 1.0 / (rx * ey + ry * -ex)                 # 1 / (r x e)
+    t = qxe * inv
+    u = (rx * -qy + ry * qx) * inv                   # (q x r) / (r x e)
+    return t if t >= 0.0 and u >= 0.0 and u <= 1.0 else INF
+
+
+@njit(cache=True, error_model="numpy")
 def first_hits(ox: np.ndarray, oy: np.ndarray, rx: np.ndarray, ry: np.ndarray, length: float, p: np.ndarray,
                e: np.ndarray, owner: np.ndarray, as_pymunk: bool, dist: np.ndarray, who: np.ndarray) -> None:
     """Rays i from (ox[i], oy[i]) along (rx[i], ry[i]) (unit) against the edges p[j] + u e[j]
@@ -48,17 +63,10 @@ def first_hits(ox: np.ndarray, oy: np.ndarray, rx: np.ndarray, ry: np.ndarray, l
                 if as_pymunk and inside and best > 0.0:
                     best, hit = 0.0, shape
                 shape, inside = owner[j], True
-            qx, qy = p[j, 0] - ox[i], p[j, 1] - oy[i]
-            ex, ey = e[j, 0], e[j, 1]
-            qxe = qx * ey - qy * ex
-            if qxe < 0.0:
-                inside = False
-            elif as_pymunk and qxe > 0.0:                # the origin behind this face's plane
-                continue
-            inv = 1.0 / (rx[i] * ey + ry[i] * -ex)       # 1 / (r x e)
-            t = qxe * inv
-            u = (rx[i] * -qy + ry[i] * qx) * inv           # (q x r) / (r x e)
-            if t >= 0.0 and u >= 0.0 and u <= 1.0 and t < best:
+            if (p[j, 0] - ox[i]) * e[j, 1] - (p[j, 1] - oy[i]) * e[j, 0] < 0.0:
+                inside = False                           # the origin in front of this face
+            t = _edge_t(p[j, 0], p[j, 1], e[j, 0], e[j, 1], ox[i], oy[i], rx[i], ry[i], as_pymunk)
+            if t < best:
                 best, hit = t, owner[j]
         if as_pymunk and inside and best > 0.0:
             best, hit = 0.0, shape
@@ -152,26 +160,10 @@ def build_grid(p: np.ndarray, e: np.ndarray, owner: np.ndarray):
     edge_start, edges = _csr(np.hstack([lo, hi]), x0, y0, nx, ny)
     n_shapes = int(owner.max()) + 1
     first = np.searchsorted(owner, np.arange(n_shapes + 1))          # shape k: edges first[k]:first[k + 1]
-    shape_boxes = np.array([[lo[first[k]:first[k + 1], 0].min(), lo[first[k]:first[k + 1], 1].min(),
-                             hi[first[k]:first[k + 1], 0].max(), hi[first[k]:first[k + 1], 1].max()]
-                            for k in range(n_shapes)])
+    shape_boxes = np.hstack([np.minimum.reduceat(lo, first[:-1]), np.maximum.reduceat(hi, first[:-1])])
     shape_start, shapes = _csr(shape_boxes, x0, y0, nx, ny)
     return (np.array([x0, y0]), np.array([nx, ny]), edge_start, edges, shape_start, shapes,
             first.astype(np.int64))
-
-
-@njit(cache=True, error_model="numpy")
-def _edge_t(px: float, py: float, ex: float, ey: float, ox: float, oy: float, rx: float, ry: float,
-            as_pymunk: bool) -> float:
-    """first_hits' test of one ray against one edge: its t, or inf."""
-    qx, qy = px - ox, py - oy
-    qxe = qx * ey - qy * ex
-    if as_pymunk and qxe > 0.0:
-        return INF
-    inv = 1.0 / (rx * ey + ry * -ex)
-    t = qxe * inv
-    u = (rx * -qy + ry * qx) * inv
-    return t if t >= 0.0 and u >= 0.0 and u <= 1.0 else INF
 
 
 @njit(cache=True)

@@ -54,21 +54,27 @@ def twist_covariance(dl: float, dr: float, k: float, period: float) -> tuple[flo
     return (vr + vl) / 4, (vr + vl) / B ** 2, (vr - vl) / (2 * B)
 
 
+PLANAR = (0, 1, 5)            # x, y, yaw among (x, y, z, roll, pitch, yaw)
+KNOWN = 1e-9                  # the variance of what the floor fixes (z, roll, pitch; vy, vz, wx, wy)
+_POSE_TEMPLATE = [KNOWN if i == j and i not in PLANAR else 0.0 for i in range(6) for j in range(6)]
+_TWIST_TEMPLATE = [KNOWN if i == j and i not in (0, 5) else 0.0 for i in range(6) for j in range(6)]
+
+
 def pose_covariance_6x6(P: np.ndarray) -> list[float]:
     """Odometry.pose.covariance (row-major 6 x 6: x, y, z, roll, pitch, yaw) of the planar
     P: z, roll and pitch are the floor's, known (a tiny variance keeps the matrix usable
-    by a filter that inverts it)."""
-    out = np.zeros((6, 6))
-    idx = [0, 1, 5]
-    out[np.ix_(idx, idx)] = P
-    out[2, 2] = out[3, 3] = out[4, 4] = 1e-9
-    return out.ravel().tolist()
+    by a filter that inverts it).  Plain lists: the simulator writes it every frame."""
+    out = list(_POSE_TEMPLATE)
+    rows = P.tolist()
+    for a, i in enumerate(PLANAR):
+        for b, j in enumerate(PLANAR):
+            out[6 * i + j] = rows[a][b]
+    return out
 
 
 def twist_covariance_6x6(var_v: float, var_w: float, cov_vw: float) -> list[float]:
     """Odometry.twist.covariance (vx, vy, vz, wx, wy, wz): the diff drive's vy, vz, wx, wy
     are 0 by construction (tiny variances)."""
-    out = np.zeros((6, 6))
-    out[0, 0], out[5, 5], out[0, 5], out[5, 0] = var_v, var_w, cov_vw, cov_vw
-    out[1, 1] = out[2, 2] = out[3, 3] = out[4, 4] = 1e-9
-    return out.ravel().tolist()
+    out = list(_TWIST_TEMPLATE)
+    out[0], out[35], out[5], out[30] = var_v, var_w, cov_vw, cov_vw
+    return out

@@ -34,7 +34,7 @@ from epuck_sim_node import topdown
 from epuck_sim_node.odometry import DEFAULT_NOISE as DEFAULT_ODOMETRY_NOISE, pose_covariance_6x6, twist_covariance_6x6
 from epuck_sim_node.simulation import Simulation
 from epuck_sim_node.stepper import Action, StepperConfig
-from epuck_sim_node.world import ENGINES, MAX_SEED, SimSettings, World
+from epuck_sim_node.world import MAX_SEED, SimSettings, World, engine_problem
 from epuck_sim_node.world_config import load_world
 from safeio.errors import InputError
 
@@ -110,9 +110,9 @@ class EpuckSimNode(Node):
         odometry_noise = p.declare("odometry_noise", math.sqrt(DEFAULT_ODOMETRY_NOISE),
                                    "m: the spread (standard deviation) of a wheel's measured travel after 1 m "
                                    "of it (0: exact); odom's covariance follows from it", low=0.0, high=0.1)
-        engine = p.declare("engine", "compiled", "the sensors' rays: compiled (numba) or reference (pymunk's "
+        engine = p.declare("engine", SimSettings.engine, "the sensors' rays: compiled (numba) or reference (pymunk's "
                            "and numpy's); the same frames either way",
-                           check=lambda v: None if v in ENGINES else f"must be one of {', '.join(ENGINES)}, got {v!r}")
+                           check=engine_problem)
         return SimSettings(control_period=control_period, ir_noise=noise, camera_noise=noise,
                            odometry_noise=odometry_noise ** 2 if noise else 0.0, engine=engine)
 
@@ -120,9 +120,13 @@ class EpuckSimNode(Node):
         if self.get_parameter("use_sim_time").value:
             self.set_parameters([Parameter("use_sim_time", value=False)])
             self.get_logger().warn(f"use_sim_time: true ignored: {SIM_TIME_REASON}")
-        self.add_on_set_parameters_callback(lambda params: next(
-            (SetParametersResult(successful=False, reason=f"use_sim_time: {SIM_TIME_REASON}")
-             for q in params if q.name == "use_sim_time" and q.value), SetParametersResult(successful=True)))
+        self.add_on_set_parameters_callback(self._refuse_sim_time)
+
+    @staticmethod
+    def _refuse_sim_time(params) -> SetParametersResult:
+        if any(q.name == "use_sim_time" and q.value for q in params):
+            return SetParametersResult(successful=False, reason=f"use_sim_time: {SIM_TIME_REASON}")
+        return SetParametersResult(successful=True)
 
     @property
     def world(self):

@@ -40,6 +40,11 @@ TRAIL_POINTS = 20_000                # 40 m of driving at TRAIL_STEP, then thinn
 ODOMETRY_STREAM = 0x0D0                # the odometry noise's generator: [seed, this, robot index]
 
 
+def engine_problem(engine: str) -> str | None:
+    """Why `engine` is not one (the simulator's parameter, the env's argument), or None."""
+    return None if engine in ENGINES else f"must be one of {', '.join(ENGINES)}, got {engine!r}"
+
+
 _SET_VELOCITY = pymunk.Body.velocity.fset
 _SET_ANGULAR_VELOCITY = pymunk.Body.angular_velocity.fset
 
@@ -226,6 +231,9 @@ class Robot:
 
 class World:
     def __init__(self, config: WorldConfig, seed: int = 0, settings: SimSettings = SimSettings()) -> None:
+        problem = engine_problem(settings.engine)
+        if problem:
+            raise ValueError(f"engine {problem}")
         self.seed = seed
         self.settings = settings
         self.rng = np.random.default_rng(seed)
@@ -256,8 +264,6 @@ class World:
         self._colors = np.array([self.surfaces[p].color for p in polys] + [r.spec.color for r in self.robots])
         for kind in (WALL, BLOCK, TARGET, ROBOT):
             self.space.on_collision(ROBOT, kind, begin=self._on_begin, separate=self._on_separate)
-        if settings.engine not in ENGINES:
-            raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {settings.engine!r}")
         self._kernels, self._grid, self._grid_step = None, None, -1
         if settings.engine == "compiled":
             from epuck_sim_node import compiled     # heavy: numba
@@ -396,30 +402,26 @@ class World:
         if self._kernels is not None:
             return self._ir_hits_compiled(robot)
         r = self.robots[robot]
-        bx, by, th = r.pose
-        c, s = math.cos(th), math.sin(th)
         dist = np.full(len(epuck.IR_SENSORS), math.inf)
         red = np.ones(len(epuck.IR_SENSORS))
-        for i, sensor in enumerate(epuck.IR_SENSORS):
-            x = bx + c * sensor.x - s * sensor.y
-            y = by + s * sensor.x + c * sensor.y
-            angle, length = th + sensor.heading, epuck.IR_MAX_RANGE
-            end = (x + length * math.cos(angle), y + length * math.sin(angle))
-            hit = self.space.segment_query_first((x, y), end, 0.0, r.ray_filter)
+        length = epuck.IR_MAX_RANGE
+        for i, (x, y, cos_a, sin_a) in enumerate(self._ir_rays(robot)):
+            hit = self.space.segment_query_first((x, y), (x + length * cos_a, y + length * sin_a), 0.0, r.ray_filter)
             if hit is not None:
                 dist[i] = hit.alpha * epuck.IR_MAX_RANGE
                 red[i] = self.surface(hit.shape).color[0]
         return dist, red
 
-    def _ir_hits_compiled(self, robot: int) -> tuple[np.ndarray, np.ndarray]:
-        """ir_hits with compiled.py's rays: the sensors' origins and directions as above."""
+    def _ir_rays(self, robot: int) -> list[tuple[float, float, float, float]]:
+        """Each IR sensor's ray in the world: its origin and its direction (cos, sin)."""
         bx, by, th = self.robots[robot].pose
         c, s = math.cos(th), math.sin(th)
-        n = len(epuck.IR_SENSORS)
-        ox, oy, rx, ry = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-        for i, sensor in enumerate(epuck.IR_SENSORS):
-            ox[i], oy[i] = bx + c * sensor.x - s * sensor.y, by + s * sensor.x + c * sensor.y
-            rx[i], ry[i] = math.cos(th + sensor.heading), math.sin(th + sensor.heading)
+        return [(bx + c * sensor.x - s * sensor.y, by + s * sensor.x + c * sensor.y,
+                 math.cos(th + sensor.heading), math.sin(th + sensor.heading)) for sensor in epuck.IR_SENSORS]
+
+    def _ir_hits_compiled(self, robot: int) -> tuple[np.ndarray, np.ndarray]:
+        """ir_hits with compiled.py's rays: the sensors' origins and directions as above."""
+        ox, oy, rx, ry = np.array(self._ir_rays(robot)).T.copy()         # (4, 8), rows contiguous
         dist, who = self._cast_compiled(ox, oy, rx, ry, epuck.IR_MAX_RANGE, robot, ir=True)
         return dist, np.where(who >= 0, self._colors[who, 0], 1.0)
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import io
 import re
-import shutil
 import time
 
 import numpy as np
@@ -14,11 +13,22 @@ import pytest
 from epuck_sim_node.world_config import load_world
 from epuck_viz import viewer
 from launch_helpers import Launched
+from safeio.errors import InputError
 
 FOLDER = viewer.default_dir()
-WHY_NOT = ("no Chromium (apt-get install chromium)" if not (shutil.which("chromium") or shutil.which("chromium-browser"))
-           else f"the viewer app is not in {FOLDER} (python -m epuck_viz.viewer --install needs npm)"
-           if not viewer.installed(FOLDER) else None)
+
+
+def why_not() -> str | None:
+    """Why the viewer cannot be opened on this machine, or None."""
+    try:
+        viewer.chromium()
+    except InputError as err:
+        return str(err)
+    return None if viewer.installed(FOLDER) else \
+        f"the viewer app is not in {FOLDER} (python -m epuck_viz.viewer --install needs npm)"
+
+
+WHY_NOT = why_not()
 pytestmark = pytest.mark.skipif(WHY_NOT is not None, reason=WHY_NOT or "")
 
 

@@ -347,13 +347,14 @@ def layout_picture(file: Path) -> Path:
     for name in deps:
         level(name)
     top = max(floor.values())
-    fig, ax = plt.subplots(figsize=(12, 1.25 * (top + 1) + 0.6))
+    rows = [sorted((n for n in floor if floor[n] == f), key=lambda n: -lines[n]) for f in range(top + 1)]
+    widths = [[1.05 + 2.2 * math.sqrt(lines[n] / max(lines.values())) for n in row] for row in rows]
+    span = max(12.0, *(sum(w) + 0.3 * (len(w) - 1) + 0.4 for w in widths))    # the widest floor fits
+    fig, ax = plt.subplots(figsize=(span, 1.25 * (top + 1) + 0.6))
     box: dict[str, tuple[float, float, float]] = {}           # name -> (x, y, width)
-    for f in range(top + 1):
-        row = sorted((n for n in floor if floor[n] == f), key=lambda n: -lines[n])
-        widths = [1.05 + 2.2 * math.sqrt(lines[n] / max(lines.values())) for n in row]
-        x = (12 - sum(widths) - 0.3 * (len(row) - 1)) / 2
-        for n, w in zip(row, widths):
+    for f, (row, row_widths) in enumerate(zip(rows, widths)):
+        x = (span - sum(row_widths) - 0.3 * (len(row) - 1)) / 2
+        for n, w in zip(row, row_widths):
             box[n] = (x, 1.25 * f, w)
             x += w + 0.3
     def reach(name: str) -> set[str]:
@@ -379,7 +380,7 @@ def layout_picture(file: Path) -> Path:
     ax.text(2.7, 1.25 * top + 1.05, "no ROS", va="center", fontsize=8)
     ax.text(4.0, 1.25 * top + 1.05, "an arrow A -> B: A imports B (arrows that other arrows imply left out); none runs up",
             va="center", fontsize=8)
-    ax.set_xlim(0, 12)
+    ax.set_xlim(0, span)
     ax.set_ylim(-0.2, 1.25 * top + 1.3)
     ax.axis("off")
     buf = io.BytesIO()

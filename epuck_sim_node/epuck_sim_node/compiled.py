@@ -231,3 +231,31 @@ def grid_hits(ox: np.ndarray, oy: np.ndarray, rx: np.ndarray, ry: np.ndarray, le
             dist[i], who[i] = INF, -1
         else:
             dist[i], who[i] = best, owner[edge]
+
+
+# ---- many worlds in one call ------------------------------------------------------------
+# batch.py packs every world's edges and grid end to end (each array with its offsets
+# (N + 1,)); world k's rays are k * n:(k + 1) * n.  Each world is cast exactly as alone.
+
+@njit(cache=True, error_model="numpy")
+def grid_hits_many(n: int, ox: np.ndarray, oy: np.ndarray, rx: np.ndarray, ry: np.ndarray, length: np.ndarray,
+                   as_pymunk: bool, dist: np.ndarray, who: np.ndarray, p: np.ndarray, e: np.ndarray,
+                   owner: np.ndarray, edge_off: np.ndarray, corner: np.ndarray, size: np.ndarray,
+                   edge_start: np.ndarray, edge_start_off: np.ndarray, edges: np.ndarray, edges_off: np.ndarray,
+                   shape_start: np.ndarray, shape_start_off: np.ndarray, shapes: np.ndarray,
+                   shapes_off: np.ndarray, first: np.ndarray, first_off: np.ndarray) -> None:
+    """grid_hits for world k's n rays against world k's edges and grid, every k."""
+    for k in range(corner.shape[0]):
+        a, b = k * n, (k + 1) * n
+        e0, e1 = edge_off[k], edge_off[k + 1]
+        grid_hits(ox[a:b], oy[a:b], rx[a:b], ry[a:b], length[k], p[e0:e1], e[e0:e1], owner[e0:e1], as_pymunk,
+                  dist[a:b], who[a:b], corner[k], size[k], edge_start[edge_start_off[k]:edge_start_off[k + 1]],
+                  edges[edges_off[k]:edges_off[k + 1]], shape_start[shape_start_off[k]:shape_start_off[k + 1]],
+                  shapes[shapes_off[k]:shapes_off[k + 1]], first[first_off[k]:first_off[k + 1]])
+
+
+@njit(cache=True)
+def paint_many(row_top: np.ndarray, row_bottom: np.ndarray, palette: np.ndarray, images: np.ndarray) -> None:
+    """paint for each world k: rows (N, width), palette (N, 2 + width, 3), images (N, h, w, 3)."""
+    for k in range(images.shape[0]):
+        paint(row_top[k], row_bottom[k], palette[k], images[k])

@@ -33,18 +33,37 @@ def noisy_travel(dl: float, dr: float, k: float, rng: np.random.Generator) -> tu
     return dl + math.sqrt(k * abs(dl)) * float(n[0]), dr + math.sqrt(k * abs(dr)) * float(n[1])
 
 
-def propagate(P: np.ndarray, yaw: float, dl: float, dr: float, k: float) -> np.ndarray:
-    """P (3, 3) after a frame that drove the wheels Δs_l, Δs_r from heading `yaw`."""
+def propagate(P: tuple, yaw: float, dl: float, dr: float, k: float) -> tuple:
+    """P after a frame that drove the wheels Δs_l, Δs_r from heading `yaw`; P as its six
+    entries (xx, xy, xθ, yy, yθ, θθ) in plain floats (the simulator's every frame: numpy's
+    3 x 3 products cost ten times the arithmetic)."""
     ds, dth = (dr + dl) / 2, (dr - dl) / B
     m = yaw + dth / 2
     c, s = math.cos(m), math.sin(m)
-    F = np.array([[1.0, 0.0, -ds * s], [0.0, 1.0, ds * c], [0.0, 0.0, 1.0]])
+    a, b = -ds * s, ds * c                       # F = [[1, 0, a], [0, 1, b], [0, 0, 1]]
+    xx, xy, xt, yy, yt, tt = P
+    # F P F^T
+    fx_t, fy_t = xt + a * tt, yt + b * tt
+    nxx = xx + a * xt + a * fx_t
+    nxy = xy + a * yt + b * fx_t
+    nyy = yy + b * yt + b * fy_t
+    # + G diag(k|Δs_r|, k|Δs_l|) G^T, G's columns d/dΔs_r and d/dΔs_l
     h = ds / (2 * B)
-    G = np.array([[c / 2 - h * s, c / 2 + h * s],            # columns: d/dΔs_r, d/dΔs_l
-                  [s / 2 + h * c, s / 2 - h * c],
-                  [1 / B, -1 / B]])
-    Q = np.diag([k * abs(dr), k * abs(dl)])
-    return F @ P @ F.T + G @ Q @ G.T
+    gr = (c / 2 - h * s, s / 2 + h * c, 1 / B)
+    gl = (c / 2 + h * s, s / 2 - h * c, -1 / B)
+    qr, ql = k * abs(dr), k * abs(dl)
+    return (nxx + qr * gr[0] * gr[0] + ql * gl[0] * gl[0], nxy + qr * gr[0] * gr[1] + ql * gl[0] * gl[1],
+            fx_t + qr * gr[0] * gr[2] + ql * gl[0] * gl[2], nyy + qr * gr[1] * gr[1] + ql * gl[1] * gl[1],
+            fy_t + qr * gr[1] * gr[2] + ql * gl[1] * gl[2], tt + qr * gr[2] * gr[2] + ql * gl[2] * gl[2])
+
+
+def as_matrix(P: tuple) -> np.ndarray:
+    """(3, 3) of P's six entries."""
+    xx, xy, xt, yy, yt, tt = P
+    return np.array([[xx, xy, xt], [xy, yy, yt], [xt, yt, tt]])
+
+
+ZERO = (0.0,) * 6
 
 
 def twist_covariance(dl: float, dr: float, k: float, period: float) -> tuple[float, float, float]:
@@ -65,7 +84,7 @@ def pose_covariance_6x6(P: np.ndarray) -> list[float]:
     P: z, roll and pitch are the floor's, known (a tiny variance keeps the matrix usable
     by a filter that inverts it).  Plain lists: the simulator writes it every frame."""
     out = list(_POSE_TEMPLATE)
-    rows = P.tolist()
+    rows = np.asarray(P).tolist()
     for a, i in enumerate(PLANAR):
         for b, j in enumerate(PLANAR):
             out[6 * i + j] = rows[a][b]

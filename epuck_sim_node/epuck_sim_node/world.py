@@ -20,8 +20,9 @@ import numpy as np
 import pymunk
 
 from epuck_common import epuck
+from epuck_sim_node import physics
 from epuck_sim_node.camera import CameraModel, to_uint8
-from epuck_sim_node.odometry import DEFAULT_NOISE as DEFAULT_ODOMETRY_NOISE, noisy_travel, propagate, twist_covariance
+from epuck_sim_node.odometry import DEFAULT_NOISE as DEFAULT_ODOMETRY_NOISE, ZERO as ZERO_COVARIANCE, as_matrix, noisy_travel, propagate, twist_covariance
 from epuck_sim_node.raycast import PolygonCaster
 from epuck_sim_node.world_config import Block, WorldConfig, with_seed_layout
 
@@ -131,7 +132,7 @@ class Robot:
         self.wheels = np.zeros(2)          # commanded (left, right), rad/s
         self.odom = tuple(map(float, spec.pose))   # wheel odometry x, y, yaw
         self.odom_twist = (0.0, 0.0)       # v, omega from the wheels (as measured)
-        self.odom_cov = np.zeros((3, 3))   # of the odometry's x, y, yaw in the odom frame
+        self._odom_cov = ZERO_COVARIANCE   # of the odometry's x, y, yaw in the odom frame (odometry.py)
         self.odom_twist_cov = (0.0, 0.0, 0.0)      # var v, var omega, cov (this frame's)
         # a stream of its own: the other noise draws are the same with and without it
         self._odom_rng = np.random.default_rng([world.seed, ODOMETRY_STREAM, index])
@@ -143,6 +144,11 @@ class Robot:
     @property
     def name(self) -> str:
         return self.spec.name
+
+    @property
+    def odom_cov(self) -> np.ndarray:
+        """(3, 3) covariance of the odometry's x, y, yaw in the odom frame."""
+        return as_matrix(self._odom_cov)
 
     @property
     def pose(self) -> tuple[float, float, float]:
@@ -178,10 +184,10 @@ class Robot:
         return c * (x - x0) - s * (y - y0), s * (x - x0) + c * (y - y0), 2.0 * math.atan2(math.sin(h), math.cos(h))
 
     def before_step(self) -> None:
-        self._v, self._omega = epuck.twist_from_wheels(*self.wheels)
+        self.twist = epuck.twist_from_wheels(*self.wheels)      # v, omega the wheels drive this frame
         self._touching_before = set(self.touching)
         self.begun.clear()
-        self.odom_twist = (self._v, self._omega)
+        self.odom_twist = self.twist
         k = self.world.settings.odometry_noise
         if k > 0.0:
             self._measure(k, self.world.settings.control_period)
@@ -192,19 +198,23 @@ class Robot:
         dl, dr = noisy_travel(float(self.wheels[0]) * r * period, float(self.wheels[1]) * r * period, k,
                               self._odom_rng)
         self.odom_twist = ((dr + dl) / (2 * period), (dr - dl) / (epuck.AXLE_LENGTH * period))
-        self.odom_cov = propagate(self.odom_cov, self.odom[2] - self.spec.pose[2], dl, dr, k)
+        self._odom_cov = propagate(self._odom_cov, self.odom[2] - self.spec.pose[2], dl, dr, k)
         self.odom_twist_cov = twist_covariance(dl, dr, k, period)
 
     def drive(self, dt: float) -> None:
         """One physics sub-step's drive: the control body moves along the robot's heading
         (a diff drive moves along its own x axis), from the gear joint's target; then the
         odometry integrates the wheels."""
-        v, omega = self._v, self._omega
+        v, omega = self.twist
         heading = self.control.angle
         # the properties' setters called directly: pymunk's typing mixin wraps every attribute
         # assignment in a Python __setattr__, a microsecond per call, eight sub-steps a frame
         _SET_VELOCITY(self.control, (v * math.cos(heading), v * math.sin(heading)))
         _SET_ANGULAR_VELOCITY(self.control, omega)
+        self.integrate_odometry(dt)
+
+    def integrate_odometry(self, dt: float) -> None:
+        """The odometry over one sub-step of the wheels' measured twist."""
         x, y, th = self.odom
         v, omega = self.odom_twist          # as measured
         mid = th + omega * dt / 2          # midpoint rule: exact for arcs up to O(dt^3)
@@ -280,6 +290,15 @@ class World:
     trail = property(lambda self: self.robots[0].trail)
     target_shape = property(lambda self: self.robots[0].target_shape)
 
+    # What a batch of worlds (batch.py) reads to cast and paint for them.
+    compiled = property(lambda self: self._kernels is not None)
+    camera_reach = property(lambda self: self._camera_reach)      # m: the camera's rays' length
+    heights = property(lambda self: self._heights)    # (shapes,) m: the polygons', then the robots'
+    colors = property(lambda self: self._colors)      # (shapes, 3) 0..1, in the same order
+    cos_angles = property(lambda self: self._cos_angles)          # (52,) of the camera's columns
+    column_angles = property(lambda self: self._angles)           # (52,) rad, positive to the left
+    backdrop = property(lambda self: np.stack([self._background, self._floor]))   # (2, 3) 0..1
+
     def surface(self, shape: pymunk.Shape) -> Surface:
         """What a ray hit: a wall, a block or a robot."""
         s = self.surfaces.get(shape)
@@ -345,10 +364,13 @@ class World:
         """Advance one control period (every robot)."""
         for r in self.robots:
             r.before_step()
-        for _ in range(self.substeps):
-            for r in self.robots:
-                r.drive(self.dt)
-            self.space.step(self.dt)
+        if self._kernels is not None and physics.direct_ok(self.space):
+            physics.substeps(self.space, self.robots, self.substeps, self.dt)
+        else:
+            for _ in range(self.substeps):
+                for r in self.robots:
+                    r.drive(self.dt)
+                self.space.step(self.dt)
         self.steps += 1
         for r in self.robots:
             r.after_step()
@@ -405,52 +427,58 @@ class World:
         dist = np.full(len(epuck.IR_SENSORS), math.inf)
         red = np.ones(len(epuck.IR_SENSORS))
         length = epuck.IR_MAX_RANGE
-        for i, (x, y, cos_a, sin_a) in enumerate(self._ir_rays(robot)):
+        for i, (x, y, cos_a, sin_a) in enumerate(self.ir_rays(robot).T.tolist()):
             hit = self.space.segment_query_first((x, y), (x + length * cos_a, y + length * sin_a), 0.0, r.ray_filter)
             if hit is not None:
                 dist[i] = hit.alpha * epuck.IR_MAX_RANGE
                 red[i] = self.surface(hit.shape).color[0]
         return dist, red
 
-    def _ir_rays(self, robot: int) -> list[tuple[float, float, float, float]]:
-        """Each IR sensor's ray in the world: its origin and its direction (cos, sin)."""
-        bx, by, th = self.robots[robot].pose
-        c, s = math.cos(th), math.sin(th)
-        return [(bx + c * sensor.x - s * sensor.y, by + s * sensor.x + c * sensor.y,
-                 math.cos(th + sensor.heading), math.sin(th + sensor.heading)) for sensor in epuck.IR_SENSORS]
+    def ir_rays(self, robot: int = 0) -> np.ndarray:
+        """(4, 8) the IR rays' origins x, y and directions x, y (rows contiguous)."""
+        return np.ascontiguousarray(ir_rays(np.array([self.robots[robot].pose]))[:, 0, :])
 
     def _ir_hits_compiled(self, robot: int) -> tuple[np.ndarray, np.ndarray]:
         """ir_hits with compiled.py's rays: the sensors' origins and directions as above."""
-        ox, oy, rx, ry = np.array(self._ir_rays(robot)).T.copy()         # (4, 8), rows contiguous
-        dist, who = self._cast_compiled(ox, oy, rx, ry, epuck.IR_MAX_RANGE, robot, ir=True)
-        return dist, np.where(who >= 0, self._colors[who, 0], 1.0)
+        dist, who = self._cast_compiled(*self.ir_rays(robot), epuck.IR_MAX_RANGE, robot, ir=True)
+        return dist, self.ir_red(who)
+
+    def ir_red(self, who: np.ndarray) -> np.ndarray:
+        """(n,) the red component of the shapes `who` the IR rays hit (1 where none)."""
+        return np.where(who >= 0, self._colors[who, 0], 1.0)
+
+    def edges(self):
+        """The polygons' edges (p, e, owner) and their grid (compiled.build_grid), re-read
+        once a step when a shape can move."""
+        if self._grid is None or (self._caster.moving and self._grid_step != self.steps):
+            self._caster.refresh()
+            self._grid, self._grid_step = self._kernels.build_grid(*self._caster.edges()), self.steps
+        return self._caster.edges(), self._grid
 
     def _cast_compiled(self, ox, oy, rx, ry, length: float, me: int, ir: bool):
         """(n,) first hits and (n,) their shapes (robots after the polygons) of rays i from
         (ox[i], oy[i]) along (rx[i], ry[i]): the polygons, then the other robots' discs."""
-        if self._grid is None or (self._caster.moving and self._grid_step != self.steps):
-            self._caster.refresh()                   # the edges and their grid, once a step
-            self._grid, self._grid_step = self._kernels.build_grid(*self._caster.edges()), self.steps
+        edges, grid = self.edges()
         dist, who = np.empty(len(rx)), np.empty(len(rx), dtype=np.int64)
-        self._kernels.grid_hits(ox, oy, rx, ry, length, *self._caster.edges(), ir, dist, who, *self._grid)
+        self._kernels.grid_hits(ox, oy, rx, ry, length, *edges, ir, dist, who, *grid)
+        self.other_robot_hits(ox, oy, rx, ry, length, me, ir, dist, who)
+        return dist, who
+
+    def other_robot_hits(self, ox, oy, rx, ry, length: float, me: int, ir: bool, dist, who) -> None:
+        """The other robots' discs taken into the rays' first hits (in place)."""
         base = len(self.surfaces)
         for k, other in enumerate(self.robots):
             if k != me:
                 cx, cy = other.body.position
                 self._kernels.disc_hits(ox, oy, rx, ry, length if ir else math.inf, float(cx), float(cy),
                                         epuck.BODY_RADIUS, base + k, ir, dist, who)
-        return dist, who
-
-    def _paint_compiled(self, depth: np.ndarray, top: np.ndarray, color: np.ndarray) -> np.ndarray:
-        row_top, row_bottom = self.camera.rows(depth, top)
-        palette = to_uint8(np.concatenate([self._background[None, :], self._floor[None, :], color]))
-        image = np.empty((self.camera.height, self.camera.width, 3), dtype=np.uint8)
-        self._kernels.paint(row_top, row_bottom, palette, image)
-        return image
 
     def read_ir(self, robot: int = 0) -> "IrReading":
         """One reading of a robot's eight sensors (one draw of the noise)."""
-        dist, red = self.ir_hits(robot)
+        return self.ir_reading(*self.ir_hits(robot))
+
+    def ir_reading(self, dist: np.ndarray, red: np.ndarray) -> "IrReading":
+        """The reading of rays that hit at `dist` (8,) things of red component `red` (8,)."""
         d = np.minimum(dist, epuck.IR_MAX_RANGE)
         raw = epuck.ir_raw(d)
         if self.config.ir_color_scaling:
@@ -464,11 +492,18 @@ class World:
         ranges = np.where(np.isfinite(dist), epuck.ir_distance(raw), math.inf).astype(np.float32)
         return IrReading(raw=raw, range=ranges, true_distance=dist)
 
+    def camera_rays(self, robot: int = 0) -> tuple[tuple[float, float], np.ndarray]:
+        """The camera's origin (x, y) and its columns' ray angles (52,) in the world."""
+        origin, angles = camera_rays(np.array([self.robots[robot].pose]), self.camera.x, self._angles)
+        return tuple(origin[0].tolist()), angles[0]
+
+    @property
+    def camera_noisy(self) -> bool:
+        return bool(self.settings.camera_noise and self.config.camera_noise > 0)
+
     def camera_image(self, robot: int = 0) -> np.ndarray:
         """(39, 52, 3) uint8 RGB image from a robot's camera."""
-        bx, by, th = self.robots[robot].pose
-        origin = (bx + self.camera.x * math.cos(th), by + self.camera.x * math.sin(th))
-        angles = th + self._angles
+        origin, angles = self.camera_rays(robot)
         if self._kernels is not None:
             n = len(angles)
             dist, owner = self._cast_compiled(np.full(n, origin[0]), np.full(n, origin[1]), np.cos(angles),
@@ -478,13 +513,15 @@ class World:
             dist, owner = self._caster.cast(origin, angles, self._camera_reach)
             if len(self.robots) > 1:
                 dist, owner = self._other_robots(robot, origin, angles, dist, owner)
+        return self.camera_from_hits(dist, owner)
+
+    def camera_from_hits(self, dist: np.ndarray, owner: np.ndarray) -> np.ndarray:
+        """The image of camera rays that hit shapes `owner` (52,) at `dist` (52,) (one draw
+        of the camera's noise, if it has any)."""
         # Where nothing was hit (owner -1, dist inf) top and color are whatever index -1
         # gives: the image does not use them there (depth is inf).
-        top = self._heights[owner]
-        depth = np.maximum(dist * self._cos_angles, epuck.CAMERA_NEAR)
-        # A little distance shading so that faces read as solid objects.
-        color = self._colors[owner] * (1.0 - 0.3 * np.minimum(dist / 1.5, 1.0))[:, None]
-        if not (self.settings.camera_noise and self.config.camera_noise > 0):
+        depth, top, color = shade(dist, self._heights[owner], self._colors[owner], self._cos_angles)
+        if not self.camera_noisy:
             if self._kernels is not None:
                 return self._paint_compiled(depth, top, color)
             return self.camera.render(depth, top, color, self._floor, self._background, as_float=False)
@@ -492,3 +529,49 @@ class World:
         img *= 255.0
         img += self.rng.normal(0.0, self.config.camera_noise, img.shape)
         return np.clip(np.rint(img), 0, 255).astype(np.uint8)
+
+    def _paint_compiled(self, depth: np.ndarray, top: np.ndarray, color: np.ndarray) -> np.ndarray:
+        row_top, row_bottom = self.camera.rows(depth, top)
+        image = np.empty((self.camera.height, self.camera.width, 3), dtype=np.uint8)
+        self._kernels.paint(row_top, row_bottom, self.palette(color), image)
+        return image
+
+    def palette(self, color: np.ndarray) -> np.ndarray:
+        """(2 + 52, 3) uint8: the background, the floor, then each column's colour (52, 3)."""
+        return palette(self.backdrop, color)
+
+
+# The sensors' rays from the robots' poses (N, 3): one numpy expression for one world or a
+# batch of them (batch.py), so that a world reads the same numbers in either.
+_SENSOR_X = np.array([s.x for s in epuck.IR_SENSORS])
+_SENSOR_Y = np.array([s.y for s in epuck.IR_SENSORS])
+_SENSOR_HEADING = np.array([s.heading for s in epuck.IR_SENSORS])
+
+
+def ir_rays(poses: np.ndarray) -> np.ndarray:
+    """(4, N, 8): each IR sensor's ray origin x, y and direction x, y of robots at `poses`."""
+    x, y, th = poses[:, :1], poses[:, 1:2], poses[:, 2:]
+    c, s = np.cos(th), np.sin(th)
+    heading = th + _SENSOR_HEADING
+    return np.stack([x + c * _SENSOR_X - s * _SENSOR_Y, y + s * _SENSOR_X + c * _SENSOR_Y,
+                     np.cos(heading), np.sin(heading)])
+
+
+def camera_rays(poses: np.ndarray, camera_x: float, column_angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(N, 2) the cameras' origins and (N, 52) their columns' ray angles in the world."""
+    th = poses[:, 2:]
+    return poses[:, :2] + camera_x * np.hstack([np.cos(th), np.sin(th)]), th + column_angles
+
+
+def palette(backdrop: np.ndarray, color: np.ndarray) -> np.ndarray:
+    """(..., 2 + 52, 3) uint8: the backdrop (..., 2, 3: background, floor), then each
+    column's colour (..., 52, 3)."""
+    return to_uint8(np.concatenate([backdrop, color], axis=-2))
+
+
+def shade(dist: np.ndarray, height: np.ndarray, color: np.ndarray, cos_angles: np.ndarray):
+    """Each camera column's depth (..., 52) along the optical axis (at least CAMERA_NEAR),
+    the height (..., 52) and colour (..., 52, 3) of what it sees, a little darker with
+    distance so that faces read as solid objects; of any leading shape (a batch of worlds)."""
+    depth = np.maximum(dist * cos_angles, epuck.CAMERA_NEAR)
+    return depth, height, color * (1.0 - 0.3 * np.minimum(dist / 1.5, 1.0))[..., None]

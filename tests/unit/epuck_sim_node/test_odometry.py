@@ -58,3 +58,22 @@ def test_the_six_by_six_matrices_put_x_y_yaw_and_v_omega_where_ros_reads_them():
     assert np.allclose(m, m.T) and np.all(np.linalg.eigvalsh(m) > 0)
     t = np.array(odometry.twist_covariance_6x6(4.0, 5.0, 0.5)).reshape(6, 6)
     assert t[0, 0] == 4.0 and t[5, 5] == 5.0 and t[0, 5] == 0.5 and np.all(np.linalg.eigvalsh(t) > 0)
+
+
+def test_propagate_is_the_jacobians_product():
+    """P's six entries after a frame are F P F^T + G Q G^T of the matrices (numpy as oracle)."""
+    from epuck_sim_node.odometry import B, as_matrix, propagate
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        A = rng.normal(size=(3, 3)) * 1e-3
+        P = A @ A.T
+        yaw, dl, dr, k = rng.uniform(-3, 3), rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), 1e-6
+        ds, dth = (dr + dl) / 2, (dr - dl) / B
+        m = yaw + dth / 2
+        c, s = np.cos(m), np.sin(m)
+        F = np.array([[1.0, 0.0, -ds * s], [0.0, 1.0, ds * c], [0.0, 0.0, 1.0]])
+        h = ds / (2 * B)
+        G = np.array([[c / 2 - h * s, c / 2 + h * s], [s / 2 + h * c, s / 2 - h * c], [1 / B, -1 / B]])
+        expected = F @ P @ F.T + G @ np.diag([k * abs(dr), k * abs(dl)]) @ G.T
+        six = (P[0, 0], P[0, 1], P[0, 2], P[1, 1], P[1, 2], P[2, 2])
+        assert np.allclose(as_matrix(propagate(six, yaw, dl, dr, k)), expected, rtol=1e-12, atol=1e-20)

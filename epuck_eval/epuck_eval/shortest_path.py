@@ -57,8 +57,7 @@ class _Grid:
     def __init__(self, world, robot: int = 0, resolution: float = RESOLUTION) -> None:
         from scipy.sparse import coo_matrix
 
-
-
+        self._nearest: dict[tuple[int, int], tuple[int, int]] = {}     # nearest_free's answers
         c = self.config = world.config
         r = world.robots[robot]
         self.resolution = resolution
@@ -106,9 +105,12 @@ class _Grid:
         at this resolution)."""
         if self.free[i, j]:
             return i, j
-        fi, fj = np.nonzero(self.free)
-        k = int(np.argmin((fi - i) ** 2 + (fj - j) ** 2))
-        return int(fi[k]), int(fj[k])
+        near = self._nearest.get((i, j))
+        if near is None:                 # once per cell: a robot by a wall asks every frame
+            fi, fj = np.nonzero(self.free)
+            k = int(np.argmin((fi - i) ** 2 + (fj - j) ** 2))
+            near = self._nearest[i, j] = int(fi[k]), int(fj[k])
+        return near
 
 
 def shortest_path_length(world, robot: int = 0, resolution: float = RESOLUTION) -> float:

@@ -22,8 +22,8 @@ or `worlds` (files, folders, globs); `reset` picks one with the environment's ge
 `options={"world": k}` picks world k.  `reset(seed=...)` is deterministic: the world and the
 sensor noise follow from the seed.  `engine`: the simulator's sensors, "compiled" (numba,
 the default) or "reference" (pymunk's and numpy's rays), the same episodes either way.
-Vectorised over processes with
-`gymnasium.make_vec("EpuckSeek-v0", num_envs=N, vectorization_mode="async")`.
+Batched: `gymnasium.make_vec("EpuckSeek-v0", num_envs=N)` steps N worlds in one call
+(vector_env.py); `vectorization_mode="async"` runs N copies in processes instead.
 """
 from __future__ import annotations
 
@@ -90,6 +90,18 @@ class EpuckSeekEnv(gym.Env):
 
     # ---- gymnasium API ---------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        self.start(seed=seed, options=options)
+        return self.started(self.sim.frame())
+
+    def step(self, action):
+        self.act(action)
+        self.sim.step()
+        return self.stepped(self.sim.frame())
+
+    # ---- the two halves of reset and step, around the sensors (vector_env.py reads them
+    # for many worlds at once) --------------------------------------------------------------
+    def start(self, *, seed: int | None = None, options: dict | None = None) -> None:
+        """reset's first half: the world chosen and built (no sensor read yet)."""
         super().reset(seed=seed)
         k = int((options or {}).get("world", self.np_random.integers(self.world_count)))
         cfg = self.worlds.config(k)
@@ -104,17 +116,28 @@ class EpuckSeekEnv(gym.Env):
         self.world_label = self.worlds.label(k)
         self.steps, self.collisions = 0, 0
         self._d = self._distance_now()
-        self._frame = self.sim.frame()
-        return self._observe(), self._info()
 
-    def step(self, action):
+    def started(self, frame):
+        """reset's second half: the first frame's observation and info."""
+        self._frame = frame
+        return self.observe(), self._info()
+
+    def act(self, action) -> None:
+        """step's first half: the wheels commanded (the world steps next)."""
         a = np.clip(np.asarray(action, dtype=float).reshape(2), -epuck.MAX_WHEEL_SPEED, epuck.MAX_WHEEL_SPEED)
-        self.sim.command(*epuck.twist_from_wheels(float(a[0]), float(a[1])))
-        self.sim.step()
+        self.act_clipped(float(a[0]), float(a[1]))
+
+    def act_clipped(self, left: float, right: float) -> None:
+        """act, the wheel speeds already within the action space."""
+        self.sim.command(*epuck.twist_from_wheels(left, right))
+
+    def stepped(self, frame, observe: bool = True):
+        """step's second half: the reward, the episode's end and (with `observe`) the
+        observation of the new frame."""
         self.steps += 1
-        self._frame = self.sim.frame()
+        self._frame = frame
         r = self.reward_config
-        d = self._distance_now()
+        d = self._distance_now(frame.target_reached)
         reward = -r.step
         if np.isfinite(d) and np.isfinite(self._d):
             reward += r.progress * (self._d - d)
@@ -122,11 +145,11 @@ class EpuckSeekEnv(gym.Env):
         collisions = self.sim.world.robots[0].collisions
         reward -= r.collision * (collisions - self.collisions)
         self.collisions = collisions
-        terminated = bool(self._frame.target_reached)
+        terminated = bool(frame.target_reached)
         if terminated:
             reward += r.reach
         truncated = not terminated and self.steps >= self.budget_steps
-        return self._observe(), float(reward), terminated, truncated, self._info()
+        return self.observe() if observe else None, float(reward), terminated, truncated, self._info()
 
     def render(self):
         if self.render_mode == "rgb_array" and self.sim is not None:
@@ -134,11 +157,13 @@ class EpuckSeekEnv(gym.Env):
         return None
 
     # ---- helpers ---------------------------------------------------------------------
-    def _distance_now(self) -> float:
+    def _distance_now(self, reached: bool | None = None) -> float:
+        if reached if reached is not None else self.sim.world.target_reached(0):
+            return 0.0
         x, y, _ = self.sim.world.robots[0].pose
-        return 0.0 if self.sim.world.target_reached(0) else self.distance(x, y)
+        return self.distance(x, y)
 
-    def _observe(self):
+    def observe(self):
         f = self._frame
         ranges = np.asarray(f.ir.range, dtype=np.float32)
         if self.observation == "report":

@@ -45,29 +45,31 @@ class Batch:
                 raise ValueError("a batch casts with the compiled engine: a world of engine 'reference' given")
 
     def _pack(self, worlds: Sequence[World]) -> tuple:
-        """Every world's edges and grid end to end with their offsets, re-packed only when a
-        world's grid has changed (a new world, a pushed block)."""
+        """Every world's static edges and grid end to end with their offsets (packed again
+        when the worlds change), then the moving shapes' edges (every call)."""
         parts = [w.edges() for w in worlds]
-        keys = [id(grid) for _, grid in parts]
-        if keys != self._keys:
-            packed = []
-            for field in range(3):
-                arrays = [edges[field] for edges, _ in parts]
-                packed.append(np.concatenate(arrays))
-            packed.append(_ends([edges[0] for edges, _ in parts]))
-            packed += [np.stack([grid[0] for _, grid in parts]), np.stack([grid[1] for _, grid in parts])]
+        key = [id(static) for static, _ in parts]
+        if key != self._keys:
+            statics = [static for static, _ in parts]
+            packed = [np.concatenate([s.edges[f] for s in statics]) for f in range(3)]
+            packed.append(_ends([s.edges[0] for s in statics]))
+            packed += [np.stack([s.grid[0] for s in statics]), np.stack([s.grid[1] for s in statics])]
             for field in range(2, 7):
-                arrays = [grid[field] for _, grid in parts]
+                arrays = [s.grid[field] for s in statics]
                 packed += [np.concatenate(arrays), _ends(arrays)]
-            self._packed, self._keys = tuple(packed), keys
-        return self._packed
+            packed += [np.concatenate([s.ids for s in statics]), _ends([s.ids for s in statics])]
+            self._packed, self._keys = tuple(packed), key
+            self._moving_ids = (np.concatenate([m.ids for _, m in parts]), _ends([m.ids for _, m in parts]))
+        moving = [m.edges() for _, m in parts]
+        edges = tuple(np.concatenate([m[f] for m in moving]) for f in range(3))
+        return self._packed + edges + (_ends([m[0] for m in moving]),) + self._moving_ids
 
-    def _cast(self, worlds, ox, oy, rx, ry, length: np.ndarray, ir: bool):
+    def _cast(self, worlds, packed, ox, oy, rx, ry, length: np.ndarray, ir: bool):
         """(N, n) first hits and shapes of (N, n) rays, world k's against world k."""
         n_worlds, n = rx.shape
         dist, who = np.empty(n_worlds * n), np.empty(n_worlds * n, dtype=np.int64)
         flat = [np.ascontiguousarray(a).reshape(-1) for a in (ox, oy, rx, ry)]
-        compiled.grid_hits_many(n, *flat, length, ir, dist, who, *self._pack(worlds))
+        compiled.grid_hits_many(n, *flat, length, ir, dist, who, *packed)
         dist, who = dist.reshape(n_worlds, n), who.reshape(n_worlds, n)
         for k, w in enumerate(worlds):
             if len(w.robots) > 1:
@@ -93,14 +95,15 @@ class Batch:
         poses = np.array([w.robots[0].pose for w in worlds])                   # (N, 3)
         heights, colors, start, backdrop = self._tables(worlds)
         rays = ir_rays(poses)                                                   # (4, N, 8)
-        dist, who = self._cast(worlds, *rays, np.full(len(worlds), epuck.IR_MAX_RANGE), ir=True)
+        packed = self._pack(worlds)
+        dist, who = self._cast(worlds, packed, *rays, np.full(len(worlds), epuck.IR_MAX_RANGE), ir=True)
         red = np.where(who >= 0, colors[(start + who) % len(colors), 0], 1.0)
         readings = _readings(worlds, dist, red)
         origin, angles = camera_rays(poses, self.camera.x, worlds[0].column_angles)
         n = angles.shape[1]
         ox, oy = np.repeat(origin[:, :1], n, axis=1), np.repeat(origin[:, 1:], n, axis=1)
         reach = np.array([w.camera_reach for w in worlds])
-        dist, owner = self._cast(worlds, ox, oy, np.cos(angles), np.sin(angles), reach, ir=False)
+        dist, owner = self._cast(worlds, packed, ox, oy, np.cos(angles), np.sin(angles), reach, ir=False)
         # owner -1 (nothing hit) takes a neighbour's entry, unused as alone (the depth is inf)
         at = (start + owner) % len(heights)
         depth, top, color = shade(dist, heights[at], colors[at], worlds[0].cos_angles)

@@ -14,8 +14,9 @@ face whose plane the ray starts behind is not hit; the camera's rays take every 
 raycast.py does.  Discs (other robots): a ray
 o + t r meets a disc (c, R) at t = b - sqrt(b^2 - |o - c|^2 + R^2), b = r . (c - o).
 
-The world casts through a uniform grid over the edges (grid_hits, below: each ray looks
-only at the cells it crosses), with first_hits over every edge as its oracle.
+The world casts through a uniform grid over its static shapes' edges (grid_hits, below:
+each ray looks only at the cells it crosses) and casts the shapes that can move (pushed
+blocks) edge by edge (merge_moving), with first_hits over every edge as the oracle.
 
 The directions (cos, sin of each ray's angle) come from the caller, computed by numpy as
 the reference computes them, so both engines start from the same numbers; the camera's
@@ -233,6 +234,31 @@ def grid_hits(ox: np.ndarray, oy: np.ndarray, rx: np.ndarray, ry: np.ndarray, le
             dist[i], who[i] = best, owner[edge]
 
 
+# ---- shapes that move: the grid holds the static shapes, moving ones are cast one by one --
+# A pushed block would have the grid rebuilt every step; instead the grid covers the static
+# shapes only and a world's few movable blocks are cast edge by edge.  Both halves give their
+# first hit as (t, shape) with the lowest shape on a tie (the all-edges oracle's order, the
+# edges in shape order), so the first hit over all shapes is the smaller pair of the two.
+
+@njit(cache=True, error_model="numpy")
+def merge_moving(ox: np.ndarray, oy: np.ndarray, rx: np.ndarray, ry: np.ndarray, length: float,
+                 as_pymunk: bool, dist: np.ndarray, who: np.ndarray, static_ids: np.ndarray, p: np.ndarray,
+                 e: np.ndarray, owner: np.ndarray, moving_ids: np.ndarray) -> None:
+    """The static half's hits `who` (indices into static_ids) mapped to the world's shapes,
+    then the moving shapes' edges p + u e (owner: indices into moving_ids) taken in."""
+    t2, w2 = np.empty(1), np.empty(1, dtype=np.int64)
+    for i in range(rx.shape[0]):
+        if who[i] >= 0:
+            who[i] = static_ids[who[i]]
+        if p.shape[0] == 0:
+            continue
+        first_hits(ox[i:i + 1], oy[i:i + 1], rx[i:i + 1], ry[i:i + 1], length, p, e, owner, as_pymunk, t2, w2)
+        if w2[0] >= 0:
+            shape = moving_ids[w2[0]]
+            if t2[0] < dist[i] or (t2[0] == dist[i] and (who[i] < 0 or shape < who[i])):
+                dist[i], who[i] = t2[0], shape
+
+
 # ---- many worlds in one call ------------------------------------------------------------
 # batch.py packs every world's edges and grid end to end (each array with its offsets
 # (N + 1,)); world k's rays are k * n:(k + 1) * n.  Each world is cast exactly as alone.
@@ -243,8 +269,10 @@ def grid_hits_many(n: int, ox: np.ndarray, oy: np.ndarray, rx: np.ndarray, ry: n
                    owner: np.ndarray, edge_off: np.ndarray, corner: np.ndarray, size: np.ndarray,
                    edge_start: np.ndarray, edge_start_off: np.ndarray, edges: np.ndarray, edges_off: np.ndarray,
                    shape_start: np.ndarray, shape_start_off: np.ndarray, shapes: np.ndarray,
-                   shapes_off: np.ndarray, first: np.ndarray, first_off: np.ndarray) -> None:
-    """grid_hits for world k's n rays against world k's edges and grid, every k."""
+                   shapes_off: np.ndarray, first: np.ndarray, first_off: np.ndarray, static_ids: np.ndarray,
+                   static_off: np.ndarray, mp: np.ndarray, me: np.ndarray, mowner: np.ndarray, moving_off: np.ndarray,
+                   moving_ids: np.ndarray, moving_ids_off: np.ndarray) -> None:
+    """grid_hits, then merge_moving, for world k's n rays against world k's shapes, every k."""
     for k in range(corner.shape[0]):
         a, b = k * n, (k + 1) * n
         e0, e1 = edge_off[k], edge_off[k + 1]
@@ -252,6 +280,10 @@ def grid_hits_many(n: int, ox: np.ndarray, oy: np.ndarray, rx: np.ndarray, ry: n
                   dist[a:b], who[a:b], corner[k], size[k], edge_start[edge_start_off[k]:edge_start_off[k + 1]],
                   edges[edges_off[k]:edges_off[k + 1]], shape_start[shape_start_off[k]:shape_start_off[k + 1]],
                   shapes[shapes_off[k]:shapes_off[k + 1]], first[first_off[k]:first_off[k + 1]])
+        m0, m1 = moving_off[k], moving_off[k + 1]
+        merge_moving(ox[a:b], oy[a:b], rx[a:b], ry[a:b], length[k], as_pymunk, dist[a:b], who[a:b],
+                     static_ids[static_off[k]:static_off[k + 1]], mp[m0:m1], me[m0:m1], mowner[m0:m1],
+                     moving_ids[moving_ids_off[k]:moving_ids_off[k + 1]])
 
 
 @njit(cache=True)

@@ -54,9 +54,14 @@ class Simulation:
 
     def frame(self, robot: int = 0) -> Frame:
         w = self.world
+        return self.frame_of(w.read_ir(robot), w.camera_image(robot), robot)
+
+    def frame_of(self, ir: IrReading, image: np.ndarray, robot: int = 0) -> Frame:
+        """The frame of sensors read elsewhere (a batch of worlds, batch.py)."""
+        w = self.world
         distance = w.target_distance(robot)
-        return Frame(w.time_ns, w.read_ir(robot), w.camera_image(robot), distance,
-                     distance <= w.config.reach_distance, w.robots[robot].odometry_pose())
+        return Frame(w.time_ns, ir, image, distance, distance <= w.config.reach_distance,
+                     w.robots[robot].odometry_pose())
 
     def frames(self) -> list[Frame]:
         """Every robot's frame, in robot order (the noise drawn in that order)."""

@@ -274,10 +274,11 @@ class World:
         self._colors = np.array([self.surfaces[p].color for p in polys] + [r.spec.color for r in self.robots])
         for kind in (WALL, BLOCK, TARGET, ROBOT):
             self.space.on_collision(ROBOT, kind, begin=self._on_begin, separate=self._on_separate)
-        self._kernels, self._grid, self._grid_step = None, None, -1
+        self._kernels = None
         if settings.engine == "compiled":
             from epuck_sim_node import compiled     # heavy: numba
             self._kernels = compiled
+            self._static, self._moving = _split_static(polys)
 
     # The first robot's state, as a one-robot world has it.
     body = property(lambda self: self.robots[0].body)
@@ -447,20 +448,22 @@ class World:
         """(n,) the red component of the shapes `who` the IR rays hit (1 where none)."""
         return np.where(who >= 0, self._colors[who, 0], 1.0)
 
-    def edges(self):
-        """The polygons' edges (p, e, owner) and their grid (compiled.build_grid), re-read
-        once a step when a shape can move."""
-        if self._grid is None or (self._caster.moving and self._grid_step != self.steps):
-            self._caster.refresh()
-            self._grid, self._grid_step = self._kernels.build_grid(*self._caster.edges()), self.steps
-        return self._caster.edges(), self._grid
+    def edges(self) -> "ShapeEdges":
+        """What compiled.py casts against: the static polygons' edges and grid, the moving
+        ones' edges (re-read once a step)."""
+        moving = self._moving
+        if moving.caster is not None and moving.step != self.steps:
+            moving.caster.refresh()
+            moving.step = self.steps
+        return self._static, moving
 
     def _cast_compiled(self, ox, oy, rx, ry, length: float, me: int, ir: bool):
         """(n,) first hits and (n,) their shapes (robots after the polygons) of rays i from
         (ox[i], oy[i]) along (rx[i], ry[i]): the polygons, then the other robots' discs."""
-        edges, grid = self.edges()
+        static, moving = self.edges()
         dist, who = np.empty(len(rx)), np.empty(len(rx), dtype=np.int64)
-        self._kernels.grid_hits(ox, oy, rx, ry, length, *edges, ir, dist, who, *grid)
+        self._kernels.grid_hits(ox, oy, rx, ry, length, *static.edges, ir, dist, who, *static.grid)
+        self._kernels.merge_moving(ox, oy, rx, ry, length, ir, dist, who, static.ids, *moving.edges(), moving.ids)
         self.other_robot_hits(ox, oy, rx, ry, length, me, ir, dist, who)
         return dist, who
 
@@ -539,6 +542,40 @@ class World:
     def palette(self, color: np.ndarray) -> np.ndarray:
         """(2 + 52, 3) uint8: the background, the floor, then each column's colour (52, 3)."""
         return palette(self.backdrop, color)
+
+
+@dataclass(frozen=True)
+class StaticEdges:
+    """The static polygons' edges (p, e, owner: indices into ids), their grid, and `ids`
+    (S,) their indices among the world's shapes."""
+    edges: tuple
+    grid: tuple
+    ids: np.ndarray
+
+
+@dataclass
+class MovingEdges:
+    """The polygons that can move (pushed blocks): their caster (None: none move), `ids`
+    their indices among the world's shapes, the step their edges were last read."""
+    caster: PolygonCaster | None
+    ids: np.ndarray
+    step: int = -1
+
+    def edges(self) -> tuple:
+        return self.caster.edges() if self.caster is not None else _NO_EDGES
+
+
+_NO_EDGES = (np.empty((0, 2)), np.empty((0, 2)), np.empty(0, dtype=np.int64))
+
+
+def _split_static(polys: list[pymunk.Poly]) -> tuple[StaticEdges, MovingEdges]:
+    from epuck_sim_node import compiled
+    fixed = [k for k, p in enumerate(polys) if p.body.body_type == pymunk.Body.STATIC]
+    moving = [k for k, p in enumerate(polys) if p.body.body_type != pymunk.Body.STATIC]
+    caster = PolygonCaster([polys[k] for k in fixed])
+    static = StaticEdges(caster.edges(), compiled.build_grid(*caster.edges()), np.array(fixed, dtype=np.int64))
+    return static, MovingEdges(PolygonCaster([polys[k] for k in moving]) if moving else None,
+                               np.array(moving, dtype=np.int64))
 
 
 # The sensors' rays from the robots' poses (N, 3): one numpy expression for one world or a

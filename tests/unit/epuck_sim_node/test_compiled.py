@@ -92,3 +92,35 @@ def test_the_grid_finds_the_hits_of_every_edge_ray_by_ray(blocks):
         compiled.grid_hits(ox, oy, rx, ry, length, p, e, owner, as_pymunk, *cells, *grid)
         assert np.array_equal(every[0], cells[0]) and np.array_equal(every[1], cells[1])
         assert np.isfinite(every[0]).sum() > n // 20                       # rays that hit something
+
+
+def test_moving_blocks_are_cast_beside_the_static_grid():
+    """Pushed blocks are cast edge by edge beside the static shapes' grid: the first hits are
+    those of every edge at once (the oracle), ray by ray, while the robot pushes them."""
+    from epuck_sim_node import compiled
+    from epuck_sim_node.world_config import parse_world
+    from safeio.yamlfile import parse_yaml
+    blocks = "\n".join(f"  - {{name: b{k}, pose: [{0.1 + 0.06 * k}, {0.02 * (k % 2)}, 0], size: [0.04, 0.04],"
+                       f" movable: {str(k % 2 == 0).lower()}}}" for k in range(6))
+    cfg = parse_world(parse_yaml(f"arena: {{width: 1.0, height: 1.0}}\nrobot: {{pose: [-0.05, 0, 0]}}\n"
+                                 f"blocks:\n{blocks}\n", "push.yml"))
+    world = World(cfg, 0, SimSettings(engine="compiled"))
+    assert world.edges()[1].caster is not None
+    rng = np.random.default_rng(1)
+    n = 400
+    for frame in range(30):
+        world.set_wheel_speeds(6.0, 6.0)
+        world.step()
+        world._caster.refresh()
+        p, e, owner = world._caster.edges()
+        ox, oy = (rng.uniform(-0.45, 0.45, n) for _ in range(2))
+        angle = rng.uniform(-np.pi, np.pi, n)
+        rx, ry = np.cos(angle), np.sin(angle)
+        for as_pymunk, length in ((True, 0.07), (False, 2.0)):
+            every = np.empty(n), np.empty(n, dtype=np.int64)
+            compiled.first_hits(ox, oy, rx, ry, length, p, e, owner, as_pymunk, *every)
+            dist, who = world._cast_compiled(ox, oy, rx, ry, length, 0, as_pymunk)
+            # one robot: its own disc is not cast, so the polygons are all there is
+            assert np.array_equal(every[0], dist) and np.array_equal(every[1], who), frame
+    moved = [b for b in world.config.blocks if b.movable]
+    assert any(abs(s.body.position.x - b.x) > 0.01 for s, b in zip(world.edges()[1].caster.shapes, moved))

@@ -291,3 +291,18 @@ def paint_many(row_top: np.ndarray, row_bottom: np.ndarray, palette: np.ndarray,
     """paint for each world k: rows (N, width), palette (N, 2 + width, 3), images (N, h, w, 3)."""
     for k in range(images.shape[0]):
         paint(row_top[k], row_bottom[k], palette[k], images[k])
+
+
+@njit(cache=True, error_model="numpy")
+def discs_many(n: int, ox: np.ndarray, oy: np.ndarray, rx: np.ndarray, ry: np.ndarray, length: np.ndarray,
+               as_pymunk: bool, dist: np.ndarray, who: np.ndarray, cx: np.ndarray, cy: np.ndarray,
+               radius: float, disc_off: np.ndarray, base: np.ndarray, me: np.ndarray) -> None:
+    """disc_hits for entry k's n rays and the discs disc_off[k]:disc_off[k + 1] of its world
+    (robot j of it shape base[k] + j), robot me[k]'s own disc left out."""
+    for k in range(base.shape[0]):
+        a, b = k * n, (k + 1) * n
+        for j in range(disc_off[k + 1] - disc_off[k]):
+            if j != me[k]:
+                c = disc_off[k] + j
+                disc_hits(ox[a:b], oy[a:b], rx[a:b], ry[a:b], length[k], cx[c], cy[c], radius, base[k] + j,
+                          as_pymunk, dist[a:b], who[a:b])

@@ -39,6 +39,7 @@ class Simulation:
         self.config, self.settings = config, settings
         self.stepper_config = stepper
         self.stepper: Steppers | None = None
+        self._batch = None
         self.reset(seed)
 
     def reset(self, seed: int, config: WorldConfig | None = None) -> None:
@@ -64,8 +65,16 @@ class Simulation:
                      w.robots[robot].odometry_pose())
 
     def frames(self) -> list[Frame]:
-        """Every robot's frame, in robot order (the noise drawn in that order)."""
-        return [self.frame(i) for i in range(len(self.world.robots))]
+        """Every robot's frame, in robot order (the noise drawn in that order); on the compiled
+        engine every robot's sensors in one batch (batch.py), the same frames."""
+        w, n = self.world, len(self.world.robots)
+        if n == 1 or not w.compiled:
+            return [self.frame(i) for i in range(n)]
+        if self._batch is None:
+            from epuck_sim_node.batch import Batch
+            self._batch = Batch()
+        readings, images = self._batch.sense([w] * n, range(n))
+        return [self.frame_of(readings[i], images[i], i) for i in range(n)]
 
     def command(self, v: float, omega: float, stamp_ns: int | None = None, robot: int = 0) -> bool:
         """Take a robot's velocity command (m/s, rad/s); True when it completes the frame

@@ -518,9 +518,13 @@ class World:
                 dist, owner = self._other_robots(robot, origin, angles, dist, owner)
         return self.camera_from_hits(dist, owner)
 
-    def camera_from_hits(self, dist: np.ndarray, owner: np.ndarray) -> np.ndarray:
-        """The image of camera rays that hit shapes `owner` (52,) at `dist` (52,) (one draw
-        of the camera's noise, if it has any)."""
+    def camera_noise_draw(self) -> np.ndarray:
+        """One draw of the camera's noise (39, 52, 3), 0..255 units."""
+        return self.rng.normal(0.0, self.config.camera_noise, (self.camera.height, self.camera.width, 3))
+
+    def camera_from_hits(self, dist: np.ndarray, owner: np.ndarray, noise: np.ndarray | None = None) -> np.ndarray:
+        """The image of camera rays that hit shapes `owner` (52,) at `dist` (52,) (with its
+        noise: `noise`, or one draw of it)."""
         # Where nothing was hit (owner -1, dist inf) top and color are whatever index -1
         # gives: the image does not use them there (depth is inf).
         depth, top, color = shade(dist, self._heights[owner], self._colors[owner], self._cos_angles)
@@ -530,7 +534,7 @@ class World:
             return self.camera.render(depth, top, color, self._floor, self._background, as_float=False)
         img = self.camera.render(depth, top, color, self._floor, self._background)
         img *= 255.0
-        img += self.rng.normal(0.0, self.config.camera_noise, img.shape)
+        img += self.camera_noise_draw() if noise is None else noise
         return np.clip(np.rint(img), 0, 255).astype(np.uint8)
 
     def _paint_compiled(self, depth: np.ndarray, top: np.ndarray, color: np.ndarray) -> np.ndarray:

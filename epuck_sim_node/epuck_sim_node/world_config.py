@@ -129,7 +129,7 @@ class WorldConfig:
 
 
 # Robots in one world: each has a collision category bit of its own (pymunk has 32).
-MAX_ROBOTS = 16
+MAX_ROBOTS = 32
 ROBOT_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 # Colours that seek_node can seek by name: targets of generated robots, in this order.
 ROBOT_TARGETS = ("green", "red", "blue", "yellow", "cyan", "magenta")

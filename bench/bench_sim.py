@@ -13,10 +13,16 @@ Real-time factor = sim time / wall time.  And the two engines of the sensors sid
                         (reference, compiled, reference, ...), every round kept
   blocks                a frame's cost (world step, IR, camera) on the compiled engine
                         against the number of blocks, at the default world's density
+  robots                a frame's cost (every robot's sensors, its command, the step) of
+                        one 3 m world against the number of robots in it
+  batched               EpuckSeek-v0's steps per second: N = 64 worlds batched
+                        (gymnasium.make_vec) against the single env on the reference
+                        engine, one process (one core) each, 5 rounds in turns
 Run with `make bench`.
 """
 from __future__ import annotations
 
+import math
 import tempfile
 import time
 from pathlib import Path
@@ -26,6 +32,8 @@ from epuck_common.ros_env import keep_dds_local, private_domain
 keep_dds_local(private_domain())
 
 import statistics  # noqa: E402
+
+import numpy as np  # noqa: E402
 
 from epuck_common import epuck  # noqa: E402
 from epuck_eval import controllers  # noqa: E402
@@ -109,19 +117,89 @@ def frame_us_by_blocks(counts=(4, 16, 64, 200, 500), steps: int = 300, engine: s
     return out
 
 
+ROBOT_COLORS = ("green", "red", "blue", "yellow", "cyan", "magenta")
+
+
+def robots_world(n: int, side: float = 3.0):
+    """n robots on a grid in a side x side arena, each seeking one of six coloured blocks."""
+    cols = math.ceil(n ** 0.5)
+    gap = side / (cols + 1)
+    robots = "\n".join(f"  - {{name: r{k}, pose: [{-side / 2 + gap * (1 + k % cols):.3f}, "
+                       f"{-side / 2 + gap * (1 + k // cols):.3f}, {0.3 * k:.2f}], target: t{k % 6}}}" for k in range(n))
+    blocks = "\n".join(f"  - {{name: t{j}, pose: [{-1.2 + 0.48 * j:.2f}, {side / 2 - 0.1}, 0], size: [0.05, 0.05], "
+                       f"color: {c}}}" for j, c in enumerate(ROBOT_COLORS))
+    text = f"arena: {{width: {side}, height: {side}}}\nblocks:\n{blocks}\nrobots:\n{robots}\n"
+    return parse_world(parse_yaml(text, f"robots-{n}.yml"))
+
+
+def frame_us_by_robots(counts=(1, 4, 8, 16, 32), steps: int = 100) -> dict:
+    """us per frame of a world with n robots: every robot's frame, its command, the step."""
+    out = {}
+    for n in counts:
+        sim = Simulation(robots_world(n), 0)
+        for rep in range(steps + 1):
+            if rep == 1:
+                t0 = time.perf_counter()
+            sim.frames()
+            for i in range(n):
+                sim.command(0.1, 0.5, robot=i)
+            sim.step()
+        out[str(n)] = round((time.perf_counter() - t0) / steps * 1e6, 1)
+    return out
+
+
+def env_steps_per_s(env, steps: int, n: int = 1) -> float:
+    """Environment steps a second (n worlds a call) over `steps` calls of random actions."""
+    rng = np.random.default_rng(0)
+    env.reset(seed=0)
+    shape = (n, 2) if n > 1 else (2,)
+    actions = rng.uniform(-epuck.MAX_WHEEL_SPEED, epuck.MAX_WHEEL_SPEED, (steps,) + shape).astype(np.float32)
+    t0 = time.perf_counter()
+    for a in actions:
+        env.step(a)
+    return steps * n / (time.perf_counter() - t0)
+
+
+def batched(n: int = 64, rounds: int = 5) -> dict:
+    import gymnasium as gym
+    import epuck_gym  # noqa: F401  (registers EpuckSeek-v0)
+    single = gym.make("EpuckSeek-v0", engine="reference")
+    vector = gym.make_vec("EpuckSeek-v0", num_envs=n)
+    env_steps_per_s(single, 20), env_steps_per_s(vector, 3, n)              # loaded and warm
+    ref, bat = [], []
+    for _ in range(rounds):
+        ref.append(env_steps_per_s(single, 1000))
+        bat.append(env_steps_per_s(vector, 1000 // n + 1, n))
+    ratios = [b / r for b, r in zip(bat, ref)]
+    return {"n": n, "steps_per_s_per_core": round(statistics.median(bat)),
+            "reference_steps_per_s": round(statistics.median(ref)),
+            "ratio_to_reference": round(statistics.median(ratios), 3),
+            "rounds": {"batched": [round(x) for x in bat], "reference": [round(x) for x in ref]}}
+
+
 def engines() -> dict:
     per_round = rounds_us({e: fast_path_loop(e) for e in ENGINES})
     ref, com = (statistics.median(per_round[e]) for e in ENGINES)
-    blocks, blocks_reference = frame_us_by_blocks(), frame_us_by_blocks(engine="reference")
+    blocks = frame_us_by_blocks((4, 16, 64, 200, 500, 1000))
+    blocks_reference = frame_us_by_blocks(engine="reference")
+    robots, vector = frame_us_by_robots(), batched()
     print(f"fast path, one frame: reference {ref:.0f} us, compiled {com:.0f} us ({ref / com:.2f}x; medians of "
           f"5 rounds in turns)")
     print("frame (step, IR, camera) by blocks, compiled: " + ", ".join(f"{n}: {us:.0f} us" for n, us in blocks.items())
           + f" (200 / 16: {blocks['200'] / blocks['16']:.2f}x); reference: "
           + ", ".join(f"{n}: {us:.0f} us" for n, us in blocks_reference.items()))
+    print("frame (every robot's sensors and command, the step) by robots: "
+          + ", ".join(f"{n}: {us:.0f} us ({epuck.CONTROL_PERIOD * 1e6 / us:.0f}x real time)" for n, us in robots.items()))
+    print(f"EpuckSeek-v0: batched N = {vector['n']}: {vector['steps_per_s_per_core']} steps/s on one core, reference "
+          f"single env {vector['reference_steps_per_s']} steps/s ({vector['ratio_to_reference']:.2f}x; median of 5 "
+          f"rounds in turns)")
     return {"fast_path": {"reference_frame_us": round(ref, 1), "compiled_frame_us": round(com, 1),
                           "speedup": round(ref / com, 3), "rounds_us": per_round},
             "blocks": blocks, "blocks_reference": blocks_reference,
-            "blocks_200_to_16": round(blocks["200"] / blocks["16"], 3)}
+            "blocks_200_to_16": round(blocks["200"] / blocks["16"], 3),
+            "robots": {n: {"frame_us": us, "real_time_factor": round(epuck.CONTROL_PERIOD * 1e6 / us, 1)}
+                       for n, us in robots.items()},
+            "batched": vector}
 
 
 def node_loop(steps):

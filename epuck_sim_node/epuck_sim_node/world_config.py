@@ -151,7 +151,7 @@ def default_world_path() -> Path:
 
 # Bounds of a world file, each refused with one line naming the field.
 MAX_ARENA_SIDE = 20.0          # m
-MAX_BLOCKS = 500               # listed plus random.blocks
+MAX_BLOCKS = 1000              # listed plus random.blocks
 MAX_WALLS = 500
 MAX_OBJECT_HEIGHT = 10.0       # m, blocks and walls
 MAX_MASS = 1000.0              # kg

@@ -137,3 +137,15 @@ def test_evaluate_with_two_robots_reports_each_robot(tmp_path, capsys):
     assert [e["robot"] for e in report["results"]] == ["epuck1", "epuck2", "epuck1", "epuck2"]
     assert 0.0 <= report["success_rate"] <= 1.0 and "epuck2" in capsys.readouterr().out
     assert evaluate.main(["--robots", "9"]) == 2
+
+
+def test_a_world_takes_32_robots_and_refuses_33():
+    """pymunk has 32 collision category bits: one a robot, so 32 robots and no more."""
+    def text(n):
+        robots = "\n".join(f"  - {{name: r{k}, pose: [{-1.4 + 0.4 * (k % 8)}, {-1.4 + 0.4 * (k // 8)}, 0]}}"
+                           for k in range(n))
+        return f"arena: {{width: 3.6, height: 3.6}}\nrobots:\n{robots}\n"
+    world = World(parse_world(parse_yaml(text(32), "32.yml")), 0)
+    assert len(world.robots) == 32 and world.robots[31].category == 1 << 31
+    with pytest.raises(InputError, match=r"33.yml:2: robots: at most 32 entries, got 33"):
+        parse_world(parse_yaml(text(33), "33.yml"))

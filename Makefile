@@ -7,7 +7,7 @@ PY     := $(VENV)/bin/python
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_DOMAIN_ID ?= 42
 
-.PHONY: help viewer demo networks evaluate evolve test test-fast colcon-check bench docs multihost clean
+.PHONY: help viewer demo networks evaluate evolve learn test test-fast colcon-check bench docs multihost clean
 
 help:
 	@echo "make demo      run the robot in the default world until it reaches the green block (out/demo/)"
@@ -17,6 +17,7 @@ help:
 	@echo "make networks  train and test the shipped networks from the report's cases (out/networks/)"
 	@echo "make evaluate  the controller, its ablations and the Braitenberg baseline on 9 world families (out/evaluate/)"
 	@echo "make evolve    evolve the avoidance and seek networks in the simulator, compare them with the report's (out/evolve/)"
+	@echo "make learn     learn the controller from the world: DAgger on a map-reading expert, ann_core's backprop (out/learn/)"
 	@echo "make bench     the benchmarks (out/bench/*.json)"
 	@echo "make docs      redraw the README's pictures from the current code (docs/*.png)"
 	@echo "make viewer    install the live view's app (npm) and Chromium; python -m epuck_viz.viewer serves it"
@@ -71,6 +72,12 @@ evaluate: $(VENV)/.installed
 # EVOLVE_ARGS='--backend ray' runs the episodes on a local Ray (127.0.0.1).
 evolve: $(VENV)/.installed
 	MPLBACKEND=Agg $(PY) -m epuck_gym.evolve out/evolve $(EVOLVE_ARGS)
+
+# The learned controller: DAgger with the map-reading expert (epuck_eval/expert.py), the
+# three networks trained by ann_core; LEARN_ARGS='--ship' copies the best into
+# ann_core/networks/learned/, '--resume' goes on after the last iteration done.
+learn: $(VENV)/.installed
+	MPLBACKEND=Agg $(PY) -m epuck_gym.learn out/learn $(LEARN_ARGS)
 
 # The quick tier first (tests/unit: no ROS, no processes; its conftest refuses both), then
 # the tests that run nodes in this process (tests/ros) and those that start processes

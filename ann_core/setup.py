@@ -6,7 +6,7 @@ setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test']),
-    package_data={'ann_core': ['defaults.yml', 'scripts/*.yml', 'cases/*.yml', 'networks/*.yml', 'networks/evolved/*.yml', 'networks/evolved/*.json']},
+    package_data={'ann_core': ['defaults.yml', 'scripts/*.yml', 'cases/*.yml', 'networks/*.yml', 'networks/evolved/*.yml', 'networks/evolved/*.json', 'networks/learned/*.yml', 'networks/learned/*.json', 'networks/learned/*.png']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/ann_core']),
         ('share/ann_core', ['package.xml']),

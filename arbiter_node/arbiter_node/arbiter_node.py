@@ -31,6 +31,7 @@ from epuck_common.conversions import stamp_ns
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
 from epuck_common.wire import WireMessage
+from epuck_control import learned
 from epuck_control.arbiter import Arbiter, ArbiterConfig, replaced
 from epuck_control.fusion import MAX_SEEK_WEIGHT, Fusion
 from epuck_control.reflex import ReflexConfig
@@ -99,6 +100,12 @@ class ArbiterNode(Node):
                 spot=p.declare("reflex_spot", DEFAULTS.reflex.spot,
                                "while the direction is held, a command whose forward part is below this "
                                "share of its turn (a turn on the spot) turns the held way", low=0.0, high=10.0)))
+        kind = p.declare("fusion", "report", "how the suggestions become the wheels: report (the report's rule "
+                         "and the parameters above) or learned (the learned controller's fusion network, "
+                         "fusion_network; no reflex, no wander layer)", check=learned.layer_problem)
+        fusion_path = p.declare("fusion_network", learned.learned_path("fusion"),
+                                "the learned fusion network (6 inputs: both suggestions and its last output; "
+                                "2 outputs), with fusion learned")
         watchdog = p.declare("watchdog_period", 0.05, "s between watchdog checks (on sim time: at the /clock "
                              "ticks, at most this often)", above=0.0, high=10.0)
         self.stamped = p.declare("cmd_vel_stamped", False,
@@ -106,7 +113,12 @@ class ArbiterNode(Node):
         for name in LIVE:
             p.make_live(name, self._retune(name))
         p.done()
-        self.arbiter = Arbiter(config, log=self._log)
+        net = None
+        if kind == "learned":
+            config = replaced(replaced(config, ("wander",), False), ("reflex", "enabled"), False)
+            net = learned.LearnedFusion(learned.load("fusion", fusion_path))
+            self.get_logger().info(f"learned fusion: network {fusion_path} (no reflex, no wander layer)")
+        self.arbiter = Arbiter(config, log=self._log, learned=net)
         # the last frame's command: (stamp ns, serialized message, how many subscribers had matched)
         self._answer: tuple[int, object, int] | None = None
         self.pub = self.create_publisher(TwistStamped if self.stamped else Twist, topics.CMD_VEL, qos.RELIABLE,
@@ -123,6 +135,8 @@ class ArbiterNode(Node):
         if config.wander:
             raw_subscription(self, JointState, topics.WANDER_SUGGESTION, self._on_wander, qos.RELIABLE)
         self._watch(watchdog)
+        if net is not None:
+            return
         self.get_logger().info(f"wheel = (1 - I) A + {fusion.seek_weight:g} S"
                                f"{f' + {fusion.wander_weight:g} W' if config.wander else ''} + {fusion.bias:g} "
                                f"(output 1 -> left wheel), stop after {config.avoid_timeout:g} s without "

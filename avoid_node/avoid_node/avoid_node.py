@@ -18,6 +18,7 @@ from epuck_common.conversions import planar_pose
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
 from epuck_common.range_frame import RangeFrame
+from epuck_control import learned
 from epuck_control.avoid import INPUTS, AvoidanceLayer
 from epuck_control.ir import DEFAULT_THRESHOLD
 from epuck_control.networks import packaged
@@ -32,8 +33,12 @@ class AvoidNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("avoid_node", **kwargs)
         params = Params(self)
+        kind = params.declare("layer", "report", "which avoidance layer: report (the report's network over "
+                              "thresholded IR, with the caution) or learned (the learned controller's, over "
+                              "analog IR: epuck_gym.learn)", check=learned.layer_problem)
         path = params.declare("network", packaged("avoidance"),
-                              "trained avoidance network (6 inputs, 2 outputs); default: the shipped one")
+                              "trained avoidance network (6 inputs, 2 outputs); default: the shipped one "
+                              "(with layer learned: ann_core/networks/learned/avoid.net.yml)")
         threshold = params.declare("threshold", DEFAULT_THRESHOLD, "raw IR value above which a sensor counts "
                                    "as 1 (the report's 100, about 0.061 m); a change takes effect at the next frame",
                                    above=0.0, high=4095.0, live=self._set_threshold)
@@ -51,19 +56,28 @@ class AvoidNode(Node):
         problem = sweep.problem()
         if problem:
             raise InputError(problem, file=f"{self.get_name()} parameters", path="caution_near")
-        self.layer = AvoidanceLayer.from_file(path, threshold, sweep)
+        if kind == "learned":
+            path = path if path != packaged("avoidance") else learned.learned_path("avoid")
+            self.layer = learned.LearnedAvoid(learned.load("avoid", path))
+            sweep = Sweep(memory=0.0)              # no caution: every decision the networks'
+        else:
+            self.layer = AvoidanceLayer.from_file(path, threshold, sweep)
         # a frame: the six ranges of one stamp, and with memory the odometry of that stamp
         self.odom = sweep.memory > 0.0
         self.frames = RangeFrame(self, INPUTS, (ODOM,) if self.odom else (), self._on_frame)
-        self.writer = suggestion.Writer(caution=True, out_of_view=True)
+        self.learned = kind == "learned"
+        self.writer = suggestion.Writer(caution=not self.learned, out_of_view=not self.learned)
         self.pub = self.create_publisher(JointState, topics.AVOID_SUGGESTION, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
         if self.odom:
             raw_subscription(self, Odometry, topics.ODOM, self._on_odom, qos.RELIABLE,
                              event_callbacks=qos.no_event_handlers_sub())
-        self.get_logger().info(f"network {path}; inputs {' '.join(INPUTS)} (raw IR > {threshold:g} is 1)"
-                               + (f"; the caution remembers {sweep.memory:g} s of ray points (odom)"
-                                  if self.odom else ""))
+        if self.learned:
+            self.get_logger().info(f"learned layer: network {path}; inputs {' '.join(INPUTS)} as analog nearness")
+        else:
+            self.get_logger().info(f"network {path}; inputs {' '.join(INPUTS)} (raw IR > {threshold:g} is 1)"
+                                   + (f"; the caution remembers {sweep.memory:g} s of ray points (odom)"
+                                      if self.odom else ""))
 
     def _set_threshold(self, threshold: float) -> None:
         self.layer.threshold = threshold
@@ -79,11 +93,11 @@ class AvoidNode(Node):
     def _on_frame(self, stamp, t: int, ranges: np.ndarray, parts: dict) -> None:
         try:
             left, right = self.layer.suggest(ranges)
-            caution, out_of_view = self.layer.caution.both(ranges, t, parts.get(ODOM))
+            extra = () if self.learned else self.layer.caution.both(ranges, t, parts.get(ODOM))
         except ValueError as err:
             self.get_logger().warn(f"no suggestion for this frame: {err}", throttle_duration_sec=2.0)
             return
-        self.pub.publish(self.writer.serialized(stamp, left, right, caution, out_of_view))
+        self.pub.publish(self.writer.serialized(stamp, left, right, *extra))
 
 
 def main(args=None) -> int:

@@ -20,7 +20,7 @@ import contextlib
 import time
 from pathlib import Path
 
-from epuck_bringup.system import SYSTEM, RunOptions
+from epuck_bringup.system import SYSTEM, RunOptions, system_for
 from epuck_common.node_main import make_executor
 from epuck_common.topics import CLOCK
 from epuck_control.color import DEFAULT_COLOR
@@ -71,10 +71,12 @@ class Runner:
     """The nodes of one system, built at the first run and kept for the next ones (see the
     module's notes); `close()` destroys them."""
 
-    def __init__(self, context, reflex: bool = REFLEX, seek_weight: float = SEEK_WEIGHT, executor=None) -> None:
+    def __init__(self, context, reflex: bool = REFLEX, seek_weight: float = SEEK_WEIGHT, executor=None,
+                 controller: str = "full") -> None:
         """`executor`: spin on this one (left running by `close()`); default: one of the
-        runner's own for each set of nodes."""
+        runner's own for each set of nodes.  `controller`: system.CONTROLLERS."""
         self.context, self.reflex, self.seek_weight = context, reflex, seek_weight
+        self.controller = controller
         self.nodes: list = []            # SYSTEM in reverse: the simulator last
         self._clock = None               # the nodes' one /clock subscription (share_clock)
         self._given = executor
@@ -147,11 +149,11 @@ class Runner:
         # still hold events of nodes destroyed before (a context is fine to share: `session`).
         self.executor = self._given or make_executor(self.context)
         run = RunOptions(world=str(world_file) if world_file else None, seed=seed, rtf=0.0, lockstep=True,
-                         reflex=self.reflex, seek_weight=self.seek_weight)
+                         reflex=self.reflex, seek_weight=self.seek_weight, controller=self.controller)
         # The controllers first, the simulator last: its first frame goes out as it is built
         # and then reaches every layer at once (built first, it would wait for its resend,
         # 0.2 s of wall time per episode).
-        for spec in reversed(SYSTEM):
+        for spec in reversed(system_for(run)):
             if spec is SYSTEM[0]:
                 self._clock = share_clock(self.nodes)     # before the simulator's first tick
             params = {**spec.parameters(run), **(spec.robot_params(target_color) if spec.per_robot else {})}
@@ -174,14 +176,16 @@ class Runner:
 
 def run_ros(world_file: str | Path | None, seed: int, budget_s: float = DEFAULT_BUDGET,
             until_target: bool = True, context=None, executor=None, wall_limit_s: float = 600.0,
-            target_color: str | None = None, reflex: bool = REFLEX, seek_weight: float = SEEK_WEIGHT) -> Outcome:
+            target_color: str | None = None, reflex: bool = REFLEX, seek_weight: float = SEEK_WEIGHT,
+            controller: str = "full") -> Outcome:
     """One run on nodes of its own (see `Runner.run`); `reflex`: the arbiter's safety
-    reflex; `seek_weight`: the arbiter's (defaults: the full controller's)."""
+    reflex; `seek_weight`: the arbiter's (defaults: the full controller's); `controller`:
+    system.CONTROLLERS."""
     if context is None:
         with session() as context:
             return run_ros(world_file, seed, budget_s, until_target, context, executor, wall_limit_s, target_color,
-                           reflex, seek_weight)
-    runner = Runner(context, reflex, seek_weight, executor)
+                           reflex, seek_weight, controller)
+    runner = Runner(context, reflex, seek_weight, executor, controller)
     try:
         return runner.run(world_file, seed, budget_s, until_target, wall_limit_s, target_color)
     finally:
@@ -200,12 +204,12 @@ class Runners:
         self._runner: Runner | None = None
         return self
 
-    def get(self, reflex: bool = REFLEX, seek_weight: float = SEEK_WEIGHT) -> Runner:
-        key = (bool(reflex), float(seek_weight))
+    def get(self, reflex: bool = REFLEX, seek_weight: float = SEEK_WEIGHT, controller: str = "full") -> Runner:
+        key = (bool(reflex), float(seek_weight), controller)
         if key != self._key:
             if self._runner is not None:
                 self._runner.close()
-            self._key, self._runner = key, Runner(self.context, *key)
+            self._key, self._runner = key, Runner(self.context, key[0], key[1], controller=controller)
         return self._runner
 
     def __exit__(self, *exc) -> None:

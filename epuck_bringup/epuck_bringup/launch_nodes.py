@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from epuck_bringup.system import SYSTEM, RunOptions
+from epuck_bringup.system import CONTROLLERS, RunOptions, system_for
 from epuck_common import topics
 from epuck_control.settings import REFLEX, SEEK_WEIGHT
 from epuck_eval.targets import target_color
@@ -52,6 +52,7 @@ SIMULATOR_ARGS = (
 )
 CONTROLLER_ARGS = (
     LaunchArg("namespace", "", "run every node in this namespace, e.g. /robot1"),
+    LaunchArg("controller", "full", f"the controller: {' or '.join(CONTROLLERS)} (networks learned from the world)"),
     LaunchArg("reflex", "true" if REFLEX else "false", "the arbiter's safety reflex (false: the report's rule)"),
     LaunchArg("seek_weight", repr(SEEK_WEIGHT), "the seek layer's weight in the fusion (the report's: 0.1)"),
     LaunchArg("target_color", "", "the colour the seek layer drives to (empty: the world's target block's)"),
@@ -104,7 +105,14 @@ def run_options(v: dict[str, str], robot: Robot) -> RunOptions:
                       free_run=_bool("free_run", v.get("free_run", "false")),
                       cmd_vel_stamped=_bool("cmd_vel_stamped", stamped),
                       reflex=_bool("reflex", v.get("reflex", "true" if REFLEX else "false")),
-                      seek_weight=_number("seek_weight", v.get("seek_weight", repr(SEEK_WEIGHT)), 0.0, 10.0))
+                      seek_weight=_number("seek_weight", v.get("seek_weight", repr(SEEK_WEIGHT)), 0.0, 10.0),
+                      controller=_choice("controller", v.get("controller", "full"), CONTROLLERS))
+
+
+def _choice(name: str, text: str, choices: tuple[str, ...]) -> str:
+    if text not in choices:
+        raise InputError(f"must be one of {', '.join(choices)}", file=f"{name}:={text}")
+    return text
 
 
 def nodes(launch_file: str, v: dict[str, str]) -> list[dict[str, Any]]:
@@ -121,7 +129,7 @@ def nodes(launch_file: str, v: dict[str, str]) -> list[dict[str, Any]]:
     color = v.get("target_color") or (world_target(run.world) if name == "sim" else None)
     image = [] if robot.image == topics.CAMERA_IMAGE else [(topics.CAMERA_IMAGE, robot.image)]
     out = []
-    for spec in SYSTEM:
+    for spec in system_for(run):
         if spec.name == "epuck_sim" and name != "sim":
             continue
         params = {**spec.parameters(run), **(spec.robot_params(color) if spec.per_robot and color else {})}

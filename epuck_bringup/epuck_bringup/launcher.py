@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from epuck_bringup.params_file import check_params_file, in_any_namespace, params_file_sets
-from epuck_bringup.system import SYSTEM, RunOptions, ros_args
+from epuck_bringup.system import CONTROLLERS, SYSTEM, RunOptions, ros_args, system_for
 from epuck_common import topics
 from epuck_common.node_main import EXECUTOR_ENV, EXECUTORS, executor_kind, make_executor
 from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
@@ -114,14 +114,14 @@ def node_commands(args: argparse.Namespace, config) -> list[Child]:
     several robots, the controller rows once per robot, in its namespace."""
     run = RunOptions(world=args.world, seed=args.seed, rtf=args.rtf, lockstep=args.lockstep,
                      free_run=args.free_run, cmd_vel_stamped=args.cmd_vel_stamped, reflex=args.reflex,
-                     seek_weight=args.seek_weight, start_paused=True)
+                     seek_weight=args.seek_weight, start_paused=True, controller=args.controller)
     params = None
     if args.params_file:
         namespaced = bool(args.namespace) or config.multi_robot
         params = (in_any_namespace(args.params_file, Path(tempfile.mkdtemp(prefix="epuck_params_"))) if namespaced
                   else str(Path(args.params_file).resolve()))
     children = []
-    for spec in SYSTEM:
+    for spec in system_for(run):
         if args.nodes and spec.name not in args.nodes:
             continue                         # started elsewhere (another host, another launcher)
         if spec.per_robot and config.multi_robot:
@@ -268,6 +268,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="address the live view binds (default 127.0.0.1: this machine only)")
     p.add_argument("--cmd-vel-stamped", action="store_true",
                    help="geometry_msgs/TwistStamped on cmd_vel (as the Webots e-puck driver on Jazzy)")
+    p.add_argument("--controller", choices=CONTROLLERS, default="full",
+                   help="full (default: the report's networks with the reflex, the caution and the wander "
+                        "layer) or learned (networks learned from the world by epuck_gym.learn)")
     p.add_argument("--reflex", action=argparse.BooleanOptionalAction, default=REFLEX,
                    help="the arbiter's safety reflex: slow down and turn as an obstacle comes into the way "
                         "(arbiter parameter reflex; default: on; not in the report)")

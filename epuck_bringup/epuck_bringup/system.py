@@ -14,6 +14,16 @@ from epuck_control.settings import REFLEX, SEEK_WEIGHT
 from epuck_control.sweep import REFLEX_MEMORY
 
 
+# The controllers a run can have: the full one (the report's networks with the reflex, the
+# caution, the wander layer, target-aware fusion) or the one learned from the world
+# (epuck_gym.learn: the layers' and the fusion's networks, nothing hand-written).
+CONTROLLERS = ("full", "learned")
+
+
+def controller_problem(name: str) -> str | None:
+    return None if name in CONTROLLERS else f"must be one of {', '.join(CONTROLLERS)}, got {name!r}"
+
+
 @dataclass(frozen=True)
 class RunOptions:
     """What a run is asked for: the launcher's options, the in-process runner's arguments."""
@@ -30,6 +40,7 @@ class RunOptions:
     # default (1 s): at start-up, discovery between freshly started processes can take 3 s
     # on a loaded machine, and a node that dies is restarted by the launcher anyway.
     lockstep_timeout: float = 10.0
+    controller: str = "full"          # CONTROLLERS
 
 
 @dataclass(frozen=True)
@@ -42,6 +53,7 @@ class NodeSpec:
     per_robot: bool = False                          # one per robot, in the robot's namespace
     # its parameters for one robot of a world with several: (target colour) -> params
     robot_params: Callable[[str | None], dict[str, Any]] = lambda color: {}
+    wanted: Callable[[RunOptions], bool] = lambda run: True   # started in this run
 
     def parameters(self, run: RunOptions) -> dict[str, Any]:
         p = dict(self.params(run))
@@ -62,19 +74,39 @@ def _sim(run: RunOptions) -> dict[str, Any]:
     return p
 
 
+def _learned(run: RunOptions) -> bool:
+    return run.controller == "learned"
+
+
+def _avoid(run: RunOptions) -> dict[str, Any]:
+    if _learned(run):
+        return {"layer": "learned", "caution_memory": 0.0}
+    return {"caution_memory": REFLEX_MEMORY if run.reflex else 0.0}
+
+
+def _arbiter(run: RunOptions) -> dict[str, Any]:
+    p = {"cmd_vel_stamped": run.cmd_vel_stamped, "reflex": run.reflex and not _learned(run),
+         "seek_weight": float(run.seek_weight)}
+    return {**p, "fusion": "learned", "wander_layer": False} if _learned(run) else p
+
+
 SYSTEM: tuple[NodeSpec, ...] = (
     NodeSpec("epuck_sim", "epuck_sim_node", "epuck_sim_node.sim_node:EpuckSimNode", False, _sim),
-    NodeSpec("avoid_node", "avoid_node", "avoid_node.avoid_node:AvoidNode", True,
-             lambda run: {"caution_memory": REFLEX_MEMORY if run.reflex else 0.0}, per_robot=True),
-    NodeSpec("seek_node", "seek_node", "seek_node.seek_node:SeekNode", True, lambda run: {}, per_robot=True,
+    NodeSpec("avoid_node", "avoid_node", "avoid_node.avoid_node:AvoidNode", True, _avoid, per_robot=True),
+    NodeSpec("seek_node", "seek_node", "seek_node.seek_node:SeekNode", True,
+             lambda run: {"layer": "learned"} if _learned(run) else {}, per_robot=True,
              robot_params=lambda color: {"target_color": color} if color else {}),
     NodeSpec("wander_node", "wander_node", "wander_node.wander_node:WanderNode", True, lambda run: {}, per_robot=True,
-             robot_params=lambda color: {"target_color": color} if color else {}),
-    NodeSpec("arbiter_node", "arbiter_node", "arbiter_node.arbiter_node:ArbiterNode", True,
-             lambda run: {"cmd_vel_stamped": run.cmd_vel_stamped, "reflex": run.reflex,
-                          "seek_weight": float(run.seek_weight)},
+             robot_params=lambda color: {"target_color": color} if color else {},
+             wanted=lambda run: not _learned(run)),
+    NodeSpec("arbiter_node", "arbiter_node", "arbiter_node.arbiter_node:ArbiterNode", True, _arbiter,
              per_robot=True),
 )
+
+
+def system_for(run: RunOptions) -> tuple[NodeSpec, ...]:
+    """The rows of SYSTEM this run starts (the learned controller has no wander layer)."""
+    return tuple(spec for spec in SYSTEM if spec.wanted(run))
 
 
 def yaml_value(value: Any) -> str:

@@ -61,8 +61,14 @@ def replaced(config, path: tuple[str, ...], value):
 
 
 class Arbiter:
-    def __init__(self, config: ArbiterConfig = ArbiterConfig(), log: Callable[[str, str], None] = lambda level, text: None) -> None:
+    """`learned`: a LearnedFusion (learned.py) that turns the two suggestions into the wheels
+    instead of the report's rule (the learned controller); the watchdog and the speed clamp
+    stay."""
+
+    def __init__(self, config: ArbiterConfig = ArbiterConfig(), log: Callable[[str, str], None] = lambda level, text: None,
+                 learned=None) -> None:
         self.config = config
+        self.learned = learned
         self.log = log                     # log(level, text), level "info" or "warn": the node's logger
         self.stopped = False               # the watchdog is holding the robot
         self._heard_ns: int | None = None  # clock time of the newest avoidance suggestion
@@ -85,6 +91,8 @@ class Arbiter:
         self._last_sent_ns: int | None = None    # stamp of the last frame answered
         self._inhibited_since: int | None = None # stamp since which the seek layer inhibits avoidance
         self._reflex.restart()
+        if self.learned is not None:
+            self.learned.restart()
 
     # ---- inputs: each returns the frame's (v, omega) when it is due, else None -------
     def avoid(self, t: int, values: tuple, now: int) -> tuple[float, float] | None:
@@ -152,7 +160,10 @@ class Arbiter:
         self._last_sent_ns = t
         avoid, seek = frame[AVOID], self._limited(t, frame.get(SEEK, NO_SEEK))
         fusion = self.config.fusion
-        wheels = fusion.unit_wheels(avoid, seek, frame.get(WANDER, NO_WANDER))
+        if self.learned is not None:
+            wheels = self.learned.wheels(tuple(avoid[:2]), tuple(seek[:2]))
+        else:
+            wheels = fusion.unit_wheels(avoid, seek, frame.get(WANDER, NO_WANDER))
         if self.config.reflex.enabled:
             # the target holds back the caution of what the camera sees, not of what it cannot
             caution = float(avoid[2]) if len(avoid) > 2 else 0.0

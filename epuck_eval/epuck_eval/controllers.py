@@ -10,11 +10,13 @@ learning, so the networks have something honest to beat.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from ann_core.network import Ann
 from epuck_common import epuck
+from epuck_control import learned
 from epuck_control.arbiter import Arbiter, ArbiterConfig
 from epuck_control.avoid import FRONT, AvoidanceLayer
 from epuck_control.color import DEFAULT_THRESHOLD as V_THRESHOLD
@@ -121,20 +123,66 @@ class AvoidOnlyController(AnnController):
         return twist
 
 
-CONTROLLERS = {"ann": AnnController, "braitenberg": BraitenbergController, "no-seek": NoSeekController,
+class LearnedController:
+    """The learned controller (epuck_control/learned.py) from the nodes' own classes: the
+    learned avoid and seek layers, the arbiter with the learned fusion (no reflex, no wander
+    layer): every decision a network's; the watchdog and the speed clamp stay.  `networks`:
+    a folder with avoid.net.yml, seek.net.yml and fusion.net.yml (default: the shipped
+    ones), or a dict of loaded Anns (the learner's)."""
+    name = "learned"
+
+    def __init__(self, target_color: str = "green", networks: str | dict | None = None) -> None:
+        nets = networks if isinstance(networks, dict) else {
+            k: learned.load(k, str(Path(networks) / f"{k}.net.yml") if networks else None) for k in learned.SIZES}
+        self.avoid = learned.LearnedAvoid(nets["avoid"])
+        self.seek = learned.LearnedSeek(nets["seek"], target_color)
+        self.fusion = learned.LearnedFusion(nets["fusion"])
+        self.arbiter = Arbiter(learned_config(), learned=self.fusion)
+
+    def set_target(self, target_color: str) -> None:
+        self.seek.set_target(target_color)
+
+    def restart(self) -> None:
+        self.arbiter = Arbiter(learned_config(), learned=self.fusion)        # restarts the fusion's memory
+
+    def inputs(self, ranges: np.ndarray, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple[float, float]]:
+        """What the three networks read of a frame: (6,) nearness, (8,) column shares, the last wheels."""
+        return self.avoid.inputs(np.asarray(ranges)[FRONT]), self.seek.inputs(rgb), self.fusion.last
+
+    def wheels_of(self, ir: np.ndarray, cam: np.ndarray) -> tuple[float, float]:
+        """The wheels (-1..1) of a frame's inputs, as the arbiter fuses them; the memory moves on."""
+        return self.fusion.wheels(self.avoid.answer(ir), self.seek.answer(cam))
+
+    def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
+        """The command answering the frame at `t` ns: both layers, then the arbiter."""
+        self.arbiter.seek(t, self.seek.suggest(rgb))
+        twist = self.arbiter.avoid(t, self.avoid.suggest(np.asarray(ranges)[FRONT]), now=t)
+        assert twist is not None, "a frame with both suggestions is always answered"
+        return twist
+
+
+def learned_config() -> ArbiterConfig:
+    """The arbiter of the learned controller: its fusion learned (no wander layer, no reflex)."""
+    return ArbiterConfig(wander=False, reflex=ReflexConfig(enabled=False))
+
+
+CONTROLLERS = {"ann": AnnController, "learned": LearnedController, "braitenberg": BraitenbergController, "no-seek": NoSeekController,
                "no-wander": NoWanderController, "avoid-only": AvoidOnlyController}
 CONTROLLER_NAMES = tuple(CONTROLLERS)
 
 
 def make(name: str, target_color: str | None = None, avoid_network: str | None = None,
          seek_network: str | None = None, wander_network: str | None = None, reflex: bool = REFLEX,
-         seek_weight: float = SEEK_WEIGHT):
+         seek_weight: float = SEEK_WEIGHT, learned_networks: str | None = None):
     """A controller by name, seeking `target_color` (default: green), the ann ones with
     these network files (default: the shipped ones), with `reflex` the arbiter's safety
-    reflex, and `seek_weight` for the seek layer in the fusion."""
+    reflex, and `seek_weight` for the seek layer in the fusion; the learned one with the
+    networks of the folder `learned_networks` (default: the shipped ones)."""
     if name not in CONTROLLERS:
         raise ValueError(f"unknown controller '{name}' ({' or '.join(CONTROLLERS)})")
     kwargs = {"target_color": target_color} if target_color else {}
+    if CONTROLLERS[name] is LearnedController:
+        kwargs["networks"] = learned_networks
     if issubclass(CONTROLLERS[name], AnnController):
         kwargs.update(avoid_network=avoid_network, seek_network=seek_network, wander_network=wander_network,
                       reflex=reflex, seek_weight=seek_weight)

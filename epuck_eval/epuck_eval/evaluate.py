@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from epuck_common.ros_env import keep_dds_local, private_domain
+from epuck_control import learned
 from epuck_control.avoid import AvoidanceLayer
 from epuck_control.color import DEFAULT_COLOR, color_problem
 from epuck_control.fusion import Fusion
@@ -159,10 +160,12 @@ def run_episode(task: dict, runners=None) -> dict:
     color = task.get("target_color") or color or DEFAULT_COLOR
     arbiter = {"reflex": task["reflex"], "seek_weight": task["seek_weight"]}
     if task.get("ros"):
-        out = runners.get(**arbiter).run(task["world"], task["seed"], task["budget"], target_color=color)
+        system = "learned" if task["controller"] == "learned" else "full"
+        out = runners.get(**arbiter, controller=system).run(task["world"], task["seed"], task["budget"],
+                                                            target_color=color)
     else:
         controller = make(task["controller"], color, task.get("avoid_network"), task.get("seek_network"),
-                          task.get("wander_network"), **arbiter)
+                          task.get("wander_network"), **arbiter, learned_networks=task.get("learned_networks"))
         out = run_fast(task["world"], task["seed"], controller, task["budget"],
                        settings=SimSettings(engine=task.get("engine", DEFAULT_ENGINE)))
     return result_row(task, out, L, color)
@@ -280,8 +283,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--worlds", nargs="+", metavar="PATH", help="world files, folders of *.yml, or globs")
     p.add_argument("--seeds", type=int, default=1, metavar="K", help="noise seeds 0..K-1 per world (default 1)")
     p.add_argument("--controller", nargs="+", choices=CONTROLLER_NAMES, default=["ann"],
-                   help="one or more: ann (default: all three layers), braitenberg, no-seek (camera image "
-                        "blank), no-wander (the report's two layers), avoid-only")
+                   help="one or more: ann (default: all three layers), learned (networks learned from the "
+                        "world, epuck_gym.learn), braitenberg, no-seek (camera image blank), no-wander (the "
+                        "report's two layers), avoid-only")
+    p.add_argument("--learned-networks", metavar="DIR",
+                   help="the learned controller's networks: a folder with avoid, seek and fusion .net.yml "
+                        "(default: the shipped ones, ann_core/networks/learned)")
     p.add_argument("--avoid-network", help="avoidance network file for the ann controllers")
     p.add_argument("--seek-network", help="seek network file for the ann controllers")
     p.add_argument("--wander-network", help="wander network file for the ann controllers")
@@ -323,8 +330,11 @@ def check(args) -> None:
     if args.robots > 1 and (args.ros or args.family or args.worlds):
         raise InputError("several robots run in generated arenas, on the fast path (no --ros, --family, --worlds)",
                          file="--robots")
-    if args.ros and args.controller != ["ann"]:
-        raise InputError("--ros runs the ROS nodes, which are the ann controller", file="--ros")
+    if args.ros and not set(args.controller) <= {"ann", "learned"}:
+        raise InputError("--ros runs the ROS nodes, which are the ann and the learned controllers", file="--ros")
+    if args.ros and args.learned_networks:
+        raise InputError("--ros runs the nodes with the shipped learned networks (give the nodes' network "
+                         "parameters to the launcher instead)", file="--learned-networks")
     for name in args.family or []:
         if name != "all" and name not in FAMILIES:
             raise InputError(f"unknown family '{name}'{did_you_mean(name, FAMILIES)}; --families lists them",
@@ -338,6 +348,9 @@ def check(args) -> None:
         SeekLayer.from_file(args.seek_network)
     if args.wander_network:
         WanderLayer.from_file(args.wander_network)
+    if args.learned_networks or "learned" in args.controller:
+        for name in learned.SIZES:
+            learned.load(name, str(Path(args.learned_networks) / f"{name}.net.yml") if args.learned_networks else None)
     for path in world_paths(args.worlds) if args.worlds else []:
         config = load_world(path)
         if not args.target_color:
@@ -368,7 +381,8 @@ def tasks_for(args, folder: Path) -> list[dict]:
                               "budget": args.budget, "ros": args.ros, "target_color": args.target_color,
                               "avoid_network": args.avoid_network, "seek_network": args.seek_network,
                               "wander_network": args.wander_network, "reflex": args.reflex,
-                              "seek_weight": args.seek_weight, "engine": args.engine})
+                              "seek_weight": args.seek_weight, "engine": args.engine,
+                              "learned_networks": args.learned_networks})
     return tasks
 
 

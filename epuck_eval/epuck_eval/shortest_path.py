@@ -72,6 +72,7 @@ class _Grid:
             clearance = np.minimum(clearance, d)
             if shape is r.target_shape and surface.kind == TARGET:
                 goal_distance = d
+        self.clearance = clearance                 # (nx, ny) m from each centre to the nearest surface
         self.free = free = clearance > epuck.BODY_RADIUS
         self.goal = free & (goal_distance <= epuck.BODY_RADIUS + c.reach_distance) if goal_distance is not None \
             else np.zeros_like(free)
@@ -139,13 +140,25 @@ class DistanceField:
     (m; the same grid and moves as L): progress along it is progress toward the target,
     round walls too.  One Dijkstra from every goal cell at once."""
 
-    def __init__(self, world, robot: int = 0, resolution: float = RESOLUTION) -> None:
+    def __init__(self, world, robot: int = 0, resolution: float = RESOLUTION, margin: float = 0.0,
+                 penalty: float = 0.0) -> None:
+        """With `margin` > 0 a step into a cell whose gap to the nearest surface (beyond the
+        body's radius) is g < margin costs (1 + penalty (1 - g / margin)) times its length:
+        the field then leads along the middle of the free space, through a narrow gap still
+        when there is no other way (the expert's, epuck_eval/expert.py); its values are then
+        costs, not metres."""
         from scipy.sparse.csgraph import dijkstra
 
         self.grid = g = _Grid(world, robot, resolution)
         self.field = np.full(g.free.shape, np.inf)
         if world.robots[robot].target_shape is not None and g.goal.any():
-            dist = dijkstra(g.graph, indices=g.index[g.goal], min_only=True)
+            graph = g.graph
+            if margin > 0:
+                gap = g.clearance[g.free] - epuck.BODY_RADIUS                   # (free cells,) by index
+                factor = 1.0 + penalty * np.clip(1.0 - gap / margin, 0.0, 1.0)
+                graph = graph.copy()
+                graph.data = graph.data * factor[graph.indices]              # the cost of entering a cell
+            dist = dijkstra(graph, indices=g.index[g.goal], min_only=True)
             self.field[g.free] = dist[g.index[g.free]]
 
     def __call__(self, x: float, y: float) -> float:

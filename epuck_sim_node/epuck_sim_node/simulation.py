@@ -71,7 +71,7 @@ class Simulation:
         if n == 1 or not w.compiled:
             return [self.frame(i) for i in range(n)]
         if self._batch is None:
-            from epuck_sim_node.batch import Batch
+            from epuck_sim_node.batch import Batch     # heavy: numba
             self._batch = Batch()
         readings, images = self._batch.sense([w] * n, range(n))
         return [self.frame_of(readings[i], images[i], i) for i in range(n)]

@@ -573,7 +573,7 @@ _NO_EDGES = (np.empty((0, 2)), np.empty((0, 2)), np.empty(0, dtype=np.int64))
 
 
 def _split_static(polys: list[pymunk.Poly]) -> tuple[StaticEdges, MovingEdges]:
-    from epuck_sim_node import compiled
+    from epuck_sim_node import compiled     # heavy: numba
     fixed = [k for k, p in enumerate(polys) if p.body.body_type == pymunk.Body.STATIC]
     moving = [k for k, p in enumerate(polys) if p.body.body_type != pymunk.Body.STATIC]
     caster = PolygonCaster([polys[k] for k in fixed])

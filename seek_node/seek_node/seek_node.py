@@ -11,17 +11,23 @@ from epuck_common import qos, suggestion, topics
 from epuck_common.cdr import raw_subscription
 from epuck_common.node_main import run_node
 from epuck_common.params import Params
+from epuck_control import learned
 from epuck_control.color import DEFAULT_COLOR, DEFAULT_THRESHOLD, color_problem, image_rgb
 from epuck_control.networks import packaged
 from epuck_control.seek import SeekLayer
+from epuck_control.learned import layer_problem
 
 
 class SeekNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("seek_node", **kwargs)
         params = Params(self)
+        kind = params.declare("layer", "report", "which seek layer: report (the report's network over five "
+                              "thresholded sectors) or learned (the learned controller's, over eight column "
+                              "shares: epuck_gym.learn)", check=layer_problem)
         path = params.declare("network", packaged("seek"),
-                              "trained seek network (5 inputs, 2 outputs); default: the shipped one")
+                              "trained seek network (5 inputs, 2 outputs); default: the shipped one (with "
+                              "layer learned: ann_core/networks/learned/seek.net.yml, 8 inputs)")
         threshold = params.declare("threshold", DEFAULT_THRESHOLD, "relative colour value V (0..255) above "
                                    "which an image sector counts as 1; a change takes effect at the next image",
                                    low=0.0, high=255.0, check=self._threshold_problem, live=self._set_threshold)
@@ -30,8 +36,13 @@ class SeekNode(Node):
                                check=lambda text: color_problem(text, self.layer.threshold if hasattr(self, "layer")
                                                                 else threshold), live=self._set_color)
         params.done()
-        self.layer = SeekLayer.from_file(path, color, threshold)
-        self.writer = suggestion.Writer(inhibition=True)
+        self.learned = kind == "learned"
+        if self.learned:
+            path = path if path != packaged("seek") else learned.learned_path("seek")
+            self.layer = learned.LearnedSeek(learned.load("seek", path), color, threshold)
+        else:
+            self.layer = SeekLayer.from_file(path, color, threshold)
+        self.writer = suggestion.Writer(inhibition=not self.learned)
         self.pub = self.create_publisher(JointState, topics.SEEK_SUGGESTION, qos.RELIABLE,
                                          event_callbacks=qos.no_event_handlers_pub())
         raw_subscription(self, Image, topics.CAMERA_IMAGE, self._on_image, qos.SENSOR_SUBSCRIBE,
@@ -61,11 +72,11 @@ class SeekNode(Node):
         if rgb is None:
             return
         try:
-            left, right, inhibition = self.layer.suggest_all(rgb)
+            values = self.layer.suggest(rgb) if self.learned else self.layer.suggest_all(rgb)
         except ValueError as err:
             self.get_logger().warn(f"no suggestion for this image: {err}", throttle_duration_sec=2.0)
             return
-        self.pub.publish(self.writer.serialized(msg.header.stamp, left, right, inhibition))
+        self.pub.publish(self.writer.serialized(msg.header.stamp, *values))
 
 
 def main(args=None) -> int:

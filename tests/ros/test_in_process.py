@@ -36,6 +36,30 @@ def test_fast_path_and_real_nodes_give_the_same_run(ros_context, executor, tmp_p
     assert fast.metrics() | {"wall_time_s": 0} == ros.metrics() | {"wall_time_s": 0}
 
 
+def test_the_learned_controller_on_the_nodes_gives_the_fast_paths_run(ros_context, executor, tmp_path):
+    """The learned controller (layer nodes with the learned networks, the arbiter's learned
+    fusion, no wander node) drives the robot as its fast-path class does, to the last bit,
+    run after run on one set of nodes (the fusion's memory starts afresh each run)."""
+    from epuck_bringup.inprocess import Runner, world_target_color
+    from epuck_eval.controllers import LearnedController
+    worlds = write_worlds(tmp_path, seed=5, episodes=2)
+    runner = Runner(ros_context, executor=executor, controller="learned")
+    frames = 0
+    try:
+        for world, seed in ((worlds[0], 21), (worlds[1], 22), (worlds[1], 23)):
+            color = world_target_color(world, seed)
+            ros = runner.run(world, seed, budget_s=25.0, target_color=color)
+            fast = run_fast(world, seed, LearnedController(target_color=color), budget_s=25.0)
+            assert ros.trajectory == fast.trajectory, f"{world} seed {seed}"
+            assert ros.collisions == fast.collisions and ros.reached_target == fast.reached_target
+            frames += len(fast.trajectory)
+        names = sorted(node.get_name() for node in runner.nodes)
+    finally:
+        runner.close()
+    assert frames > 100
+    assert names == ["arbiter_node", "avoid_node", "epuck_sim", "seek_node"]
+
+
 def test_a_runner_keeps_its_nodes_and_gives_each_run_the_fast_paths_run(ros_context, executor, tmp_path):
     """Runs one after another on one set of nodes (world, seed and colour set as parameters,
     the simulator reset): each is the fast path's run, to the last bit.  A run that ends at

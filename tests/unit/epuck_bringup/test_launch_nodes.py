@@ -81,3 +81,17 @@ def test_the_launch_arguments_mirror_the_launchers_options():
         for a in args:
             if a.name not in robot_only:
                 assert "--" + a.name.replace("_", "-") in options, (launch, a.name)
+
+
+def test_the_learned_controller_is_the_layer_nodes_with_learned_networks_and_no_wander_node():
+    n = by_name(nodes("epuck", {"controller": "learned"}))
+    assert list(n) == ["epuck_sim", "avoid_node", "seek_node", "arbiter_node"]
+    assert n["avoid_node"]["parameters"][-1]["layer"] == "learned"
+    assert n["avoid_node"]["parameters"][-1]["caution_memory"] == 0.0
+    assert n["seek_node"]["parameters"][-1]["layer"] == "learned"
+    arbiter = n["arbiter_node"]["parameters"][-1]
+    assert (arbiter["fusion"], arbiter["wander_layer"], arbiter["reflex"]) == ("learned", False, False)
+    launcher = build_parser().parse_args(["--controller", "learned"])
+    assert launcher.controller == "learned"
+    with pytest.raises(InputError, match=r"controller:=handmade: must be one of full, learned"):
+        nodes("epuck", {"controller": "handmade"})

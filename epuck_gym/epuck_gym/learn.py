@@ -1,0 +1,331 @@
+"""`python -m epuck_gym.learn OUT` (`make learn`): the learned controller, by imitation of
+a privileged expert with DAgger, ann_core the learning engine.
+
+Each iteration i:
+1. drives `episodes` training episodes (new generated worlds of the training families,
+   from world seed 1000 on, which `evaluate` never uses), each frame by the expert with
+   probability beta_i = 0.5^i (iteration 0: the expert alone, behaviour cloning), else by
+   the learner, every frame labelled with the expert's wheels (dagger.py);
+2. adds the rows to the data set (at most `max_rows`, a seeded sample) and writes it as
+   three ordinary ann_core case files, one per network (OUT/latest/avoid.yml, seek.yml,
+   fusion.yml: `python -m ann_core check` reads them);
+3. trains each network from them by backpropagation (ann_core's train_backprop, from the
+   seed): avoid and seek on the expert's wheels from their own sensors, then fusion on the
+   expert's wheels from the two trained networks' suggestions and the command before;
+4. drives `validation` episodes of every family (world seed 1500) with the learner alone,
+   and keeps the networks and case files of the best iteration so far (success, then SPL)
+   in OUT/best/.
+
+OUT/learn.json has every iteration's figures (rows, environment steps, training errors,
+validation success, SPL, collisions) and OUT/learning.png the learning curve.  `--resume`
+goes on from OUT/latest after the last iteration done; Ctrl-C stops after saving what is
+done, the best so far in OUT/best; `--ship` copies OUT/best to ann_core/networks/learned/
+(the networks the `learned` controller loads).  The same seed gives the same networks.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import sys
+import time
+from dataclasses import asdict, dataclass, replace
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from ann_core import serialize
+from ann_core.case import load_case
+from ann_core.network import generate
+from ann_core.script import parse_script
+from ann_core.training import train_backprop
+from epuck_control import learned
+from epuck_eval.controllers import LearnedController
+from epuck_eval.evaluate import spl
+from epuck_eval.families import FAMILIES
+from epuck_gym.dagger import Data, rollout
+from epuck_gym.worlds import TRAINING_FAMILIES, TRAINING_SEED, world_set
+from safeio import atomic
+from safeio.errors import InputError
+from safeio.yamlfile import parse_yaml
+
+VALIDATION_SEED = TRAINING_SEED + 500
+NAMES = {"avoid": learned.AVOID_INPUTS, "seek": learned.SEEK_INPUTS, "fusion": learned.FUSION_INPUTS}
+
+
+@dataclass(frozen=True)
+class LearnConfig:
+    iterations: int = 8
+    episodes: int = 24            # training episodes an iteration
+    validation: int = 18          # validation episodes an iteration (every family in turn)
+    budget_s: float = 40.0        # s of sim time an episode
+    epochs: int = 150             # backprop epochs a network an iteration (at most 10 M row steps)
+    learning_rate: float = 0.02
+    max_rows: int = 20_000
+    hidden: int = 12              # hidden units of each network
+    seed: int = 0
+
+
+# ---- the networks' files ---------------------------------------------------------------
+
+def script_text(name: str, config: LearnConfig) -> str:
+    """The topology of network `name`: inputs -> logistic hidden -> 2 linear outputs."""
+    n, h = learned.SIZES[name], config.hidden
+    link = ("    connection_type: full\n    learning_rate: {lr}\n    weights: [-0.5, 0.5]\n")
+    return (f"# the learned controller's {name} network (epuck_gym/learn.py)\n"
+            f"layers:\n  input: {{size: {n}, activation_function: linear, bias_node: true}}\n"
+            f"  hidden: {{size: {h}, activation_function: logistic, bias_node: true}}\n"
+            f"  output: {{size: 2, activation_function: linear}}\n"
+            "links:\n  input_hidden:\n    pre: input\n    post: hidden\n" + link.format(lr=config.learning_rate)
+            + "  hidden_output:\n    pre: hidden\n    post: output\n" + link.format(lr=config.learning_rate)
+            + "order: [input, hidden, output]\n")
+
+
+def case_text(name: str, inputs: np.ndarray, labels: np.ndarray, epochs: int) -> str:
+    """An ann_core case file: one backpropagation task over the rows (inputs (n, k), labels (n, 2))."""
+    rows_in = "\n".join(f"      - '{' '.join(f'{v:.4f}' for v in row)}'" for row in inputs)
+    rows_out = "\n".join(f"      - '{row[0]:.4f} {row[1]:.4f}'" for row in labels)
+    names = ", ".join(f"'{n}'" for n in NAMES[name])
+    return (f"# the learned {name} network's examples: the expert's wheels in the states the learner reached\n"
+            f"class: webot\nscript: {name}-net\n"
+            f"names: {{input: [{names}], output: ['left wheel', 'right wheel']}}\n"
+            f"tasks:\n  - mode: training-backpropagation\n    epochs: {epochs}\n    error_threshold: 0.0\n"
+            f"    input:\n{rows_in}\n    output:\n{rows_out}\n")
+
+
+def epochs_for(config: LearnConfig, rows: int) -> int:
+    return max(1, min(config.epochs, 10_000_000 // max(rows, 1)))
+
+
+def write_cases(folder: Path, data: Data, nets: dict | None, config: LearnConfig) -> None:
+    """The three case files of `data` (fusion's inputs from the trained `nets`' suggestions)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    epochs = epochs_for(config, len(data))
+    for name in learned.SIZES:
+        atomic.write_text(folder / f"{name}-net.yml", script_text(name, config))
+    atomic.write_text(folder / "avoid.yml", case_text("avoid", data.ir, data.label, epochs))
+    atomic.write_text(folder / "seek.yml", case_text("seek", data.cam, data.label, epochs))
+    if nets is not None:
+        atomic.write_text(folder / "fusion.yml", case_text("fusion", fusion_inputs(nets, data), data.label, epochs))
+
+
+def fusion_inputs(nets: dict, data: Data) -> np.ndarray:
+    """(n, 6): the avoid and seek networks' suggestions for each row, and its last command."""
+    a = np.array([nets["avoid"].run(x) for x in data.ir])
+    s = np.array([nets["seek"].run(x) for x in data.cam])
+    return np.hstack([a, s, data.last])
+
+
+def train(folder: Path, name: str, seed: int, progress=None) -> tuple[object, float]:
+    """Network `name` trained from its case file in `folder` (ann_core's loader and
+    backprop); saved there as NAME.net.yml.  The network and its last total error per row."""
+    case = load_case(folder / f"{name}.yml")
+    net = generate(case.script, seed)
+    result = train_backprop(net, case.tasks[0], progress)
+    serialize.save(net, folder / f"{name}.net.yml", {"case": f"{name}.yml", "script": f"{name}-net", "seed": seed,
+                                                     "trained_epochs": result.epochs, "input_names": list(NAMES[name]),
+                                                     "output_names": ["left wheel", "right wheel"]})
+    return net, result.error / max(len(case.tasks[0].inputs), 1)
+
+
+def read_data(folder: Path) -> Data:
+    """The data set back from the case files in `folder` (resume)."""
+    cases = {name: load_case(folder / f"{name}.yml").tasks[0] for name in learned.SIZES}
+    return Data(ir=cases["avoid"].inputs, cam=cases["seek"].inputs, last=cases["fusion"].inputs[:, 4:6],
+                label=cases["avoid"].outputs)
+
+
+# ---- one iteration ---------------------------------------------------------------------
+
+def gather(controller: LearnedController, config: LearnConfig, iteration: int, beta: float, bar=None) -> Data:
+    """The rows of one iteration's training episodes (new worlds every iteration)."""
+    worlds = world_set(TRAINING_FAMILIES, TRAINING_SEED)
+    rng = np.random.default_rng([config.seed, iteration])
+    data = Data.empty()
+    for e in range(config.episodes):
+        k = iteration * config.episodes + e
+        rows, _ = rollout(worlds.config(k), k, controller, config.budget_s, beta, rng)
+        data = data + rows
+        if bar is not None:
+            bar.update()
+    return data
+
+
+def validate(controller: LearnedController, config: LearnConfig, bar=None) -> dict:
+    """The learner alone on `validation` episodes of every family: success, SPL, collisions."""
+    worlds = world_set(tuple(FAMILIES), VALIDATION_SEED)
+    rng = np.random.default_rng(0)
+    reached, spls, collisions, steps = [], [], 0, 0
+    for k in range(config.validation):
+        cfg = worlds.config(k)
+        data, ep = rollout(cfg, k, controller, config.budget_s, 0.0, rng)
+        L = worlds.distance(k)(*cfg.robots[0].pose[:2])
+        reached.append(ep.reached)
+        spls.append(spl(ep.reached, L, ep.path_m))
+        collisions += ep.collisions
+        steps += ep.steps
+        if bar is not None:
+            bar.update()
+    n = max(config.validation, 1)
+    return {"success": sum(reached) / n, "spl": float(np.mean(spls)) if spls else 0.0,
+            "collisions_per_episode": collisions / n, "env_steps": steps}
+
+
+def iterate(out: Path, data: Data, config: LearnConfig, iteration: int, controller: LearnedController, bar):
+    """One DAgger iteration; the new data set and this iteration's figures."""
+    beta = 0.5 ** iteration
+    new = gather(controller, config, iteration, beta, bar)
+    data = (data + new.rounded()).capped(config.max_rows, np.random.default_rng([config.seed, iteration, 1]))
+    latest = out / "latest"
+    write_cases(latest, data, None, config)
+    seed = config.seed * 1000 + iteration
+    nets, errors = {}, {}
+    for name in ("avoid", "seek"):
+        nets[name], errors[name] = train(latest, name, seed)
+    write_cases(latest, data, nets, config)
+    nets["fusion"], errors["fusion"] = train(latest, "fusion", seed)
+    learner = LearnedController(networks=nets)
+    figures = validate(learner, config, bar)
+    return data, learner, {"iteration": iteration, "beta": beta, "rows": len(data), "new_rows": len(new),
+                           "train_error_per_row": errors, **{f"validation_{k}": v for k, v in figures.items()}}
+
+
+# ---- the run ------------------------------------------------------------------------------
+
+def untrained(config: LearnConfig, folder: Path) -> LearnedController:
+    """A learner of freshly drawn networks (iteration 0 drives by the expert alone)."""
+    nets = {name: generate(parse_script(parse_yaml(script_text(name, config), str(folder / f"{name}-net.yml"))),
+                           config.seed) for name in learned.SIZES}
+    return LearnedController(networks=nets)
+
+
+def keep_best(out: Path, record: dict, best: dict | None) -> dict:
+    """Copy OUT/latest to OUT/best when this iteration validated better (success, then SPL)."""
+    key = (record["validation_success"], record["validation_spl"])
+    if best is not None and key <= (best["validation_success"], best["validation_spl"]):
+        return best
+    target = out / "best"
+    shutil.rmtree(target, ignore_errors=True)
+    shutil.copytree(out / "latest", target)
+    return record
+
+
+def draw(records: list[dict], path: Path) -> Path:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    steps = np.cumsum([r["new_rows"] for r in records])
+    fig, ax = plt.subplots(figsize=(6.4, 3.6), dpi=120)
+    ax.plot(steps, [r["validation_success"] for r in records], "o-", label="validation success")
+    ax.plot(steps, [r["validation_spl"] for r in records], "s-", label="validation SPL")
+    ax.set_xlabel("training environment steps (frames labelled by the expert)")
+    ax.set_ylim(0, 1.02)
+    ax.grid(alpha=0.3)
+    ax2 = ax.twinx()
+    ax2.plot(steps, [r["validation_collisions_per_episode"] for r in records], "^--", color="tab:red",
+             label="collisions / episode")
+    ax2.set_ylabel("collisions / episode", color="tab:red")
+    ax.set_title("The learned controller, DAgger iterations")
+    lines = ax.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]
+    ax.legend(lines, [line.get_label() for line in lines], loc="lower right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def ship(out: Path) -> Path:
+    """OUT/best's networks, case files and scripts into ann_core/networks/learned/."""
+    target = Path(str(resources.files("ann_core"))) / "networks" / "learned"
+    target.mkdir(parents=True, exist_ok=True)
+    for f in sorted((out / "best").glob("*.yml")):
+        shutil.copyfile(f, target / f.name)
+    return target
+
+
+def build_parser() -> argparse.ArgumentParser:
+    d = LearnConfig()
+    p = argparse.ArgumentParser(prog="python -m epuck_gym.learn", description=__doc__.splitlines()[0])
+    p.add_argument("out", nargs="?", default="out/learn", help="folder for the results (default out/learn)")
+    for key in ("iterations", "episodes", "validation", "epochs", "max_rows", "hidden", "seed"):
+        p.add_argument(f"--{key.replace('_', '-')}", type=int, default=getattr(d, key), metavar="N",
+                       help=f"(default {getattr(d, key)})")
+    p.add_argument("--budget", type=float, default=d.budget_s, metavar="S", help=f"s an episode ({d.budget_s:g})")
+    p.add_argument("--learning-rate", type=float, default=d.learning_rate, metavar="R",
+                   help=f"backprop's step per example ({d.learning_rate:g})")
+    p.add_argument("--resume", action="store_true", help="go on after the last iteration done in OUT")
+    p.add_argument("--ship", action="store_true", help="copy OUT/best into ann_core/networks/learned/ at the end")
+    return p
+
+
+def check(args) -> LearnConfig:
+    for key in ("iterations", "episodes", "validation", "epochs", "max_rows", "hidden"):
+        if getattr(args, key) < 1:
+            raise InputError(f"must be at least 1, got {getattr(args, key)}", file=f"--{key.replace('_', '-')}")
+    if not 0 < args.budget <= 600:
+        raise InputError(f"must be in (0, 600] s, got {args.budget:g}", file="--budget")
+    if not 0 < args.learning_rate <= 1:
+        raise InputError(f"must be in (0, 1], got {args.learning_rate:g}", file="--learning-rate")
+    if args.resume and not (Path(args.out) / "learn.json").is_file():
+        raise InputError("nothing to resume: no learn.json", file=args.out)
+    return LearnConfig(iterations=args.iterations, episodes=args.episodes, validation=args.validation,
+                       budget_s=args.budget, epochs=args.epochs, max_rows=args.max_rows, hidden=args.hidden,
+                       learning_rate=args.learning_rate, seed=args.seed)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        config = check(args)
+    except InputError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    records, best, data = [], None, Data.empty()
+    controller = untrained(config, out)
+    if args.resume:
+        doc = json.loads((out / "learn.json").read_text())
+        config = replace(LearnConfig(**doc["config"]), iterations=config.iterations)
+        records, data = doc["iterations"], read_data(out / "latest")
+        best = max(records, key=lambda r: (r["validation_success"], r["validation_spl"]))
+        controller = LearnedController(networks=str(out / "latest"))
+        print(f"resuming after iteration {records[-1]['iteration']} ({len(data)} rows)")
+    return run(out, config, records, best, data, controller, args.ship)
+
+
+def run(out: Path, config: LearnConfig, records: list, best, data: Data, controller, to_ship: bool) -> int:
+    from tqdm import tqdm
+    t0 = time.perf_counter()
+    first = len(records)
+    try:
+        for iteration in range(first, config.iterations):
+            with tqdm(total=config.episodes + config.validation, desc=f"iteration {iteration}", unit="episode",
+                      file=sys.stderr, disable=None) as bar:
+                data, controller, record = iterate(out, data, config, iteration, controller, bar)
+            records.append(record)
+            best = keep_best(out, record, best)
+            save(out, config, records, best, time.perf_counter() - t0)
+            print(f"iteration {iteration}: {record['rows']} rows, validation success "
+                  f"{record['validation_success']:.0%}, SPL {record['validation_spl']:.3f}, collisions "
+                  f"{record['validation_collisions_per_episode']:.2f}/episode (best: iteration {best['iteration']})")
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: {len(records) - first} iteration(s) done this run; the best so far is in {out / 'best'}"
+              + (f" (iteration {best['iteration']})" if best else ""), file=sys.stderr)
+        return 130
+    if to_ship and best is not None:
+        print(f"shipped to {ship(out)}")
+    return 0
+
+
+def save(out: Path, config: LearnConfig, records: list, best: dict, wall_s: float) -> None:
+    doc = {"config": asdict(config), "iterations": records, "best_iteration": best["iteration"],
+           "env_steps": int(sum(r["new_rows"] + r["validation_env_steps"] for r in records)),
+           "training_env_steps": int(sum(r["new_rows"] for r in records)), "wall_s_this_run": round(wall_s, 1)}
+    atomic.write_text(out / "learn.json", json.dumps(doc, indent=2) + "\n")
+    draw(records, out / "learning.png")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

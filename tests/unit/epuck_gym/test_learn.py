@@ -1,0 +1,60 @@
+"""`python -m epuck_gym.learn` (make learn), in miniature: DAgger's iterations write
+ordinary ann_core case files and networks, the same seed gives the same networks, a
+resumed run is the run that was not stopped, Ctrl-C keeps the best so far, bad options
+are refused with exit code 2."""
+import json
+
+import numpy as np
+import pytest
+
+from ann_core.cli import main as ann_core_main
+from epuck_eval.controllers import LearnedController
+from epuck_gym import learn
+
+TINY = ["--episodes", "2", "--validation", "2", "--epochs", "5", "--budget", "6"]
+
+
+def _files(folder):
+    return {f.name: f.read_text() for f in sorted(folder.glob("*.yml"))}
+
+
+def test_learning_writes_cases_and_networks_and_is_reproducible_and_resumable(tmp_path, capsys):
+    a, b = tmp_path / "a", tmp_path / "b"
+    assert learn.main([str(a), "--iterations", "2", *TINY]) == 0
+    assert learn.main([str(b), "--iterations", "1", *TINY]) == 0
+    assert learn.main([str(b), "--iterations", "2", "--resume", *TINY]) == 0
+    assert _files(a / "latest") == _files(b / "latest")             # resumed = not stopped, to the byte
+    doc = json.loads((a / "learn.json").read_text())
+    assert [r["iteration"] for r in doc["iterations"]] == [0, 1] and doc["iterations"][0]["beta"] == 1.0
+    assert doc["iterations"][1]["rows"] > doc["iterations"][0]["rows"] > 0
+    assert (a / "learning.png").stat().st_size > 0
+    for name in ("avoid", "seek", "fusion"):
+        assert ann_core_main(["check", str(a / "best" / f"{name}.yml")]) == 0
+    controller = LearnedController(networks=str(a / "best"))
+    v, w = controller.command(0, np.full(8, np.inf), np.zeros((39, 52, 3), dtype=np.uint8))
+    assert np.isfinite(v) and np.isfinite(w)
+
+
+def test_ctrl_c_keeps_the_best_so_far(tmp_path, monkeypatch, capsys):
+    real = learn.iterate
+
+    def stop_at_second(out, data, config, iteration, controller, bar):
+        if iteration == 1:
+            raise KeyboardInterrupt
+        return real(out, data, config, iteration, controller, bar)
+    monkeypatch.setattr(learn, "iterate", stop_at_second)
+    assert learn.main([str(tmp_path), "--iterations", "3", *TINY]) == 130
+    assert "the best so far" in capsys.readouterr().err
+    assert len(json.loads((tmp_path / "learn.json").read_text())["iterations"]) == 1
+    assert (tmp_path / "best" / "fusion.net.yml").is_file()
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--iterations", "0"], "--iterations: must be at least 1"),
+    (["--budget", "-1"], "--budget: must be in"),
+    (["--resume"], "nothing to resume"),
+])
+def test_bad_options_are_refused(tmp_path, capsys, argv, words):
+    assert learn.main([str(tmp_path / "x"), *argv]) == 2
+    err = capsys.readouterr().err
+    assert words in err and "Traceback" not in err and len(err.strip().splitlines()) == 1

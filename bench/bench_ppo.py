@@ -114,7 +114,7 @@ def main() -> int:
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
     from epuck_eval.controllers import AnnController
-    from epuck_eval.families import FAMILIES, write_family
+    from epuck_eval.families import BASIC, write_family
 
     torch.set_num_threads(1)
     steps = args.steps or evolution_steps()
@@ -126,7 +126,7 @@ def main() -> int:
     train_s = time.perf_counter() - t0
     envs.close()
     with tempfile.TemporaryDirectory() as tmp:
-        worlds = [(str(w), s) for fam in FAMILIES for w in write_family(Path(tmp), fam, 0, args.episodes)
+        worlds = [(str(w), s) for fam in BASIC for w in write_family(Path(tmp), fam, 0, args.episodes)
                   for s in range(args.seeds)]
         t0 = time.perf_counter()
         evolved = measure(lambda color: AnnController(str(EVOLVED.joinpath("avoidance.net.yml")),

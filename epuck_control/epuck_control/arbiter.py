@@ -91,8 +91,6 @@ class Arbiter:
         self._last_sent_ns: int | None = None    # stamp of the last frame answered
         self._inhibited_since: int | None = None # stamp since which the seek layer inhibits avoidance
         self._reflex.restart()
-        if self.learned is not None:
-            self.learned.restart()
 
     # ---- inputs: each returns the frame's (v, omega) when it is due, else None -------
     def avoid(self, t: int, values: tuple, now: int) -> tuple[float, float] | None:

@@ -1,18 +1,24 @@
 """The learned controller's layers, as plain logic: three ann_core networks learned from
 the world (epuck_gym/learn.py), with no hand-written rule on their path.
 
-    avoid   the six front IR ranges as analog nearness (6,)  -> a suggestion (left, right)
-    seek    the target colour's share of each of 8 column bins (8,) -> a suggestion
-    fusion  both suggestions and its own previous output (6,) -> the wheels (left, right)
+    avoid   the six front IR ranges as analog nearness (6,)          -> a suggestion (left, right)
+    seek    the target colour's share of each of 8 column bins, and
+            their trace, what the camera saw lately (16,)             -> a suggestion
+    fusion  both suggestions (4,)                                     -> the wheels (left, right)
 
 Each layer's network learns what the expert (epuck_eval/expert.py, which sees the map)
 would do given only that layer's sensors; the fusion network learns what the expert does
-given the two suggestions and the command before (its memory: a turn once begun goes on,
-which keeps a reactive controller from dithering in front of a wall).  The wheels are
-fractions of the max wheel speed, -1..1.  Nearness: 1 - r / 0.07 m for a range r the
-sensor reads, 0 when it reads nothing; -inf (too close to measure) is 1.  A column bin's
-share: the fraction of its pixels whose V (color.target_value) is above the seek
-threshold, so both the target's bearing and its size (nearness) are in it.
+given the two suggestions.  The wheels are fractions of the max wheel speed, -1..1.
+Nearness: 1 - r / 0.07 m for a range r the sensor reads, 0 when it reads nothing; -inf (too
+close to measure) is 1.  A column bin's share: the fraction of its pixels whose V
+(color.target_value) is above the seek threshold, so both the target's bearing and its
+size (nearness) are in it.
+
+Memory, when the seek network is 16 wide: the trace T <- 0.9 T + 0.1 shares of the frames
+before, so a target that has just left the view is still "on the left" for a second or
+two (an 8-wide seek network reads the shares alone).  Not the command driven the frame
+before: fed that, an imitation learns to copy it (the frames of a drive are alike) and
+drives on into walls.  What each measured: docs/learning.md.
 """
 from __future__ import annotations
 
@@ -21,17 +27,20 @@ from pathlib import Path
 
 import numpy as np
 
+from ann_core import serialize
 from ann_core.network import Ann
 from epuck_common import epuck
 from epuck_control.color import DEFAULT_COLOR, DEFAULT_THRESHOLD, color_weights, parse_color, target_value
 from epuck_control.networks import load_layer_network, suggestion_of
 
 BINS = 8                     # the seek network's column bins
+TRACE = 0.9                  # the seek layer's memory: the trace keeps this much a frame
 AVOID_INPUTS = ("ps5", "ps6", "ps7", "ps0", "ps1", "ps2")
-SEEK_INPUTS = tuple(f"bin{k}" for k in range(BINS))
-FUSION_INPUTS = ("avoid left", "avoid right", "seek left", "seek right", "last left", "last right")
+SEEK_INPUTS = tuple(f"bin{k}" for k in range(BINS)) + tuple(f"trace{k}" for k in range(BINS))
+FUSION_INPUTS = ("avoid left", "avoid right", "seek left", "seek right")
 OUTPUTS = ("left wheel", "right wheel")
-SIZES = {"avoid": len(AVOID_INPUTS), "seek": BINS, "fusion": len(FUSION_INPUTS)}
+SIZES = {"avoid": len(AVOID_INPUTS), "seek": len(SEEK_INPUTS), "fusion": len(FUSION_INPUTS)}
+SEEK_WITHOUT_TRACE = BINS              # a seek network may read the shares alone (no memory)
 LAYERS = ("report", "learned")         # a layer node's `layer`, the arbiter's `fusion`
 
 
@@ -46,8 +55,13 @@ def learned_path(name: str) -> str:
 
 
 def load(name: str, path: str | None = None) -> Ann:
-    """Layer `name`'s network from `path` (default: the shipped one), checked for its shape."""
-    return load_layer_network(path or learned_path(name), SIZES[name], 2, f"learned {name}")
+    """Layer `name`'s network from `path` (default: the shipped one), checked for its shape
+    (a seek network: 16 inputs, or 8 without the trace)."""
+    path = path or learned_path(name)
+    if name == "seek":
+        if serialize.load(path).input.size == SEEK_WITHOUT_TRACE:
+            return load_layer_network(path, SEEK_WITHOUT_TRACE, 2, "learned seek")
+    return load_layer_network(path, SIZES[name], 2, f"learned {name}")
 
 
 def nearness(ranges: np.ndarray) -> np.ndarray:
@@ -87,38 +101,46 @@ class LearnedSeek:
     def __init__(self, network: Ann, target_color: str = DEFAULT_COLOR, threshold: float = DEFAULT_THRESHOLD) -> None:
         self.net, self.threshold = network, threshold
         self.set_target(target_color)
+        self.restart()
 
     def set_target(self, target_color: str) -> None:
         self.weights = color_weights(parse_color(target_color))
         self.target_color = target_color
 
-    def inputs(self, rgb: np.ndarray) -> np.ndarray:
-        return column_shares(target_value(rgb, self.weights), self.threshold)
+    def restart(self) -> None:
+        """A new run: nothing seen lately."""
+        self.trace = np.zeros(BINS)
+        self._last_t: int | None = None
+
+    def inputs(self, rgb: np.ndarray, t: int | None = None) -> np.ndarray:
+        """(16,): this image's column shares, then the trace of those before; the trace moves
+        on (call once a frame).  `t`: the frame's stamp (ns): earlier than the last, a new run."""
+        if t is not None:
+            if self._last_t is not None and t < self._last_t:
+                self.restart()
+            self._last_t = t
+        shares = column_shares(target_value(rgb, self.weights), self.threshold)
+        x = np.concatenate([shares, self.trace])
+        self.trace = TRACE * self.trace + (1.0 - TRACE) * shares
+        return x
 
     def answer(self, x: np.ndarray) -> tuple[float, float]:
-        """The suggestion (left, right) for inputs x (8,)."""
-        return suggestion_of(self.net.run(x))
+        """The suggestion (left, right) for inputs x (16,): the network reads the first
+        8 (the shares) or all 16 (the trace too), as wide as it is."""
+        return suggestion_of(self.net.run(x[:self.net.input.size]))
 
-    def suggest(self, rgb: np.ndarray) -> tuple[float, float]:
-        """(H, W, 3) uint8 RGB -> (left, right)."""
-        return self.answer(self.inputs(rgb))
+    def suggest(self, rgb: np.ndarray, t: int | None = None) -> tuple[float, float]:
+        """(H, W, 3) uint8 RGB of the frame at `t` -> (left, right)."""
+        return self.answer(self.inputs(rgb, t))
 
 
 class LearnedFusion:
-    """The learned arbiter's rule: two suggestions and the last output in, the wheels out
-    (fractions of the max wheel speed, clipped to -1..1: the speed clamp)."""
+    """The learned arbiter's rule: two suggestions in, the wheels out (fractions of the max
+    wheel speed, clipped to -1..1: the speed clamp)."""
 
     def __init__(self, network: Ann) -> None:
         self.net = network
-        self.restart()
-
-    def restart(self) -> None:
-        self.last = (0.0, 0.0)
-
-    def inputs(self, avoid: tuple[float, float], seek: tuple[float, float]) -> np.ndarray:
-        return np.array([*avoid, *seek, *self.last])
 
     def wheels(self, avoid: tuple[float, float], seek: tuple[float, float]) -> tuple[float, float]:
-        left, right = suggestion_of(self.net.run(self.inputs(avoid, seek)))
-        self.last = (min(max(left, -1.0), 1.0), min(max(right, -1.0), 1.0))
-        return self.last
+        left, right = suggestion_of(self.net.run(np.array([*avoid, *seek])))
+        return min(max(left, -1.0), 1.0), min(max(right, -1.0), 1.0)

@@ -143,19 +143,21 @@ class LearnedController:
         self.seek.set_target(target_color)
 
     def restart(self) -> None:
-        self.arbiter = Arbiter(learned_config(), learned=self.fusion)        # restarts the fusion's memory
+        self.seek.restart()
+        self.arbiter = Arbiter(learned_config(), learned=self.fusion)
 
-    def inputs(self, ranges: np.ndarray, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple[float, float]]:
-        """What the three networks read of a frame: (6,) nearness, (8,) column shares, the last wheels."""
-        return self.avoid.inputs(np.asarray(ranges)[FRONT]), self.seek.inputs(rgb), self.fusion.last
+    def inputs(self, ranges: np.ndarray, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """What the layers' networks read of a frame: (6,) nearness, (16,) column shares and
+        their trace (which moves on: once a frame)."""
+        return self.avoid.inputs(np.asarray(ranges)[FRONT]), self.seek.inputs(rgb)
 
     def wheels_of(self, ir: np.ndarray, cam: np.ndarray) -> tuple[float, float]:
-        """The wheels (-1..1) of a frame's inputs, as the arbiter fuses them; the memory moves on."""
+        """The wheels (-1..1) of a frame's inputs, as the arbiter fuses them."""
         return self.fusion.wheels(self.avoid.answer(ir), self.seek.answer(cam))
 
     def command(self, t: int, ranges: np.ndarray, rgb: np.ndarray) -> tuple[float, float]:
         """The command answering the frame at `t` ns: both layers, then the arbiter."""
-        self.arbiter.seek(t, self.seek.suggest(rgb))
+        self.arbiter.seek(t, self.seek.suggest(rgb, t))
         twist = self.arbiter.avoid(t, self.avoid.suggest(np.asarray(ranges)[FRONT]), now=t)
         assert twist is not None, "a frame with both suggestions is always answered"
         return twist

@@ -51,7 +51,7 @@ from epuck_control.settings import REFLEX, SEEK_WEIGHT, seek_weight_problem
 from epuck_control.wander import WanderLayer
 from epuck_eval.controllers import CONTROLLER_NAMES, make
 from epuck_eval.episode import DEFAULT_BUDGET, Outcome, run_fast, run_fast_robots
-from epuck_eval.families import FAMILIES, robots_world, write_family
+from epuck_eval.families import BASIC, FAMILIES, HARD, robots_world, write_family
 from epuck_eval.shortest_path import shortest_path_length
 from epuck_eval.targets import check_targets, target_color
 from epuck_sim_node.world import ENGINES, SimSettings, World
@@ -278,7 +278,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m epuck_eval.evaluate", description=__doc__.splitlines()[0])
     p.add_argument("--episodes", type=int, default=20, help="worlds per family, or generated arenas (default 20)")
     p.add_argument("--seed", type=int, default=0, help="seed of the generated worlds (default 0)")
-    p.add_argument("--family", action="append", metavar="NAME", help="a world family (repeatable; 'all': every one)")
+    p.add_argument("--family", action="append", metavar="NAME",
+                   help="a world family (repeatable; 'all': the nine basic ones; 'hard': the harder ones, cul-de-sacs, "
+                        "rooms, 3 m and dense arenas, narrow corridors)")
     p.add_argument("--families", action="store_true", help="list the world families and exit")
     p.add_argument("--worlds", nargs="+", metavar="PATH", help="world files, folders of *.yml, or globs")
     p.add_argument("--seeds", type=int, default=1, metavar="K", help="noise seeds 0..K-1 per world (default 1)")
@@ -336,7 +338,7 @@ def check(args) -> None:
         raise InputError("--ros runs the nodes with the shipped learned networks (give the nodes' network "
                          "parameters to the launcher instead)", file="--learned-networks")
     for name in args.family or []:
-        if name != "all" and name not in FAMILIES:
+        if name not in ("all", "hard") and name not in FAMILIES:
             raise InputError(f"unknown family '{name}'{did_you_mean(name, FAMILIES)}; --families lists them",
                              file="--family")
     if args.target_color:
@@ -361,10 +363,21 @@ def check(args) -> None:
         atomic.check_target(args.plot, "--plot", ".png")
 
 
+def family_names(asked: list[str]) -> list[str]:
+    """The families of --family: each name, `all` the nine basic ones, `hard` the harder
+    ones (families.py), each once, in the order asked."""
+    out: list[str] = []
+    for name in asked:
+        for f in BASIC if name == "all" else HARD if name == "hard" else (name,):
+            if f not in out:
+                out.append(f)
+    return out
+
+
 def tasks_for(args, folder: Path) -> list[dict]:
     worlds: list[tuple[str, str, list[int]]] = []          # (file, family, noise seeds)
     seeds = list(range(args.seeds))
-    for name in (list(FAMILIES) if "all" in (args.family or []) else args.family or []):
+    for name in family_names(args.family or []):
         worlds += [(str(p), name, seeds) for p in write_family(folder, name, args.seed, args.episodes)]
     for p in world_paths(args.worlds) if args.worlds else []:
         worlds.append((str(p), "worlds", seeds))

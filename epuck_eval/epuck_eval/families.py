@@ -196,6 +196,90 @@ def _movable(rng: np.random.Generator) -> Layout:
     return w
 
 
+# ---- harder worlds, where rules run out ------------------------------------------------
+
+DIAMETER = 2 * BODY_RADIUS
+
+
+def _cul_de_sac(rng: np.random.Generator) -> Layout:
+    """A U (even draws) or V (odd) trap opening toward the robot, the target behind its
+    closed end: the straight way in leads into the trap."""
+    w = Layout(1.5, 1.5, rng)
+    depth, mouth = float(rng.uniform(0.3, 0.4)), float(rng.uniform(0.25, 0.35))
+    back = float(rng.uniform(0.05, 0.2))                        # x of the closed end
+    y0 = float(rng.uniform(-0.25, 0.25))
+    if rng.integers(2) == 0:
+        corners = [(back - depth, y0 - mouth / 2), (back, y0 - mouth / 2), (back, y0 + mouth / 2),
+                   (back - depth, y0 + mouth / 2)]
+    else:
+        corners = [(back - depth, y0 - mouth / 2), (back, y0), (back - depth, y0 + mouth / 2)]
+    for a, b in zip(corners, corners[1:]):
+        w.wall(a, b)
+    w.target(float(back + rng.uniform(0.12, 0.25)), y0 + float(rng.uniform(-0.05, 0.05)))
+    w.start(back - depth - float(rng.uniform(0.12, 0.25)), y0 + float(rng.uniform(-0.04, 0.04)),
+            float(rng.uniform(-0.3, 0.3)))                       # facing into the mouth
+    w.others(3, region=(-0.75, 0.75, -0.75, 0.75))
+    return w
+
+
+def _rooms(rng: np.random.Generator) -> Layout:
+    """Two rooms joined by a door 13-20 cm wide; the robot in one, the target in the other."""
+    w = Layout(1.5, 1.0, rng)
+    x0, door = float(rng.uniform(-0.15, 0.15)), float(rng.uniform(0.13, 0.2))
+    y_door = float(rng.uniform(-0.3, 0.3))
+    w.wall((x0, -0.5), (x0, y_door - door / 2))
+    w.wall((x0, y_door + door / 2), (x0, 0.5))
+    left = rng.integers(2) == 0
+    room_robot = (-0.75, x0 - 0.05, -0.5, 0.5) if left else (x0 + 0.05, 0.75, -0.5, 0.5)
+    room_target = (x0 + 0.08, 0.75, -0.5, 0.5) if left else (-0.75, x0 - 0.08, -0.5, 0.5)
+    w.target(*w.spot(BLOCK * 0.71, 0.08, room_target))
+    w.start(region=room_robot)
+    w.others(2, region=room_robot)
+    w.others(2, region=room_target)
+    return w
+
+
+def _narrow(rng: np.random.Generator) -> Layout:
+    """A corridor 1.6-2.2 robot diameters wide with one or two right-angle bends: the
+    robot starts in it, the target is past its far end."""
+    w = Layout(1.5, 1.5, rng)
+    width = float(rng.uniform(1.6, 2.2)) * DIAMETER
+    turn = 1 if rng.integers(2) == 0 else -1
+    legs = [float(rng.uniform(0.3, 0.45)) for _ in range(2 if rng.integers(3) == 0 else 3)]
+    # the centre line: from (-0.6, y0) along +x, then turning by 90 degrees at each bend
+    pts, heading = [(-0.6, float(rng.uniform(-0.35, 0.0) if turn > 0 else rng.uniform(0.0, 0.35)))], 0.0
+    for k, leg in enumerate(legs):
+        x, y = pts[-1]
+        pts.append((x + leg * math.cos(heading), y + leg * math.sin(heading)))
+        heading += turn * math.pi / 2 * (1 if k % 2 == 0 else -1)
+    for side in (-1, 1):
+        line = _offset(pts, side * (width / 2 + 0.01))
+        for a, b in zip(line, line[1:]):
+            w.wall(a, b)
+    (ax, ay), (bx, by) = pts[-2], pts[-1]
+    ux, uy = (bx - ax) / math.hypot(bx - ax, by - ay), (by - ay) / math.hypot(bx - ax, by - ay)
+    w.target(bx + ux * 0.12, by + uy * 0.12)
+    w.start(pts[0][0] + 0.05, pts[0][1], float(rng.uniform(-0.2, 0.2)))
+    return w
+
+
+def _offset(pts: list[tuple[float, float]], d: float) -> list[tuple[float, float]]:
+    """The polyline `pts` (right-angle bends) moved sideways by d (left of the way), its
+    corners where the moved segments meet."""
+    out = []
+    for k in range(len(pts)):
+        a, b = (pts[k - 1], pts[k]) if k > 0 else (pts[0], pts[1])
+        ux, uy = (b[0] - a[0]) / math.hypot(b[0] - a[0], b[1] - a[1]), (b[1] - a[1]) / math.hypot(b[0] - a[0], b[1] - a[1])
+        nx, ny = -uy * d, ux * d
+        if 0 < k < len(pts) - 1:                      # a bend: the next leg's offset too
+            c = pts[k + 1]
+            vx, vy = (c[0] - b[0]) / math.hypot(c[0] - b[0], c[1] - b[1]), (c[1] - b[1]) / math.hypot(c[0] - b[0], c[1] - b[1])
+            out.append((pts[k][0] + nx - vy * d, pts[k][1] + ny + vx * d))
+        else:
+            out.append((pts[k][0] + nx, pts[k][1] + ny))
+    return out
+
+
 FAMILIES: dict[str, tuple[str, Callable[[np.random.Generator], Layout]]] = {
     "open-2": ("1 m arena, 2 other blocks", _open(2)),
     "open-6": ("1 m arena, 6 other blocks", _open(6)),
@@ -206,7 +290,18 @@ FAMILIES: dict[str, tuple[str, Callable[[np.random.Generator], Layout]]] = {
     "facing-wall": ("the start facing a wall 5-8 cm away, or in a corner", _facing_wall),
     "corridor": ("the start in a 16-20 cm corridor, the target past its end", _corridor),
     "movable": ("1 m arena, 4 movable blocks (pushed if driven into)", _movable),
+    # harder: `--family hard`
+    "cul-de-sac": ("1.5 m arena, a U or V trap opening toward the robot, the target behind its closed end",
+                   _cul_de_sac),
+    "rooms": ("two rooms joined by a door 13-20 cm wide, the robot and the target in different rooms", _rooms),
+    "arena-3m": ("3 m arena, 20-30 other blocks", lambda rng: _open(int(rng.integers(20, 31)), side=3.0)(rng)),
+    "dense": ("1 m arena, 16-20 other blocks", lambda rng: _open(int(rng.integers(16, 21)))(rng)),
+    "narrow": ("a corridor 1.6-2.2 robot diameters wide with one bend (a third of the draws) or two, the "
+               "target past its end", _narrow),
 }
+# `--family all`: the nine families the controllers are measured on; `--family hard`: the rest
+BASIC = tuple(list(FAMILIES)[:9])
+HARD = tuple(list(FAMILIES)[9:])
 
 
 def generate(family: str, seed: int, i: int) -> dict:

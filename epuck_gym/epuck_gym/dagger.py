@@ -4,9 +4,8 @@ probability `beta` each frame, by the expert), every frame labelled with what th
 
 A frame's row is what each learned layer sees (epuck_control/learned.py) and the label:
 
-    ir (6,)     the front IR sensors' nearness        (the avoid network's inputs)
-    cam (8,)    the target colour's column shares      (the seek network's inputs)
-    last (2,)   the command driven in the frame before (the fusion network's memory)
+    ir (6,)     the front IR sensors' nearness                 (the avoid network's inputs)
+    cam (16,)   the target colour's column shares and their trace (the seek network's)
     label (2,)  the expert's wheels, -1..1
 
 so the data covers the states the learner itself reaches, its own mistakes included: the
@@ -26,7 +25,7 @@ from epuck_eval.targets import target_color
 from epuck_control.color import DEFAULT_COLOR
 from epuck_sim_node.simulation import Simulation
 
-FIELDS = {"ir": 6, "cam": 8, "last": 2, "label": 2}
+FIELDS = {"ir": 6, "cam": 16, "label": 2}
 
 
 @dataclass
@@ -34,7 +33,6 @@ class Data:
     """Rows of DAgger's data set, as arrays (n, width) of FIELDS."""
     ir: np.ndarray
     cam: np.ndarray
-    last: np.ndarray
     label: np.ndarray
 
     @classmethod
@@ -89,13 +87,12 @@ def rollout(cfg, seed: int, controller, budget_s: float, beta: float, rng: np.ra
         if frame.target_reached:
             reached = True
             break
-        ir, cam, last = controller.inputs(frame.ir.range, frame.image)
+        ir, cam = controller.inputs(frame.ir.range, frame.image)
         label = expert.wheels()
         mine = controller.wheels_of(ir, cam)
         drive = label if rng.random() < beta else mine
         by_expert += drive is label
-        controller.fusion.last = drive                  # the memory holds what was driven
-        for f, v in zip(FIELDS, (ir, cam, last, label)):
+        for f, v in zip(FIELDS, (ir, cam, label)):
             rows[f].append(v)
         sim.command(*epuck.twist_from_wheels(drive[0] * epuck.MAX_WHEEL_SPEED, drive[1] * epuck.MAX_WHEEL_SPEED))
         sim.step()

@@ -54,7 +54,7 @@ from epuck_control.wander import INPUTS as WANDER_INPUTS
 from epuck_eval.controllers import AnnController
 from epuck_eval.episode import run_fast
 from epuck_eval.evaluate import spl
-from epuck_eval.families import FAMILIES
+from epuck_eval.families import BASIC
 from epuck_eval.targets import target_color
 from epuck_gym.worlds import TRAINING_FAMILIES, check, world_set
 
@@ -62,7 +62,7 @@ OPTIONS = {
     "families": list(TRAINING_FAMILIES),
     # where validation episodes (ann_core's `validation:`) come from: every family in turn,
     # as `evaluate --family all` weighs them, other worlds than the training ones
-    "validation_families": list(FAMILIES),
+    "validation_families": list(BASIC),
     "worlds": [],                 # world files, folders or globs instead of families
     "world_seed": 1000,
     "budget_s": 60.0,

@@ -11,7 +11,7 @@ Each iteration i:
    fusion.yml: `python -m ann_core check` reads them);
 3. trains each network from them by backpropagation (ann_core's train_backprop, from the
    seed): avoid and seek on the expert's wheels from their own sensors, then fusion on the
-   expert's wheels from the two trained networks' suggestions and the command before;
+   expert's wheels from the two trained networks' suggestions;
 4. drives `validation` episodes of every family (world seed 1500) with the learner alone,
    and keeps the networks and case files of the best iteration so far (success, then SPL)
    in OUT/best/.
@@ -43,7 +43,7 @@ from ann_core.training import train_backprop
 from epuck_control import learned
 from epuck_eval.controllers import LearnedController
 from epuck_eval.evaluate import spl
-from epuck_eval.families import FAMILIES
+from epuck_eval.families import BASIC
 from epuck_gym.dagger import Data, rollout
 from epuck_gym.worlds import TRAINING_FAMILIES, TRAINING_SEED, world_set
 from safeio import atomic
@@ -58,12 +58,13 @@ NAMES = {"avoid": learned.AVOID_INPUTS, "seek": learned.SEEK_INPUTS, "fusion": l
 class LearnConfig:
     iterations: int = 8
     episodes: int = 24            # training episodes an iteration
-    validation: int = 18          # validation episodes an iteration (every family in turn)
+    validation: int = 36          # validation episodes an iteration (every family in turn)
     budget_s: float = 40.0        # s of sim time an episode
-    epochs: int = 150             # backprop epochs a network an iteration (at most 10 M row steps)
-    learning_rate: float = 0.02
-    max_rows: int = 20_000
-    hidden: int = 12              # hidden units of each network
+    epochs: int = 200             # backprop epochs a network an iteration (at most 10 M row steps)
+    learning_rate: float = 0.01
+    max_rows: int = 30_000
+    hidden: int = 16              # hidden units of each network
+    trace: bool = False           # the seek network reads the trace of what it saw (16 inputs, not 8)
     seed: int = 0
 
 
@@ -71,7 +72,7 @@ class LearnConfig:
 
 def script_text(name: str, config: LearnConfig) -> str:
     """The topology of network `name`: inputs -> logistic hidden -> 2 linear outputs."""
-    n, h = learned.SIZES[name], config.hidden
+    n, h = seek_width(config) if name == "seek" else learned.SIZES[name], config.hidden
     link = ("    connection_type: full\n    learning_rate: {lr}\n    weights: [-0.5, 0.5]\n")
     return (f"# the learned controller's {name} network (epuck_gym/learn.py)\n"
             f"layers:\n  input: {{size: {n}, activation_function: linear, bias_node: true}}\n"
@@ -82,11 +83,15 @@ def script_text(name: str, config: LearnConfig) -> str:
             + "order: [input, hidden, output]\n")
 
 
+def seek_width(config: LearnConfig) -> int:
+    return learned.SIZES["seek"] if config.trace else learned.SEEK_WITHOUT_TRACE
+
+
 def case_text(name: str, inputs: np.ndarray, labels: np.ndarray, epochs: int) -> str:
     """An ann_core case file: one backpropagation task over the rows (inputs (n, k), labels (n, 2))."""
     rows_in = "\n".join(f"      - '{' '.join(f'{v:.4f}' for v in row)}'" for row in inputs)
     rows_out = "\n".join(f"      - '{row[0]:.4f} {row[1]:.4f}'" for row in labels)
-    names = ", ".join(f"'{n}'" for n in NAMES[name])
+    names = ", ".join(f"'{n}'" for n in NAMES[name][:inputs.shape[1]])
     return (f"# the learned {name} network's examples: the expert's wheels in the states the learner reached\n"
             f"class: webot\nscript: {name}-net\n"
             f"names: {{input: [{names}], output: ['left wheel', 'right wheel']}}\n"
@@ -105,24 +110,29 @@ def write_cases(folder: Path, data: Data, nets: dict | None, config: LearnConfig
     for name in learned.SIZES:
         atomic.write_text(folder / f"{name}-net.yml", script_text(name, config))
     atomic.write_text(folder / "avoid.yml", case_text("avoid", data.ir, data.label, epochs))
-    atomic.write_text(folder / "seek.yml", case_text("seek", data.cam, data.label, epochs))
+    atomic.write_text(folder / "seek.yml", case_text("seek", data.cam[:, :seek_width(config)], data.label, epochs))
     if nets is not None:
         atomic.write_text(folder / "fusion.yml", case_text("fusion", fusion_inputs(nets, data), data.label, epochs))
 
 
 def fusion_inputs(nets: dict, data: Data) -> np.ndarray:
-    """(n, 6): the avoid and seek networks' suggestions for each row, and its last command."""
-    a = np.array([nets["avoid"].run(x) for x in data.ir])
-    s = np.array([nets["seek"].run(x) for x in data.cam])
-    return np.hstack([a, s, data.last])
+    """(n, 4): the avoid and seek networks' suggestions for each row."""
+    a = np.array([nets["avoid"].run(x) for x in data.ir]).reshape(-1, 2)
+    width = nets["seek"].input.size
+    s = np.array([nets["seek"].run(x[:width]) for x in data.cam]).reshape(-1, 2)
+    return np.hstack([a, s])
 
 
-def train(folder: Path, name: str, seed: int, progress=None) -> tuple[object, float]:
+def train(folder: Path, name: str, seed: int, progress=None, start=None, epochs: int | None = None
+          ) -> tuple[object, float]:
     """Network `name` trained from its case file in `folder` (ann_core's loader and
-    backprop); saved there as NAME.net.yml.  The network and its last total error per row."""
+    backprop), from fresh weights drawn from `seed` or on from the network `start`, for the
+    case's epochs or `epochs`; saved there as NAME.net.yml.  The network and its last total
+    error per row."""
     case = load_case(folder / f"{name}.yml")
-    net = generate(case.script, seed)
-    result = train_backprop(net, case.tasks[0], progress)
+    net = start if start is not None else generate(case.script, seed)
+    task = case.tasks[0] if epochs is None else replace(case.tasks[0], epochs=epochs)
+    result = train_backprop(net, task, progress)
     serialize.save(net, folder / f"{name}.net.yml", {"case": f"{name}.yml", "script": f"{name}-net", "seed": seed,
                                                      "trained_epochs": result.epochs, "input_names": list(NAMES[name]),
                                                      "output_names": ["left wheel", "right wheel"]})
@@ -132,8 +142,9 @@ def train(folder: Path, name: str, seed: int, progress=None) -> tuple[object, fl
 def read_data(folder: Path) -> Data:
     """The data set back from the case files in `folder` (resume)."""
     cases = {name: load_case(folder / f"{name}.yml").tasks[0] for name in learned.SIZES}
-    return Data(ir=cases["avoid"].inputs, cam=cases["seek"].inputs, last=cases["fusion"].inputs[:, 4:6],
-                label=cases["avoid"].outputs)
+    cam = cases["seek"].inputs                 # without the trace: its columns are not kept (nor read)
+    cam = np.hstack([cam, np.zeros((len(cam), learned.SIZES["seek"] - cam.shape[1]))])
+    return Data(ir=cases["avoid"].inputs, cam=cam, label=cases["avoid"].outputs)
 
 
 # ---- one iteration ---------------------------------------------------------------------
@@ -154,7 +165,7 @@ def gather(controller: LearnedController, config: LearnConfig, iteration: int, b
 
 def validate(controller: LearnedController, config: LearnConfig, bar=None) -> dict:
     """The learner alone on `validation` episodes of every family: success, SPL, collisions."""
-    worlds = world_set(tuple(FAMILIES), VALIDATION_SEED)
+    worlds = world_set(BASIC, VALIDATION_SEED)
     rng = np.random.default_rng(0)
     reached, spls, collisions, steps = [], [], 0, 0
     for k in range(config.validation):
@@ -254,6 +265,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--budget", type=float, default=d.budget_s, metavar="S", help=f"s an episode ({d.budget_s:g})")
     p.add_argument("--learning-rate", type=float, default=d.learning_rate, metavar="R",
                    help=f"backprop's step per example ({d.learning_rate:g})")
+    p.add_argument("--trace", action="store_true",
+                   help="the seek network reads the trace of what the camera saw lately too (16 inputs)")
     p.add_argument("--resume", action="store_true", help="go on after the last iteration done in OUT")
     p.add_argument("--ship", action="store_true", help="copy OUT/best into ann_core/networks/learned/ at the end")
     return p
@@ -271,7 +284,7 @@ def check(args) -> LearnConfig:
         raise InputError("nothing to resume: no learn.json", file=args.out)
     return LearnConfig(iterations=args.iterations, episodes=args.episodes, validation=args.validation,
                        budget_s=args.budget, epochs=args.epochs, max_rows=args.max_rows, hidden=args.hidden,
-                       learning_rate=args.learning_rate, seed=args.seed)
+                       learning_rate=args.learning_rate, trace=args.trace, seed=args.seed)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -10,6 +10,7 @@ from sensor_msgs.msg import Image, JointState
 from epuck_common import qos, suggestion, topics
 from epuck_common.cdr import raw_subscription
 from epuck_common.node_main import run_node
+from epuck_common.conversions import stamp_ns
 from epuck_common.params import Params
 from epuck_control import learned
 from epuck_control.color import DEFAULT_COLOR, DEFAULT_THRESHOLD, color_problem, image_rgb
@@ -24,10 +25,10 @@ class SeekNode(Node):
         params = Params(self)
         kind = params.declare("layer", "report", "which seek layer: report (the report's network over five "
                               "thresholded sectors) or learned (the learned controller's, over eight column "
-                              "shares: epuck_gym.learn)", check=layer_problem)
+                              "shares and their trace: epuck_gym.learn)", check=layer_problem)
         path = params.declare("network", packaged("seek"),
                               "trained seek network (5 inputs, 2 outputs); default: the shipped one (with "
-                              "layer learned: ann_core/networks/learned/seek.net.yml, 8 inputs)")
+                              "layer learned: ann_core/networks/learned/seek.net.yml, 16 inputs)")
         threshold = params.declare("threshold", DEFAULT_THRESHOLD, "relative colour value V (0..255) above "
                                    "which an image sector counts as 1; a change takes effect at the next image",
                                    low=0.0, high=255.0, check=self._threshold_problem, live=self._set_threshold)
@@ -72,7 +73,7 @@ class SeekNode(Node):
         if rgb is None:
             return
         try:
-            values = self.layer.suggest(rgb) if self.learned else self.layer.suggest_all(rgb)
+            values = self.layer.suggest(rgb, stamp_ns(msg.header.stamp)) if self.learned else self.layer.suggest_all(rgb)
         except ValueError as err:
             self.get_logger().warn(f"no suggestion for this image: {err}", throttle_duration_sec=2.0)
             return

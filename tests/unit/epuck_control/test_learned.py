@@ -3,7 +3,7 @@ shares, the fusion's memory."""
 import numpy as np
 import pytest
 
-from epuck_control.learned import BINS, LearnedFusion, column_shares, nearness
+from epuck_control.learned import BINS, TRACE, LearnedFusion, LearnedSeek, column_shares, nearness
 
 
 def test_nearness_is_one_minus_the_range_over_the_sensors_reach():
@@ -24,15 +24,26 @@ def test_column_shares_count_the_pixels_above_the_threshold_per_bin():
 
 
 class _Echo:
-    """A stand-in network whose outputs are its first two inputs plus its last two."""
+    """A stand-in network whose outputs are the sums of its first and second halves' first entries."""
     def run(self, x):
-        return np.array([x[0] + x[4], x[1] + x[5]])
+        return np.array([x[0] + x[len(x) // 2], x[1]])
 
 
-def test_the_fusion_remembers_its_clipped_output_and_forgets_on_restart():
+def test_the_seek_layer_remembers_what_it_saw_and_forgets_on_a_new_run():
+    seek = LearnedSeek(_Echo(), "green")
+    green = np.zeros((39, 52, 3), dtype=np.uint8)
+    green[:, :7] = (0, 255, 0)                         # bin 0 (columns 0..6) all green
+    blank = np.zeros_like(green)
+    first = seek.inputs(green, t=0)
+    assert first[0] == 1.0 and not first[BINS:].any()              # nothing seen before
+    second = seek.inputs(blank, t=64)
+    assert second[0] == 0.0 and second[BINS] == pytest.approx(1 - TRACE)   # the trace of the green frame
+    third = seek.inputs(blank, t=128)
+    assert third[BINS] == pytest.approx(TRACE * (1 - TRACE))
+    again = seek.inputs(blank, t=0)                     # time went back: a new run
+    assert not again.any()
+
+
+def test_the_fusion_clips_its_wheels():
     fusion = LearnedFusion(_Echo())
-    assert fusion.wheels((0.8, -0.3), (0.0, 0.0)) == (0.8, -0.3)
-    assert np.allclose(fusion.inputs((0.0, 0.0), (0.0, 0.0)), [0, 0, 0, 0, 0.8, -0.3])
-    assert fusion.wheels((0.5, 0.0), (0.0, 0.0)) == (1.0, -0.3)          # 1.3 clipped to 1
-    fusion.restart()
-    assert fusion.last == (0.0, 0.0)
+    assert fusion.wheels((0.8, -0.3), (0.5, 0.0)) == (1.0, -0.3)        # 0.8 + 0.5 clipped to 1

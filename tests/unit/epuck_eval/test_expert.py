@@ -5,7 +5,7 @@ import pytest
 
 from epuck_common import epuck
 from epuck_eval.expert import Expert
-from epuck_eval.families import FAMILIES
+from epuck_eval.families import BASIC, HARD
 from epuck_eval.shortest_path import DistanceField
 from epuck_gym.worlds import world_set
 from epuck_sim_node.simulation import Simulation
@@ -22,12 +22,12 @@ def drive(sim, expert, steps=700):
     return sim.world.target_reached(0)
 
 
-@pytest.mark.parametrize("family", list(FAMILIES))
+@pytest.mark.parametrize("family", list(BASIC + HARD))
 def test_the_expert_reaches_the_target_in_every_family(family):
     worlds = world_set((family,), 7000)
     for k in range(2):
         sim = Simulation(worlds.config(k), seed=k)
-        assert drive(sim, Expert(sim.world)), (family, k)
+        assert drive(sim, Expert(sim.world), steps=1800 if family in HARD else 700), (family, k)
         assert sim.world.robots[0].collisions == 0, (family, k)
 
 

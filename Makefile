@@ -108,6 +108,7 @@ bench: $(VENV)/.installed
 	MPLBACKEND=Agg $(PY) bench/bench_system.py
 	MPLBACKEND=Agg $(PY) bench/bench_faults.py --plot out/bench/long-run.png
 	$(PY) bench/bench_ppo.py --episodes 10 --seeds 3
+	$(PY) bench/bench_ppo.py --against learned --episodes 10 --seeds 3
 
 # The simulator and the controllers on two "hosts" (network namespaces joined by a veth
 # pair, made and removed by the run; needs root), compared with the one-host run.

@@ -7,6 +7,9 @@ Observation (`observation="sensors"`, default), the robot's own sensors:
 `observation="report"`: (11,) float32 of 0/1, the report's preprocessed inputs: the six
 front IR sensors thresholded (ps5 ps6 ps7 ps0 ps1 ps2, as the avoidance layer sees them)
 and the camera's five V bins of the target colour (as the seek layer sees them).
+`observation="learned"`: (14,) float32 in 0..1, the learned controller's inputs
+(epuck_control/learned.py): the six front IR sensors' nearness and the target colour's
+share of 8 column bins.
 
 Action: (2,) float32, the left and right wheel speeds in rad/s within the e-puck's
 +-6.28; one step is one control period (64 ms).
@@ -34,8 +37,9 @@ import numpy as np
 from gymnasium import spaces
 
 from epuck_common import epuck
+from epuck_control import learned
 from epuck_control.avoid import FRONT
-from epuck_control.color import DEFAULT_COLOR, color_weights, parse_color
+from epuck_control.color import DEFAULT_COLOR, color_weights, parse_color, target_value
 from epuck_control.color import binary_inputs as v_inputs
 from epuck_control.ir import binary_inputs as ir_inputs
 from epuck_eval.shortest_path import DistanceField
@@ -45,7 +49,13 @@ from epuck_sim_node import topdown
 from epuck_sim_node.simulation import Simulation
 from epuck_sim_node.world import SimSettings, engine_problem
 
-OBSERVATIONS = ("sensors", "report")
+OBSERVATIONS = ("sensors", "report", "learned")
+
+
+def learned_observation(ranges: np.ndarray, rgb: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """(14,) float32: the learned controller's avoid and seek inputs of one frame."""
+    shares = learned.column_shares(target_value(rgb, weights))
+    return np.concatenate([learned.nearness(np.asarray(ranges)[FRONT]), shares]).astype(np.float32)
 
 
 @dataclass(frozen=True)
@@ -82,6 +92,8 @@ class EpuckSeekEnv(gym.Env):
         self.action_space = spaces.Box(-epuck.MAX_WHEEL_SPEED, epuck.MAX_WHEEL_SPEED, (2,), np.float32)
         if observation == "report":
             self.observation_space = spaces.Box(0.0, 1.0, (11,), np.float32)
+        elif observation == "learned":
+            self.observation_space = spaces.Box(0.0, 1.0, (len(FRONT) + learned.BINS,), np.float32)
         else:
             self.observation_space = spaces.Dict({
                 "ir": spaces.Box(0.0, epuck.IR_MAX_RANGE, (8,), np.float32),
@@ -168,6 +180,8 @@ class EpuckSeekEnv(gym.Env):
         ranges = np.asarray(f.ir.range, dtype=np.float32)
         if self.observation == "report":
             return np.concatenate([ir_inputs(ranges[FRONT]), v_inputs(f.image, self._weights)]).astype(np.float32)
+        if self.observation == "learned":
+            return learned_observation(ranges, f.image, self._weights)
         ir = np.where(np.isfinite(ranges), np.clip(ranges, 0.0, epuck.IR_MAX_RANGE), epuck.IR_MAX_RANGE)
         return {"ir": ir.astype(np.float32), "camera": np.ascontiguousarray(f.image, dtype=np.uint8)}
 

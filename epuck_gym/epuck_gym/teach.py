@@ -73,6 +73,7 @@ class Situation:
     seek: tuple[float, float]
     wheels: tuple[float, float]     # the fusion's: what the controller would drive
     expert: tuple[float, float]
+    image: np.ndarray | None = None  # (39, 52, 3) the frame's camera image
 
     def text(self) -> str:
         ir = " ".join("-" if not np.isfinite(r) else f"{r * 100:.1f}" for r in self.ranges)
@@ -186,7 +187,7 @@ def run_episode(cfg, seed: int, lesson: Lesson | None, nets: dict, teacher, conf
         if reason is not None:
             a, s = controller.avoid.answer(ir), controller.seek.answer(cam)
             situation = Situation(world.time, reason, np.asarray(frame.ir.range), cam[:learned.BINS], a, s,
-                                  controller.fusion.wheels(a, s), label)
+                                  controller.fusion.wheels(a, s), label, frame.image)
             what, wheels = teacher.answer(situation, world)
             if wheels is not None:
                 lesson.add(ir, cam, wheels)
@@ -246,7 +247,8 @@ def draw(world, situation: Situation, path: Path) -> Path:
     top.set_title(f"{situation.reason} at {situation.time_s:.1f} s")
     top.axis("off")
     cam = fig.add_axes([0.52, 0.55, 0.45, 0.38])
-    cam.imshow(world.camera_image(0), interpolation="nearest")
+    if situation.image is not None:             # the frame's own (a new one would draw the noise)
+        cam.imshow(situation.image, interpolation="nearest")
     cam.set_title("camera")
     cam.axis("off")
     ir = fig.add_axes([0.55, 0.12, 0.42, 0.3])

@@ -98,7 +98,7 @@ class EpuckSeekVectorEnv(VectorEnv):
 
     def _observations(self, frames):
         """The single env's observations (EpuckSeekEnv._observe) as (N, ...) arrays."""
-        if self.envs[0].observation == "report":
+        if self.envs[0].observation != "sensors":
             return np.stack([env.observe() for env in self.envs])
         ranges = np.stack([f.ir.range for f in frames])                     # (N, 8) float32
         ir = np.where(np.isfinite(ranges), np.clip(ranges, 0.0, epuck.IR_MAX_RANGE), epuck.IR_MAX_RANGE)

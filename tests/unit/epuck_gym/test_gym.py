@@ -20,7 +20,7 @@ from epuck_sim_node.world_config import default_world_path
 from safeio.yamlfile import read_yaml
 
 
-@pytest.mark.parametrize("observation", ["sensors", "report"])
+@pytest.mark.parametrize("observation", ["sensors", "report", "learned"])
 def test_the_environment_passes_gymnasiums_checker(observation):
     env = gym.make("EpuckSeek-v0", observation=observation, families=["open-6", "corridor"], world_count=4)
     check_env(env.unwrapped, skip_render_check=True)
@@ -28,6 +28,11 @@ def test_the_environment_passes_gymnasiums_checker(observation):
     assert env.observation_space.contains(obs)
     if observation == "report":
         assert obs.shape == (11,) and set(np.unique(obs)) <= {0.0, 1.0}
+    elif observation == "learned":                   # what the learned controller's layers read
+        from epuck_eval.controllers import LearnedController
+        frame = env.unwrapped._frame
+        ir, cam = LearnedController(env.unwrapped.target_color or "green").inputs(frame.ir.range, frame.image)
+        assert obs.shape == (14,) and np.allclose(obs, np.concatenate([ir, cam[:8]]), atol=1e-6)
     else:
         assert obs["camera"].shape == (epuck.CAMERA_HEIGHT, epuck.CAMERA_WIDTH, 3)
         assert obs["ir"].max() <= epuck.IR_MAX_RANGE

@@ -56,14 +56,14 @@ NAMES = {"avoid": learned.AVOID_INPUTS, "seek": learned.SEEK_INPUTS, "fusion": l
 
 @dataclass(frozen=True)
 class LearnConfig:
-    iterations: int = 8
+    iterations: int = 10
     episodes: int = 24            # training episodes an iteration
     validation: int = 36          # validation episodes an iteration (every family in turn)
     budget_s: float = 40.0        # s of sim time an episode
-    epochs: int = 200             # backprop epochs a network an iteration (at most 10 M row steps)
+    epochs: int = 300             # backprop epochs a network an iteration (at most 10 M row steps)
     learning_rate: float = 0.01
     max_rows: int = 30_000
-    hidden: int = 16              # hidden units of each network
+    hidden: int = 24              # hidden units of each network
     trace: bool = False           # the seek network reads the trace of what it saw (16 inputs, not 8)
     seed: int = 0
 

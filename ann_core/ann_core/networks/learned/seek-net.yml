@@ -1,7 +1,7 @@
 # the learned controller's seek network (epuck_gym/learn.py)
 layers:
   input: {size: 8, activation_function: linear, bias_node: true}
-  hidden: {size: 16, activation_function: logistic, bias_node: true}
+  hidden: {size: 24, activation_function: logistic, bias_node: true}
   output: {size: 2, activation_function: linear}
 links:
   input_hidden:

@@ -23,6 +23,7 @@ setup(
         'ann_core.fitness': [
             'epuck-avoid = epuck_gym.fitness:AVOID',
             'epuck-seek = epuck_gym.fitness:SEEK',
+            'epuck-learned-fusion = epuck_gym.fitness:LEARNED_FUSION',
         ],
     },
 )

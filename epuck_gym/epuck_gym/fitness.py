@@ -41,17 +41,19 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
 from ann_core.episodes import VALIDATION
 from epuck_common.epuck import CONTROL_PERIOD as CONTROL_PERIOD_S
+from epuck_control import learned
 from epuck_control.avoid import INPUTS as AVOID_INPUTS
 from epuck_control.color import DEFAULT_COLOR, SECTORS
 from epuck_control.networks import load_layer_network, packaged
 from epuck_control.settings import REFLEX, SEEK_WEIGHT
 from epuck_control.wander import INPUTS as WANDER_INPUTS
-from epuck_eval.controllers import AnnController
+from epuck_eval.controllers import AnnController, LearnedController
 from epuck_eval.episode import run_fast
 from epuck_eval.evaluate import spl
 from epuck_eval.families import BASIC
@@ -165,19 +167,78 @@ class ControllerFitness:
         watch = NearWatch(controller, float(options["near_m"])) if options["near_penalty"] > 0 else None
         out = run_fast(cfg, episode, watch or controller, float(options["budget_s"]))
         near_s = watch.near_frames * CONTROL_PERIOD_S if watch else 0.0
-        distance = worlds.distance(episode)
-        d_start = distance(*cfg.robots[0].pose[:2])
-        _, x, y, _ = out.trajectory[-1]
-        d_end = 0.0 if out.reached_target else distance(x, y)
-        progress = 1.0 - d_end / d_start if d_start > 0 and math.isfinite(d_start) and math.isfinite(d_end) else 0.0
-        s = float(out.reached_target)
-        score = (options["spl_weight"] * spl(out.reached_target, d_start, out.path_length_m)
-                 + options["success_weight"] * s - options["collision_penalty"] * out.collisions
-                 + options["progress_weight"] * max(-1.0, progress)
-                 - options["near_penalty"] * near_s)
+        score = episode_score(out, cfg, worlds.distance(episode), options) - options["near_penalty"] * near_s
         if options["anchor_penalty"] > 0:
             score -= options["anchor_penalty"] * behaviour_change(net, _anchor_outputs(options["anchor_network"], self.slot))
         return score, len(out.trajectory) - 1
+
+
+def episode_score(out, cfg, distance, options: dict) -> float:
+    """spl_weight SPL + success_weight S - collision_penalty collisions + progress_weight
+    progress of one run (`distance`: its world's DistanceField)."""
+    d_start = distance(*cfg.robots[0].pose[:2])
+    _, x, y, _ = out.trajectory[-1]
+    d_end = 0.0 if out.reached_target else distance(x, y)
+    progress = 1.0 - d_end / d_start if d_start > 0 and math.isfinite(d_start) and math.isfinite(d_end) else 0.0
+    return (options["spl_weight"] * spl(out.reached_target, d_start, out.path_length_m)
+            + options["success_weight"] * float(out.reached_target) - options["collision_penalty"] * out.collisions
+            + options["progress_weight"] * max(-1.0, progress))
+
+
+LEARNED_OPTIONS = {
+    "families": list(TRAINING_FAMILIES),
+    "validation_families": list(BASIC),
+    "world_seed": 3000,           # neither make learn's worlds (1000, 1500) nor evaluate's
+    "budget_s": 40.0,
+    "networks": "",               # the folder of the other two learned networks ("": the shipped ones)
+    "spl_weight": 1.0,
+    "success_weight": 0.5,
+    "collision_penalty": 0.5,
+    "progress_weight": 0.5,
+}
+
+
+@dataclass(frozen=True)
+class LearnedFitness:
+    """The learned controller (epuck_control/learned.py) with the candidate as its `slot`
+    network (avoid, seek or fusion), the other two from `networks`: CMA-ES started from the
+    imitation's result (`python -m epuck_gym.learn --evolve G`)."""
+    slot: str
+    options: dict = field(default_factory=lambda: dict(LEARNED_OPTIONS))
+
+    @property
+    def summary(self) -> str:
+        return f"the candidate as the learned controller's {self.slot} network, scored on simulator episodes"
+
+    def check(self, options: dict) -> str | None:
+        problem = check(tuple(options["families"]), ()) or check(tuple(options["validation_families"]), ())
+        if problem:
+            return f"families: {problem}"
+        if options["budget_s"] <= 0:
+            return "budget_s: must be positive"
+        try:
+            _learned_networks(options["networks"])
+        except Exception as err:                  # InputError and OSError: the file's own words
+            return f"networks: {err}"
+        return None
+
+    def __call__(self, net, episode: int, options: dict) -> tuple[float, int]:
+        if episode >= VALIDATION:
+            worlds = _worlds(tuple(options["validation_families"]), int(options["world_seed"]) + 1, ())
+            episode -= VALIDATION
+        else:
+            worlds = _worlds(tuple(options["families"]), int(options["world_seed"]), ())
+        cfg = worlds.config(episode)
+        nets = {**_learned_networks(options["networks"]), self.slot: net}
+        controller = LearnedController(target_color(cfg, cfg.robots[0]) or DEFAULT_COLOR, networks=nets)
+        out = run_fast(cfg, episode, controller, float(options["budget_s"]))
+        return episode_score(out, cfg, worlds.distance(episode), options), len(out.trajectory) - 1
+
+
+@lru_cache(maxsize=4)
+def _learned_networks(folder: str) -> dict:
+    return {name: learned.load(name, str(Path(folder) / f"{name}.net.yml") if folder else None)
+            for name in learned.SIZES}
 
 
 def binary_patterns(n: int) -> np.ndarray:
@@ -221,3 +282,4 @@ class NearWatch:
 
 AVOID = ControllerFitness("avoidance")
 SEEK = ControllerFitness("seek")
+LEARNED_FUSION = LearnedFitness("fusion")

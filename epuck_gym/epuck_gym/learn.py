@@ -37,6 +37,7 @@ import numpy as np
 
 from ann_core import serialize
 from ann_core.case import load_case
+from ann_core.cli import main as ann_core_main
 from ann_core.network import generate
 from ann_core.script import parse_script
 from ann_core.training import train_backprop
@@ -255,6 +256,38 @@ def ship(out: Path) -> Path:
     return target
 
 
+# ---- CMA-ES from the imitation's result -------------------------------------------------
+
+def evolution_case(best: Path, generations: int, budget_s: float) -> str:
+    """The case that evolves the fusion network inside the learned controller (fitness
+    epuck-learned-fusion, epuck_gym/fitness.py), the avoid and seek networks of `best`."""
+    return (f"# CMA-ES on the learned fusion network, from the imitation's (epuck_gym/learn.py --evolve)\n"
+            f"class: webot\nscript: fusion-net\n"
+            f"names: {{input: [{', '.join(repr(n) for n in learned.FUSION_INPUTS)}], output: ['left wheel', "
+            f"'right wheel']}}\n"
+            f"tasks:\n  - mode: training-evolution\n    fitness: epuck-learned-fusion\n"
+            f"    options: {{networks: '{best.resolve()}', budget_s: {budget_s}}}\n"
+            f"    generations: {generations}\n    population: 8\n    episodes: 12\n    validation: 18\n"
+            f"    sigma: 0.05\n    seed: 0\n")
+
+
+def evolve_fusion(out: Path, generations: int, config: LearnConfig) -> Path:
+    """OUT/evolved: the best iteration's avoid and seek networks and its fusion network
+    evolved by ann_core's training-evolution (`python -m ann_core train`, printed first)."""
+    folder = out / "evolved"
+    folder.mkdir(parents=True, exist_ok=True)
+    for f in (out / "best").glob("*.yml"):
+        shutil.copyfile(f, folder / f.name)
+    atomic.write_text(folder / "evolve_fusion.yml", evolution_case(out / "best", generations, config.budget_s))
+    argv = ["train", str(folder / "evolve_fusion.yml"), "--net", str(out / "best" / "fusion.net.yml"),
+            "-o", str(folder / "fusion.net.yml"), "--plot", str(folder / "evolution.png")]
+    print("python -m ann_core " + " ".join(argv))
+    code = ann_core_main(argv)
+    if code != 0:
+        raise RuntimeError(f"the evolution of the fusion network ended with exit code {code}")
+    return folder
+
+
 def build_parser() -> argparse.ArgumentParser:
     d = LearnConfig()
     p = argparse.ArgumentParser(prog="python -m epuck_gym.learn", description=__doc__.splitlines()[0])
@@ -269,6 +302,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the seek network reads the trace of what the camera saw lately too (16 inputs)")
     p.add_argument("--resume", action="store_true", help="go on after the last iteration done in OUT")
     p.add_argument("--ship", action="store_true", help="copy OUT/best into ann_core/networks/learned/ at the end")
+    p.add_argument("--evolve", type=int, default=0, metavar="G",
+                   help="then G generations of CMA-ES on the best fusion network, inside the learned controller "
+                        "(OUT/evolved; 0: none, the default)")
     return p
 
 
@@ -278,6 +314,8 @@ def check(args) -> LearnConfig:
             raise InputError(f"must be at least 1, got {getattr(args, key)}", file=f"--{key.replace('_', '-')}")
     if not 0 < args.budget <= 600:
         raise InputError(f"must be in (0, 600] s, got {args.budget:g}", file="--budget")
+    if not 0 <= args.evolve <= 1000:
+        raise InputError(f"must be in 0..1000, got {args.evolve}", file="--evolve")
     if not 0 < args.learning_rate <= 1:
         raise InputError(f"must be in (0, 1], got {args.learning_rate:g}", file="--learning-rate")
     if args.resume and not (Path(args.out) / "learn.json").is_file():
@@ -305,7 +343,10 @@ def main(argv: list[str] | None = None) -> int:
         best = max(records, key=lambda r: (r["validation_success"], r["validation_spl"]))
         controller = LearnedController(networks=str(out / "latest"))
         print(f"resuming after iteration {records[-1]['iteration']} ({len(data)} rows)")
-    return run(out, config, records, best, data, controller, args.ship)
+    code = run(out, config, records, best, data, controller, args.ship)
+    if code == 0 and args.evolve:
+        print(f"evolved: {evolve_fusion(out, args.evolve, config)}")
+    return code
 
 
 def run(out: Path, config: LearnConfig, records: list, best, data: Data, controller, to_ship: bool) -> int:

@@ -58,3 +58,13 @@ def test_bad_options_are_refused(tmp_path, capsys, argv, words):
     assert learn.main([str(tmp_path / "x"), *argv]) == 2
     err = capsys.readouterr().err
     assert words in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_the_learned_fusion_fitness_scores_an_episode_and_refuses_a_bad_folder(tmp_path):
+    from epuck_control import learned
+    from epuck_gym.fitness import LEARNED_FUSION
+    options = dict(LEARNED_FUSION.options, budget_s=8.0)
+    assert LEARNED_FUSION.check(options) is None
+    score, steps = LEARNED_FUSION(learned.load("fusion"), 0, options)
+    assert np.isfinite(score) and 0 < steps <= 125
+    assert "networks:" in LEARNED_FUSION.check(dict(options, networks=str(tmp_path)))

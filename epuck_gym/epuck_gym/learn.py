@@ -43,10 +43,11 @@ from ann_core.script import parse_script
 from ann_core.training import train_backprop
 from epuck_control import learned
 from epuck_eval.controllers import LearnedController
-from epuck_eval.evaluate import spl
+from epuck_eval.evaluate import family_names, spl
 from epuck_eval.families import BASIC
 from epuck_gym.dagger import Data, rollout
 from epuck_gym.worlds import TRAINING_FAMILIES, TRAINING_SEED, world_set
+from epuck_gym.worlds import check as worlds_problem
 from safeio import atomic
 from safeio.errors import InputError
 from safeio.yamlfile import parse_yaml
@@ -66,6 +67,7 @@ class LearnConfig:
     max_rows: int = 30_000
     hidden: int = 24              # hidden units of each network
     trace: bool = False           # the seek network reads the trace of what it saw (16 inputs, not 8)
+    families: tuple[str, ...] = TRAINING_FAMILIES    # of the training worlds (world k: families[k mod F])
     seed: int = 0
 
 
@@ -152,7 +154,7 @@ def read_data(folder: Path) -> Data:
 
 def gather(controller: LearnedController, config: LearnConfig, iteration: int, beta: float, bar=None) -> Data:
     """The rows of one iteration's training episodes (new worlds every iteration)."""
-    worlds = world_set(TRAINING_FAMILIES, TRAINING_SEED)
+    worlds = world_set(config.families, TRAINING_SEED)
     rng = np.random.default_rng([config.seed, iteration])
     data = Data.empty()
     for e in range(config.episodes):
@@ -298,6 +300,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--budget", type=float, default=d.budget_s, metavar="S", help=f"s an episode ({d.budget_s:g})")
     p.add_argument("--learning-rate", type=float, default=d.learning_rate, metavar="R",
                    help=f"backprop's step per example ({d.learning_rate:g})")
+    p.add_argument("--family", action="append", metavar="NAME",
+                   help="a family of the training worlds (repeatable; 'hard': the harder ones; default: the "
+                        f"training families, {', '.join(TRAINING_FAMILIES)})")
     p.add_argument("--trace", action="store_true",
                    help="the seek network reads the trace of what the camera saw lately too (16 inputs)")
     p.add_argument("--resume", action="store_true", help="go on after the last iteration done in OUT")
@@ -318,11 +323,15 @@ def check(args) -> LearnConfig:
         raise InputError(f"must be in 0..1000, got {args.evolve}", file="--evolve")
     if not 0 < args.learning_rate <= 1:
         raise InputError(f"must be in (0, 1], got {args.learning_rate:g}", file="--learning-rate")
+    families = tuple(family_names(args.family)) if args.family else TRAINING_FAMILIES
+    problem = worlds_problem(families, ())
+    if problem:
+        raise InputError(problem, file="--family")
     if args.resume and not (Path(args.out) / "learn.json").is_file():
         raise InputError("nothing to resume: no learn.json", file=args.out)
     return LearnConfig(iterations=args.iterations, episodes=args.episodes, validation=args.validation,
                        budget_s=args.budget, epochs=args.epochs, max_rows=args.max_rows, hidden=args.hidden,
-                       learning_rate=args.learning_rate, trace=args.trace, seed=args.seed)
+                       learning_rate=args.learning_rate, trace=args.trace, families=families, seed=args.seed)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -338,7 +347,8 @@ def main(argv: list[str] | None = None) -> int:
     controller = untrained(config, out)
     if args.resume:
         doc = json.loads((out / "learn.json").read_text())
-        config = replace(LearnConfig(**doc["config"]), iterations=config.iterations)
+        config = replace(LearnConfig(**{**doc["config"], "families": tuple(doc["config"]["families"])}),
+                         iterations=config.iterations)
         records, data = doc["iterations"], read_data(out / "latest")
         best = max(records, key=lambda r: (r["validation_success"], r["validation_spl"]))
         controller = LearnedController(networks=str(out / "latest"))

@@ -53,6 +53,7 @@ def test_ctrl_c_keeps_the_best_so_far(tmp_path, monkeypatch, capsys):
     (["--iterations", "0"], "--iterations: must be at least 1"),
     (["--budget", "-1"], "--budget: must be in"),
     (["--resume"], "nothing to resume"),
+    (["--family", "nosuch"], "--family: unknown family 'nosuch'"),
 ])
 def test_bad_options_are_refused(tmp_path, capsys, argv, words):
     assert learn.main([str(tmp_path / "x"), *argv]) == 2

@@ -273,7 +273,7 @@ def evolution_case(best: Path, generations: int, budget_s: float) -> str:
             f"    sigma: 0.05\n    seed: 0\n")
 
 
-def evolve_fusion(out: Path, generations: int, config: LearnConfig) -> Path:
+def evolve_fusion(out: Path, generations: int, config: LearnConfig, workers: int | None = None) -> Path:
     """OUT/evolved: the best iteration's avoid and seek networks and its fusion network
     evolved by ann_core's training-evolution (`python -m ann_core train`, printed first)."""
     folder = out / "evolved"
@@ -283,6 +283,7 @@ def evolve_fusion(out: Path, generations: int, config: LearnConfig) -> Path:
     atomic.write_text(folder / "evolve_fusion.yml", evolution_case(out / "best", generations, config.budget_s))
     argv = ["train", str(folder / "evolve_fusion.yml"), "--net", str(out / "best" / "fusion.net.yml"),
             "-o", str(folder / "fusion.net.yml"), "--plot", str(folder / "evolution.png")]
+    argv += ["--workers", str(workers)] if workers else []
     print("python -m ann_core " + " ".join(argv))
     code = ann_core_main(argv)
     if code != 0:
@@ -310,6 +311,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--evolve", type=int, default=0, metavar="G",
                    help="then G generations of CMA-ES on the best fusion network, inside the learned controller "
                         "(OUT/evolved; 0: none, the default)")
+    p.add_argument("--workers", type=int, metavar="N", help="the evolution's worker processes (default: the cores)")
     return p
 
 
@@ -319,6 +321,8 @@ def check(args) -> LearnConfig:
             raise InputError(f"must be at least 1, got {getattr(args, key)}", file=f"--{key.replace('_', '-')}")
     if not 0 < args.budget <= 600:
         raise InputError(f"must be in (0, 600] s, got {args.budget:g}", file="--budget")
+    if args.workers is not None and args.workers < 1:
+        raise InputError(f"must be at least 1, got {args.workers}", file="--workers")
     if not 0 <= args.evolve <= 1000:
         raise InputError(f"must be in 0..1000, got {args.evolve}", file="--evolve")
     if not 0 < args.learning_rate <= 1:
@@ -355,7 +359,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"resuming after iteration {records[-1]['iteration']} ({len(data)} rows)")
     code = run(out, config, records, best, data, controller, args.ship)
     if code == 0 and args.evolve:
-        print(f"evolved: {evolve_fusion(out, args.evolve, config)}")
+        print(f"evolved: {evolve_fusion(out, args.evolve, config, args.workers)}")
     return code
 
 

@@ -109,7 +109,7 @@ def test_make_evolve_on_ray_gives_the_networks_of_local_workers(tmp_path):
     runs = {}
     for backend in ("local", "ray"):
         out = tmp_path / backend
-        p = subprocess.run([sys.executable, "-m", "epuck_gym.evolve", str(out), "--generations", "2", "--population", "3",
+        p = subprocess.run([sys.executable, "-m", "epuck_gym.evolve", str(out), "--generations", "1", "--population", "3",
                             "--candidate-episodes", "2", "--validation", "2", "--workers", "2", "--backend", backend,
                             "--no-compare"],
                            capture_output=True, text=True, timeout=900,

@@ -69,3 +69,19 @@ def test_the_learned_fusion_fitness_scores_an_episode_and_refuses_a_bad_folder(t
     score, steps = LEARNED_FUSION(learned.load("fusion"), 0, options)
     assert np.isfinite(score) and 0 < steps <= 125
     assert "networks:" in LEARNED_FUSION.check(dict(options, networks=str(tmp_path)))
+
+
+def test_learn_then_evolve_the_fusion_network(tmp_path, capsys):
+    """--evolve: CMA-ES (ann_core's training-evolution, fitness epuck-learned-fusion) on the
+    best fusion network inside the learned controller; the result loads and drives."""
+    from ann_core import serialize
+    out = tmp_path / "learn"
+    assert learn.main([str(out), "--iterations", "1", "--episodes", "2", "--validation", "2", "--epochs", "5",
+                       "--budget", "4", "--evolve", "1", "--workers", "1"]) == 0
+    assert "python -m ann_core train" in capsys.readouterr().out
+    assert "epuck-learned-fusion" in (out / "evolved" / "evolve_fusion.yml").read_text()
+    evo = serialize.load(out / "evolved" / "fusion.net.yml").meta["evolution"]
+    assert evo["generations_done"] == 1 and evo["env_steps"] > 0
+    controller = LearnedController(networks=str(out / "evolved"))
+    v, w = controller.command(0, np.full(8, np.inf), np.zeros((39, 52, 3), dtype=np.uint8))
+    assert np.isfinite(v) and np.isfinite(w)

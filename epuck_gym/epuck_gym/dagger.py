@@ -19,7 +19,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from epuck_common import epuck
-from epuck_control.avoid import FRONT
 from epuck_eval.expert import Expert
 from epuck_eval.targets import target_color
 from epuck_control.color import DEFAULT_COLOR

@@ -448,7 +448,7 @@ class World:
         """(n,) the red component of the shapes `who` the IR rays hit (1 where none)."""
         return np.where(who >= 0, self._colors[who, 0], 1.0)
 
-    def edges(self) -> "ShapeEdges":
+    def edges(self) -> tuple["StaticEdges", "MovingEdges"]:
         """What compiled.py casts against: the static polygons' edges and grid, the moving
         ones' edges (re-read once a step)."""
         moving = self._moving

@@ -74,10 +74,11 @@ evolve: $(VENV)/.installed
 	MPLBACKEND=Agg $(PY) -m epuck_gym.evolve out/evolve $(EVOLVE_ARGS)
 
 # The learned controller: DAgger with the map-reading expert (epuck_eval/expert.py), the
-# three networks trained by ann_core; LEARN_ARGS='--ship' copies the best into
+# three networks trained by ann_core, then 10 updates of REINFORCE on the fusion network
+# (the shipped networks' recipe); LEARN_ARGS='--ship' copies the result into
 # ann_core/networks/learned/, '--resume' goes on after the last iteration done.
 learn: $(VENV)/.installed
-	MPLBACKEND=Agg $(PY) -m epuck_gym.learn out/learn $(LEARN_ARGS)
+	MPLBACKEND=Agg $(PY) -m epuck_gym.learn out/learn --reinforce 10 $(LEARN_ARGS)
 
 # The quick tier first (tests/unit: no ROS, no processes; its conftest refuses both), then
 # the tests that run nodes in this process (tests/ros) and those that start processes

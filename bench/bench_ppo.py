@@ -10,7 +10,8 @@ the six thresholded IR sensors and the five V bins), for the evolution's step co
 the evolved networks run inside the full controller.  `--against learned`: PPO sees what
 the learned controller sees (observation="learned": the six IR sensors' nearness and the 8
 column shares), for as many steps as the shipped learned networks' `make learn` took
-(ann_core/networks/learned/learn.json: its training and validation episodes), and the
+(ann_core/networks/learned/learn.json: its training and validation episodes, and the
+REINFORCE updates of its fusion network), and the
 learned controller and the full one are measured beside it.  Either way PPO drives the
 wheels directly (actions rescaled to [-1, 1]) and trains on the training families (seed
 1000 onwards, make learn's and the evolution's) with the environment's documented reward.
@@ -49,8 +50,8 @@ def evolution_steps() -> int:
 def learned_steps() -> int:
     """The environment steps of the shipped learned networks' make learn."""
     import json
-    return int(json.loads(resources.files("ann_core").joinpath("networks", "learned", "learn.json").read_text())
-               ["env_steps"])
+    doc = json.loads(resources.files("ann_core").joinpath("networks", "learned", "learn.json").read_text())
+    return int(doc["env_steps"]) + int(doc.get("reinforce", {}).get("env_steps", 0))
 
 
 class PolicyController:

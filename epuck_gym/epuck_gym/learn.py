@@ -19,13 +19,16 @@ Each iteration i:
 OUT/learn.json has every iteration's figures (rows, environment steps, training errors,
 validation success, SPL, collisions) and OUT/learning.png the learning curve.  `--resume`
 goes on from OUT/latest after the last iteration done; Ctrl-C stops after saving what is
-done, the best so far in OUT/best; `--ship` copies OUT/best to ann_core/networks/learned/
-(the networks the `learned` controller loads).  The same seed gives the same networks.
+done, the best so far in OUT/best.  `--evolve G` / `--reinforce U` then improve the best
+fusion network by CMA-ES / REINFORCE (OUT/evolved, OUT/reinforced); `--ship` copies the
+last result to ann_core/networks/learned/ (the networks the `learned` controller loads).
+The same seed gives the same networks.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import re
 import shutil
 import sys
 import time
@@ -249,45 +252,59 @@ def draw(records: list[dict], path: Path) -> Path:
     return path
 
 
-def ship(out: Path) -> Path:
-    """OUT/best's networks, case files and scripts into ann_core/networks/learned/."""
+def ship(out: Path, folder: str = "best") -> Path:
+    """OUT/<folder>'s networks, case files and scripts (and OUT/learn.json) into
+    ann_core/networks/learned/; an improvement case's `networks` option (the folder it was
+    run beside) is left out, so that it names the networks shipped beside it."""
     target = Path(str(resources.files("ann_core"))) / "networks" / "learned"
     target.mkdir(parents=True, exist_ok=True)
-    for f in sorted((out / "best").glob("*.yml")):
-        shutil.copyfile(f, target / f.name)
+    for f in sorted((out / folder).glob("*.yml")):
+        text = re.sub(r"networks: '[^']*', ", "", f.read_text())
+        atomic.write_text(target / f.name, text)
+    if (out / "learn.json").is_file():
+        shutil.copyfile(out / "learn.json", target / "learn.json")
     return target
 
 
-# ---- CMA-ES from the imitation's result -------------------------------------------------
+# ---- CMA-ES or REINFORCE from the imitation's result --------------------------------------
 
-def evolution_case(best: Path, generations: int, budget_s: float) -> str:
-    """The case that evolves the fusion network inside the learned controller (fitness
-    epuck-learned-fusion, epuck_gym/fitness.py), the avoid and seek networks of `best`."""
-    return (f"# CMA-ES on the learned fusion network, from the imitation's (epuck_gym/learn.py --evolve)\n"
+# the post-imitation step's ann_core mode and its task keys beyond the generations
+METHODS = {"evolved": ("training-evolution", "population: 8\n    episodes: 12\n    validation: 18\n    sigma: 0.05"),
+           "reinforced": ("training-reinforce", "population: 4\n    episodes: 12\n    validation: 18\n"
+                                                "    sigma: 0.1\n    learning_rate: 0.03")}
+
+
+def improvement_case(best: Path, method: str, generations: int, budget_s: float) -> str:
+    """The case that improves the fusion network inside the learned controller by CMA-ES
+    ("evolved") or REINFORCE ("reinforced"), fitness epuck-learned-fusion
+    (epuck_gym/fitness.py), the avoid and seek networks of `best`."""
+    mode, keys = METHODS[method]
+    return (f"# {mode} on the learned fusion network, from the imitation's (epuck_gym/learn.py)\n"
             f"class: webot\nscript: fusion-net\n"
             f"names: {{input: [{', '.join(repr(n) for n in learned.FUSION_INPUTS)}], output: ['left wheel', "
             f"'right wheel']}}\n"
-            f"tasks:\n  - mode: training-evolution\n    fitness: epuck-learned-fusion\n"
+            f"tasks:\n  - mode: {mode}\n    fitness: epuck-learned-fusion\n"
             f"    options: {{networks: '{best.resolve()}', budget_s: {budget_s}}}\n"
-            f"    generations: {generations}\n    population: 8\n    episodes: 12\n    validation: 18\n"
-            f"    sigma: 0.05\n    seed: 0\n")
+            f"    generations: {generations}\n    {keys}\n    seed: 0\n")
 
 
-def evolve_fusion(out: Path, generations: int, config: LearnConfig, workers: int | None = None) -> Path:
-    """OUT/evolved: the best iteration's avoid and seek networks and its fusion network
-    evolved by ann_core's training-evolution (`python -m ann_core train`, printed first)."""
-    folder = out / "evolved"
+def improve_fusion(out: Path, method: str, generations: int, config: LearnConfig, workers: int | None = None) -> Path:
+    """OUT/<method>: the best iteration's avoid and seek networks and its fusion network
+    improved by ann_core's training-evolution or training-reinforce (`python -m ann_core
+    train`, printed first)."""
+    folder = out / method
     folder.mkdir(parents=True, exist_ok=True)
     for f in (out / "best").glob("*.yml"):
         shutil.copyfile(f, folder / f.name)
-    atomic.write_text(folder / "evolve_fusion.yml", evolution_case(out / "best", generations, config.budget_s))
-    argv = ["train", str(folder / "evolve_fusion.yml"), "--net", str(out / "best" / "fusion.net.yml"),
-            "-o", str(folder / "fusion.net.yml"), "--plot", str(folder / "evolution.png")]
+    case = folder / f"{method}_fusion.yml"
+    atomic.write_text(case, improvement_case(out / "best", method, generations, config.budget_s))
+    argv = ["train", str(case), "--net", str(out / "best" / "fusion.net.yml"),
+            "-o", str(folder / "fusion.net.yml"), "--plot", str(folder / f"{method}.png")]
     argv += ["--workers", str(workers)] if workers else []
     print("python -m ann_core " + " ".join(argv))
     code = ann_core_main(argv)
     if code != 0:
-        raise RuntimeError(f"the evolution of the fusion network ended with exit code {code}")
+        raise RuntimeError(f"the {METHODS[method][0]} of the fusion network ended with exit code {code}")
     return folder
 
 
@@ -307,10 +324,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--trace", action="store_true",
                    help="the seek network reads the trace of what the camera saw lately too (16 inputs)")
     p.add_argument("--resume", action="store_true", help="go on after the last iteration done in OUT")
-    p.add_argument("--ship", action="store_true", help="copy OUT/best into ann_core/networks/learned/ at the end")
+    p.add_argument("--ship", action="store_true", help="copy the result into ann_core/networks/learned/ at the end "
+                                                       "(OUT/best, or the last of --evolve and --reinforce run)")
     p.add_argument("--evolve", type=int, default=0, metavar="G",
                    help="then G generations of CMA-ES on the best fusion network, inside the learned controller "
                         "(OUT/evolved; 0: none, the default)")
+    p.add_argument("--reinforce", type=int, default=0, metavar="U",
+                   help="then U updates of REINFORCE on it, from the best again (OUT/reinforced; 0: none)")
     p.add_argument("--workers", type=int, metavar="N", help="the evolution's worker processes (default: the cores)")
     return p
 
@@ -323,8 +343,9 @@ def check(args) -> LearnConfig:
         raise InputError(f"must be in (0, 600] s, got {args.budget:g}", file="--budget")
     if args.workers is not None and args.workers < 1:
         raise InputError(f"must be at least 1, got {args.workers}", file="--workers")
-    if not 0 <= args.evolve <= 1000:
-        raise InputError(f"must be in 0..1000, got {args.evolve}", file="--evolve")
+    for key in ("evolve", "reinforce"):
+        if not 0 <= getattr(args, key) <= 1000:
+            raise InputError(f"must be in 0..1000, got {getattr(args, key)}", file=f"--{key}")
     if not 0 < args.learning_rate <= 1:
         raise InputError(f"must be in (0, 1], got {args.learning_rate:g}", file="--learning-rate")
     families = tuple(family_names(args.family)) if args.family else TRAINING_FAMILIES
@@ -357,13 +378,18 @@ def main(argv: list[str] | None = None) -> int:
         best = max(records, key=lambda r: (r["validation_success"], r["validation_spl"]))
         controller = LearnedController(networks=str(out / "latest"))
         print(f"resuming after iteration {records[-1]['iteration']} ({len(data)} rows)")
-    code = run(out, config, records, best, data, controller, args.ship)
-    if code == 0 and args.evolve:
-        print(f"evolved: {evolve_fusion(out, args.evolve, config, args.workers)}")
+    code = run(out, config, records, best, data, controller)
+    last = "best"
+    for method, count in (("evolved", args.evolve), ("reinforced", args.reinforce)):
+        if code == 0 and count:
+            print(f"{method}: {improve_fusion(out, method, count, config, args.workers)}")
+            last = method
+    if code == 0 and args.ship:
+        print(f"shipped {out / last} to {ship(out, last)}")
     return code
 
 
-def run(out: Path, config: LearnConfig, records: list, best, data: Data, controller, to_ship: bool) -> int:
+def run(out: Path, config: LearnConfig, records: list, best, data: Data, controller) -> int:
     from tqdm import tqdm
     t0 = time.perf_counter()
     first = len(records)
@@ -382,8 +408,6 @@ def run(out: Path, config: LearnConfig, records: list, best, data: Data, control
         print(f"\ninterrupted: {len(records) - first} iteration(s) done this run; the best so far is in {out / 'best'}"
               + (f" (iteration {best['iteration']})" if best else ""), file=sys.stderr)
         return 130
-    if to_ship and best is not None:
-        print(f"shipped to {ship(out)}")
     return 0
 
 

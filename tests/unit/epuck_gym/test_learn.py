@@ -71,17 +71,33 @@ def test_the_learned_fusion_fitness_scores_an_episode_and_refuses_a_bad_folder(t
     assert "networks:" in LEARNED_FUSION.check(dict(options, networks=str(tmp_path)))
 
 
-def test_learn_then_evolve_the_fusion_network(tmp_path, capsys):
-    """--evolve: CMA-ES (ann_core's training-evolution, fitness epuck-learned-fusion) on the
-    best fusion network inside the learned controller; the result loads and drives."""
+def test_learn_then_evolve_or_reinforce_the_fusion_network(tmp_path, capsys):
+    """--evolve and --reinforce: CMA-ES and REINFORCE (ann_core's training-evolution and
+    training-reinforce, fitness epuck-learned-fusion) on the best fusion network inside the
+    learned controller; each result loads and drives."""
     from ann_core import serialize
     out = tmp_path / "learn"
     assert learn.main([str(out), "--iterations", "1", "--episodes", "2", "--validation", "2", "--epochs", "5",
-                       "--budget", "4", "--evolve", "1", "--workers", "1"]) == 0
-    assert "python -m ann_core train" in capsys.readouterr().out
-    assert "epuck-learned-fusion" in (out / "evolved" / "evolve_fusion.yml").read_text()
-    evo = serialize.load(out / "evolved" / "fusion.net.yml").meta["evolution"]
-    assert evo["generations_done"] == 1 and evo["env_steps"] > 0
-    controller = LearnedController(networks=str(out / "evolved"))
-    v, w = controller.command(0, np.full(8, np.inf), np.zeros((39, 52, 3), dtype=np.uint8))
-    assert np.isfinite(v) and np.isfinite(w)
+                       "--budget", "3", "--evolve", "1", "--reinforce", "1", "--workers", "1"]) == 0
+    assert capsys.readouterr().out.count("python -m ann_core train") == 2
+    for method, mode in (("evolved", "training-evolution"), ("reinforced", "training-reinforce")):
+        case = (out / method / f"{method}_fusion.yml").read_text()
+        assert "epuck-learned-fusion" in case and f"mode: {mode}" in case
+        evo = serialize.load(out / method / "fusion.net.yml").meta["evolution"]
+        assert evo["generations_done"] == 1 and evo["env_steps"] > 0
+        controller = LearnedController(networks=str(out / method))
+        v, w = controller.command(0, np.full(8, np.inf), np.zeros((39, 52, 3), dtype=np.uint8))
+        assert np.isfinite(v) and np.isfinite(w)
+
+
+def test_ship_copies_the_result_and_drops_the_folder_it_was_run_beside(tmp_path, monkeypatch):
+    out = tmp_path / "out"
+    (out / "reinforced").mkdir(parents=True)
+    (out / "reinforced" / "reinforced_fusion.yml").write_text("    options: {networks: '/tmp/x/best', budget_s: 40.0}\n")
+    (out / "reinforced" / "fusion.net.yml").write_text("format: ann_core-network\n")
+    (out / "learn.json").write_text("{}\n")
+    monkeypatch.setattr(learn.resources, "files", lambda package: tmp_path / "pkg")
+    target = learn.ship(out, "reinforced")
+    assert target == tmp_path / "pkg" / "networks" / "learned"
+    assert (target / "reinforced_fusion.yml").read_text() == "    options: {budget_s: 40.0}\n"
+    assert (target / "fusion.net.yml").is_file() and (target / "learn.json").is_file()

@@ -109,16 +109,24 @@ def epochs_for(config: LearnConfig, rows: int) -> int:
     return max(1, min(config.epochs, 10_000_000 // max(rows, 1)))
 
 
-def write_cases(folder: Path, data: Data, nets: dict | None, config: LearnConfig) -> None:
-    """The three case files of `data` (fusion's inputs from the trained `nets`' suggestions)."""
+def write_scripts(folder: Path, config: LearnConfig) -> None:
+    """The three networks' topologies (the case files name them)."""
     folder.mkdir(parents=True, exist_ok=True)
-    epochs = epochs_for(config, len(data))
     for name in learned.SIZES:
         atomic.write_text(folder / f"{name}-net.yml", script_text(name, config))
+
+
+def write_layer_cases(folder: Path, data: Data, config: LearnConfig) -> None:
+    """The avoid and seek networks' case files of `data`."""
+    epochs = epochs_for(config, len(data))
     atomic.write_text(folder / "avoid.yml", case_text("avoid", data.ir, data.label, epochs))
     atomic.write_text(folder / "seek.yml", case_text("seek", data.cam[:, :seek_width(config)], data.label, epochs))
-    if nets is not None:
-        atomic.write_text(folder / "fusion.yml", case_text("fusion", fusion_inputs(nets, data), data.label, epochs))
+
+
+def write_fusion_case(folder: Path, data: Data, nets: dict, config: LearnConfig) -> None:
+    """The fusion network's case file: its inputs the trained `nets`' suggestions for `data`."""
+    epochs = epochs_for(config, len(data))
+    atomic.write_text(folder / "fusion.yml", case_text("fusion", fusion_inputs(nets, data), data.label, epochs))
 
 
 def fusion_inputs(nets: dict, data: Data) -> np.ndarray:
@@ -195,12 +203,13 @@ def iterate(out: Path, data: Data, config: LearnConfig, iteration: int, controll
     new = gather(controller, config, iteration, beta, bar)
     data = (data + new.rounded()).capped(config.max_rows, np.random.default_rng([config.seed, iteration, 1]))
     latest = out / "latest"
-    write_cases(latest, data, None, config)
+    write_scripts(latest, config)
+    write_layer_cases(latest, data, config)
     seed = config.seed * 1000 + iteration
     nets, errors = {}, {}
     for name in ("avoid", "seek"):
         nets[name], errors[name] = train(latest, name, seed)
-    write_cases(latest, data, nets, config)
+    write_fusion_case(latest, data, nets, config)
     nets["fusion"], errors["fusion"] = train(latest, "fusion", seed)
     learner = LearnedController(networks=nets)
     figures = validate(learner, config, bar)

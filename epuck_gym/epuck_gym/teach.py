@@ -43,7 +43,7 @@ from epuck_eval.shortest_path import DistanceField
 from epuck_eval.targets import target_color
 from epuck_control.color import DEFAULT_COLOR
 from epuck_gym.dagger import Data
-from epuck_gym.learn import LearnConfig, read_data, train, write_cases
+from epuck_gym.learn import LearnConfig, read_data, train, write_fusion_case, write_layer_cases
 from epuck_gym.worlds import TRAINING_FAMILIES, world_set
 from epuck_sim_node import topdown
 from epuck_sim_node.simulation import Simulation
@@ -158,10 +158,10 @@ class Lesson:
         self.data = self.data + row.rounded()
         self.added += 1
         config = LearnConfig(epochs=self.config.epochs, trace=self.nets["seek"].input.size == learned.SIZES["seek"])
-        write_cases(self.folder, self.data, None, config)
+        write_layer_cases(self.folder, self.data, config)
         for name in ("avoid", "seek"):
             self.nets[name], _ = train(self.folder, name, 0, start=self.nets[name], epochs=self.config.epochs)
-        write_cases(self.folder, self.data, self.nets, config)
+        write_fusion_case(self.folder, self.data, self.nets, config)
         self.nets["fusion"], _ = train(self.folder, "fusion", 0, start=self.nets["fusion"], epochs=self.config.epochs)
 
 
@@ -291,13 +291,22 @@ def check(args) -> TeachConfig:
         raise InputError(f"must be in 1..1000, got {args.epochs}", file="--epochs")
     if args.world:
         load_world(args.world)                         # a bad file: its one-line error
-    source = Path(args.networks) if args.networks else Path(learned.learned_path("avoid")).parent
-    for name in learned.SIZES:
-        for f in (f"{name}.yml", f"{name}.net.yml", f"{name}-net.yml"):
-            if not (source / f).is_file():
-                raise InputError(f"no {f} (a folder of make learn's networks and case files)", file=str(source))
+    source = networks_folder(args)
+    for f in network_files():
+        if not (source / f).is_file():
+            raise InputError(f"no {f} (a folder of make learn's networks and case files)", file=str(source))
     atomic.check_target(str(Path(args.out) / "teach.json"), "--out")
     return TeachConfig(budget_s=args.budget, stuck_s=args.stuck, epochs=args.epochs)
+
+
+def networks_folder(args) -> Path:
+    """Where the lesson starts from: --networks, or the shipped learned networks."""
+    return Path(args.networks) if args.networks else Path(learned.learned_path("avoid")).parent
+
+
+def network_files() -> list[str]:
+    """Each network's case file, network file and script."""
+    return [f for name in learned.SIZES for f in (f"{name}.yml", f"{name}.net.yml", f"{name}-net.yml")]
 
 
 def episodes(args) -> list[tuple[object, int]]:
@@ -318,11 +327,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    source = Path(args.networks) if args.networks else Path(learned.learned_path("avoid")).parent
-    for name in learned.SIZES:
-        for f in (f"{name}.yml", f"{name}.net.yml", f"{name}-net.yml"):
-            if (source / f).resolve() != (out / f).resolve():
-                shutil.copyfile(source / f, out / f)
+    source = networks_folder(args)
+    for f in network_files():
+        if (source / f).resolve() != (out / f).resolve():
+            shutil.copyfile(source / f, out / f)
     lesson = Lesson(out, config)
     before = {k: v for k, v in lesson.nets.items()}
     teacher = ExpertTeacher() if args.teacher == "expert" else HumanTeacher(out / "pause.png")

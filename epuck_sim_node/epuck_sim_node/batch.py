@@ -17,7 +17,7 @@ import numpy as np
 from epuck_common import epuck
 from epuck_sim_node import compiled
 from epuck_sim_node.camera import CameraModel
-from epuck_sim_node.world import IrReading, World, camera_rays, ir_rays, palette, shade
+from epuck_sim_node.world import IrReading, World, camera_rays, ir_readings, ir_rays, palette, shade
 
 N_IR = len(epuck.IR_SENSORS)
 
@@ -36,6 +36,7 @@ class Batch:
         self._packed: tuple = ()
         self._table_key: list | None = None
         self._tables_now: tuple = ()
+        self._no_moving: tuple | None = None     # the packed moving half when no world has moving shapes
         self.camera = CameraModel()
 
     @staticmethod
@@ -60,9 +61,14 @@ class Batch:
             packed += [np.concatenate([s.ids for s in statics]), _ends([s.ids for s in statics])]
             self._packed, self._keys = tuple(packed), key
             self._moving_ids = (np.concatenate([m.ids for _, m in parts]), _ends([m.ids for _, m in parts]))
-        moving = [m.edges() for _, m in parts]
+            self._no_moving = None
+            if all(m.caster is None for _, m in parts):   # nothing moves: the empty half once
+                self._no_moving = self._moving_edges([m.edges() for _, m in parts])
+        return self._packed + (self._no_moving or self._moving_edges([m.edges() for _, m in parts]))
+
+    def _moving_edges(self, moving: list[tuple]) -> tuple:
         edges = tuple(np.concatenate([m[f] for m in moving]) for f in range(3))
-        return self._packed + edges + (_ends([m[0] for m in moving]),) + self._moving_ids
+        return edges + (_ends([m[0] for m in moving]),) + self._moving_ids
 
     def _cast(self, packed, discs, ox, oy, rx, ry, length: np.ndarray, ir: bool):
         """(N, n) first hits and shapes of (N, n) rays, entry k's against its world."""
@@ -144,11 +150,6 @@ def _discs(worlds: Sequence[World], robots: list[int]):
 
 def _readings(worlds: Sequence[World], dist: np.ndarray, red: np.ndarray, z: np.ndarray) -> list[IrReading]:
     """World.ir_reading for (N, 8) hits at once, with the noise's draws z (N, 8)."""
-    d = np.minimum(dist, epuck.IR_MAX_RANGE)
-    raw = epuck.ir_raw(d)
     scaling = np.array([w.config.ir_color_scaling for w in worlds])[:, None]
-    raw = raw * np.where(scaling & np.isfinite(dist), 0.2 + 0.8 * red, 1.0)
-    raw = raw * (1.0 + epuck.ir_noise_fraction(d) * z)
-    raw = np.minimum(np.maximum(raw, 0.0), epuck.IR_TABLE_RAW[0])
-    ranges = np.where(np.isfinite(dist), epuck.ir_distance(raw), np.inf).astype(np.float32)
+    raw, ranges = ir_readings(dist, red, z, scaling)
     return [IrReading(raw=raw[k], range=ranges[k], true_distance=dist[k]) for k in range(len(worlds))]

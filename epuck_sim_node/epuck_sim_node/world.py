@@ -482,17 +482,8 @@ class World:
 
     def ir_reading(self, dist: np.ndarray, red: np.ndarray) -> "IrReading":
         """The reading of rays that hit at `dist` (8,) things of red component `red` (8,)."""
-        d = np.minimum(dist, epuck.IR_MAX_RANGE)
-        raw = epuck.ir_raw(d)
-        if self.config.ir_color_scaling:
-            raw = raw * np.where(np.isfinite(dist), 0.2 + 0.8 * red, 1.0)
-        if self.settings.ir_noise:
-            raw = raw * (1.0 + epuck.ir_noise_fraction(d) * self.rng.standard_normal(raw.shape))
-        raw = np.minimum(np.maximum(raw, 0.0), epuck.IR_TABLE_RAW[0])
-        # The Webots driver's range: the noisy raw value read back through the table;
-        # +inf where nothing is within range (REP 117).  In float32, as sensor_msgs/Range
-        # carries it: every consumer sees the same value, in a message or not.
-        ranges = np.where(np.isfinite(dist), epuck.ir_distance(raw), math.inf).astype(np.float32)
+        z = self.rng.standard_normal(dist.shape) if self.settings.ir_noise else np.zeros(dist.shape)
+        raw, ranges = ir_readings(dist, red, z, self.config.ir_color_scaling)
         return IrReading(raw=raw, range=ranges, true_distance=dist)
 
     def camera_rays(self, robot: int = 0) -> tuple[tuple[float, float], np.ndarray]:
@@ -580,6 +571,20 @@ def _split_static(polys: list[pymunk.Poly]) -> tuple[StaticEdges, MovingEdges]:
     static = StaticEdges(caster.edges(), compiled.build_grid(*caster.edges()), np.array(fixed, dtype=np.int64))
     return static, MovingEdges(PolygonCaster([polys[k] for k in moving]) if moving else None,
                                np.array(moving, dtype=np.int64))
+
+
+def ir_readings(dist: np.ndarray, red: np.ndarray, z: np.ndarray, scaling) -> tuple[np.ndarray, np.ndarray]:
+    """Raw values and float32 ranges of IR rays that hit at `dist` (..., 8) things of red
+    component `red`, the noise's normal draws `z` (0: none), Webots' colour scaling where
+    `scaling` (a bool, or (..., 1) of them); for one robot or a batch (batch.py)."""
+    d = np.minimum(dist, epuck.IR_MAX_RANGE)
+    raw = epuck.ir_raw(d) * np.where(np.logical_and(scaling, np.isfinite(dist)), 0.2 + 0.8 * red, 1.0)
+    raw = raw * (1.0 + epuck.ir_noise_fraction(d) * z)
+    raw = np.minimum(np.maximum(raw, 0.0), epuck.IR_TABLE_RAW[0])
+    # The Webots driver's range: the noisy raw value read back through the table; +inf where
+    # nothing is within range (REP 117).  In float32, as sensor_msgs/Range carries it: every
+    # consumer sees the same value, in a message or not.
+    return raw, np.where(np.isfinite(dist), epuck.ir_distance(raw), math.inf).astype(np.float32)
 
 
 # The sensors' rays from the robots' poses (N, 3): one numpy expression for one world or a

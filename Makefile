@@ -6,6 +6,8 @@ PY     := $(VENV)/bin/python
 # DDS traffic must stay on this machine (see README); a private domain keeps runs apart.
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_DOMAIN_ID ?= 42
+# Test processes side by side (pytest-xdist); each draws its ROS domains from a range of its own.
+JOBS ?= 2
 
 .PHONY: help viewer demo networks evaluate evolve learn test test-fast colcon-check bench docs multihost clean
 
@@ -84,11 +86,11 @@ learn: $(VENV)/.installed
 # the tests that run nodes in this process (tests/ros) and those that start processes
 # (tests/system).
 test: $(VENV)/.installed viewer
-	$(PY) -m pytest -q tests/unit
-	$(PY) -m pytest -q --durations=10 tests/ros tests/system
+	$(PY) -m pytest -q -n $(JOBS) tests/unit
+	$(PY) -m pytest -q -n $(JOBS) --dist loadfile --durations=10 tests/ros tests/system
 
 test-fast: $(VENV)/.installed
-	$(PY) -m pytest -q tests/unit
+	$(PY) -m pytest -q -n $(JOBS) tests/unit
 
 # What a ROS user gets: a fresh venv with colcon and the ROS wheels from PyPI builds the
 # workspace; the packaging tests then check its install space (ament index, executables).

@@ -10,6 +10,11 @@ from __future__ import annotations
 import os
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+# Test processes side by side (pytest -n N) draw their domains from ranges of their own.
+if "PYTEST_XDIST_WORKER" in os.environ:
+    _worker = int(os.environ["PYTEST_XDIST_WORKER"].removeprefix("gw"))
+    _size = 100 // int(os.environ["PYTEST_XDIST_WORKER_COUNT"])
+    os.environ["EPUCK_DOMAINS"] = f"{100 + _worker * _size}-{100 + (_worker + 1) * _size - 1}"
 # A private domain per test run (0..232 is valid for Fast DDS; keep clear of 0, the default).
 from epuck_common.ros_env import private_domain  # noqa: E402
 

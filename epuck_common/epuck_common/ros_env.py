@@ -11,9 +11,24 @@ import os
 DEFAULT_DOMAIN = "42"
 
 
+def domain_pool() -> range:
+    """The ROS_DOMAIN_IDs this process draws its own from: EPUCK_DOMAINS="first-last" when set
+    (so that test runs side by side on one machine draw from ranges of their own), else 100..199
+    (Fast DDS takes 0..232)."""
+    spec = os.environ.get("EPUCK_DOMAINS", "100-199")
+    try:
+        first, last = (int(v) for v in spec.split("-"))
+    except ValueError:
+        raise ValueError(f"EPUCK_DOMAINS: {spec!r} is not 'first-last', e.g. 100-199") from None
+    if not 0 < first < last <= 232:
+        raise ValueError(f"EPUCK_DOMAINS: {spec!r} is not two ids in 1..232, the first below the last")
+    return range(first, last + 1)
+
+
 def private_domain() -> str:
-    """A ROS_DOMAIN_ID of this process's own (100..199; Fast DDS takes 0..232)."""
-    return str(100 + os.getpid() % 100)
+    """A ROS_DOMAIN_ID of this process's own, from `domain_pool`."""
+    pool = domain_pool()
+    return str(pool[os.getpid() % len(pool)])
 
 
 _fresh = 0
@@ -21,11 +36,12 @@ _fresh = 0
 
 def fresh_domain() -> str:
     """A ROS_DOMAIN_ID that neither this process's own (`private_domain`) nor any earlier
-    call has given (99 of them, then they repeat): one per system a test starts, so that
-    nothing an earlier system left behind can reach it."""
+    call has given (the pool's size less one of them, then they repeat): one per system a test
+    starts, so that nothing an earlier system left behind can reach it."""
     global _fresh
-    _fresh = _fresh % 99 + 1
-    return str(100 + (os.getpid() + _fresh) % 100)
+    pool = domain_pool()
+    _fresh = _fresh % (len(pool) - 1) + 1
+    return str(pool[(os.getpid() + _fresh) % len(pool)])
 
 
 def keep_dds_local(domain: str | None = None) -> None:

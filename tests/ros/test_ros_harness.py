@@ -11,10 +11,11 @@ def test_environment_keeps_dds_local():
 
 
 def test_each_fresh_domain_is_new_and_not_the_tests_own():
-    from epuck_common.ros_env import fresh_domain, private_domain
-    domains = [fresh_domain() for _ in range(99)]
-    assert len(set(domains)) == 99 and private_domain() not in domains
-    assert all(0 < int(d) <= 232 for d in domains)
+    from epuck_common.ros_env import domain_pool, fresh_domain, private_domain
+    pool = domain_pool()
+    domains = [fresh_domain() for _ in range(len(pool) - 1)]
+    assert len(set(domains)) == len(pool) - 1 and private_domain() not in domains
+    assert all(int(d) in pool for d in domains) and all(0 < int(d) <= 232 for d in domains)
 
 
 def test_publish_and_receive_in_process(add_node, spin_until):

@@ -60,7 +60,8 @@ def test_type_names_are_the_ros_names():
 
 
 @pytest.mark.parametrize("raw", [b"", b"\x00\x01", b"\x07\x07\x00\x00" + bytes(40),
-                                 serialize_message(JointState(name=["a", "b"]))[:30], b"\x00\x01\x00\x00" + bytes(3)])
+                                 serialize_message(JointState(name=["a", "b"]))[:30], b"\x00\x01\x00\x00" + bytes(3)],
+                         ids=["empty", "header only", "zeros", "cut short", "header and 3 bytes"])
 def test_bytes_that_are_not_the_type_are_a_value_error(raw):
     with pytest.raises(ValueError):
         Reader(JointState)(raw)

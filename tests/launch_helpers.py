@@ -11,13 +11,15 @@ import time
 
 
 class Launched:
-    def __init__(self, *args: str, domain: str | None = None) -> None:
+    def __init__(self, *args: str, domain: str | None = None, env: dict | None = None) -> None:
         """`domain`: a ROS_DOMAIN_ID of the run's own (a run whose result is compared bit for
         bit: nothing left over from another test can reach it); default the tests' domain,
-        where the test's own nodes can join it."""
+        where the test's own nodes can join it.  `env`: more environment variables."""
         self.lines: list[str] = []
         self._cond = threading.Condition()
-        env = dict(os.environ) if domain is None else dict(os.environ, ROS_DOMAIN_ID=domain)
+        env = dict(os.environ, **(env or {}))
+        if domain is not None:
+            env["ROS_DOMAIN_ID"] = domain
         self.proc = subprocess.Popen([sys.executable, "-m", "epuck_bringup", *args], stdout=subprocess.PIPE,
                                      stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, text=True, bufsize=1,
                                      env=env)

@@ -118,7 +118,7 @@ def node_commands(args: argparse.Namespace, config) -> list[Child]:
     params = None
     if args.params_file:
         namespaced = bool(args.namespace) or config.multi_robot
-        params = (in_any_namespace(args.params_file, Path(tempfile.mkdtemp(prefix="epuck_params_"))) if namespaced
+        params = (in_any_namespace(args.params_file, Path(args.scratch)) if namespaced
                   else str(Path(args.params_file).resolve()))
     children = []
     for spec in system_for(run):
@@ -403,9 +403,10 @@ def after_exit(code: int, restarts: int, respawn: bool) -> tuple[str, float]:
     return "restart", RESPAWN_DELAY * 2 ** restarts
 
 
-def generated_world(n: int, seed: int) -> Path:
-    """The world of `--robots N`: a 1 m arena for one or two robots, 1.5 m for more."""
-    folder = Path(tempfile.mkdtemp(prefix="epuck_robots_"))
+def generated_world(n: int, seed: int, folder: Path) -> Path:
+    """The world of `--robots N`, written into `folder`: a 1 m arena for one or two robots,
+    1.5 m for more."""
+    folder.mkdir(parents=True, exist_ok=True)
     path = folder / f"robots_{n}_seed_{seed}.yml"
     path.write_text(robots_world(n, seed, comment=f"{n} e-pucks, each with a target block of its own colour, "
                                                   f"placed from seed {seed} (python -m epuck_bringup --robots {n} "
@@ -430,7 +431,6 @@ def stop_children(children: list[Child]) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from epuck_bringup.monitor import RunMonitor    # heavy: loads rclpy
     args = build_parser().parse_args(argv)
     if args.executor:
         os.environ[EXECUTOR_ENV] = args.executor      # the children inherit it
@@ -439,6 +439,15 @@ def main(argv: list[str] | None = None) -> int:
     except InputError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+    # what the run writes for its nodes (a namespaced parameter file, --robots' world): gone with the run
+    with tempfile.TemporaryDirectory(prefix="epuck_launch_") as scratch:
+        args.scratch = scratch
+        return launch(args)
+
+
+def launch(args: argparse.Namespace) -> int:
+    """The run of checked `args`: the children, the monitor, the report; the exit code."""
+    from epuck_bringup.monitor import RunMonitor    # heavy: loads rclpy
     prepare(args)
     stop = SignalStop()
     import rclpy                                      # heavy: once the arguments are known good
@@ -472,11 +481,12 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def prepare(args: argparse.Namespace) -> None:
-    """The run's namespace made absolute, --robots' generated world, DDS kept local."""
+    """The run's namespace made absolute, --robots' generated world (in the report's folder,
+    to be kept with it, or the run's scratch folder), DDS kept local."""
     if args.namespace and not args.namespace.startswith("/"):
         args.namespace = "/" + args.namespace
     if args.robots is not None:
-        args.world = str(generated_world(args.robots, args.seed))
+        args.world = str(generated_world(args.robots, args.seed, Path(args.report or args.scratch)))
         say("launch", f"{args.robots} robots in a generated world: {args.world}")
     keep_dds_local(DEFAULT_DOMAIN)
     say("launch", f"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']}, "

@@ -13,6 +13,7 @@ def test_the_launcher_runs_two_robots_each_to_its_own_target(tmp_path):
     run = Launched("--robots", "2", "--rtf", "0", "--until-target", "--duration", "120", "--report", str(tmp_path),
                    domain=fresh_domain())
     assert run.wait_exit(timeout=240) == 0, "\n".join(run.lines[-30:])
+    assert (tmp_path / "robots_2_seed_0.yml").is_file()            # the generated world, kept with the report
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     assert [r["name"] for r in metrics["robots"]] == ["epuck1", "epuck2"]
     assert all(r["reached_target"] for r in metrics["robots"])
@@ -25,9 +26,12 @@ def test_the_launcher_runs_two_robots_each_to_its_own_target(tmp_path):
 
 def test_a_recording_of_two_robots_has_each_robots_transform_tree(tmp_path):
     from epuck_tools import bag
-    folder = tmp_path / "bag"
-    run = Launched("--robots", "2", "--rtf", "0", "--duration", "3", "--record", str(folder), domain=fresh_domain())
+    folder, scratch = tmp_path / "bag", tmp_path / "tmp"
+    scratch.mkdir()
+    run = Launched("--robots", "2", "--rtf", "0", "--duration", "3", "--record", str(folder), domain=fresh_domain(),
+                   env={"TMPDIR": str(scratch)})
     assert run.wait_exit(timeout=120) == 0, "\n".join(run.lines[-30:])
+    assert not any(scratch.iterdir())                       # the generated world went with the run
     store = bag.typestore()
     static = [store.deserialize_cdr(m.raw, m.msgtype) for m in bag.read_bag(folder, ["/tf_static"])]
     children = {t.child_frame_id for msg in static for t in msg.transforms}

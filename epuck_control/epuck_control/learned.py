@@ -2,8 +2,8 @@
 the world (epuck_gym/learn.py), with no hand-written rule on their path.
 
     avoid   the six front IR ranges as analog nearness (6,)          -> a suggestion (left, right)
-    seek    the target colour's share of each of 8 column bins, and
-            their trace, what the camera saw lately (16,)             -> a suggestion
+    seek    the target colour's share of each of 8 column bins, how long
+            it has been lost, and the shares' trace (8, 9 or 17,)    -> a suggestion
     fusion  both suggestions (4,)                                     -> the wheels (left, right)
 
 Each layer's network learns what the expert (epuck_eval/expert.py, which sees the map)
@@ -14,11 +14,14 @@ close to measure) is 1.  A column bin's share: the fraction of its pixels whose 
 (color.target_value) is above the seek threshold, so both the target's bearing and its
 size (nearness) are in it.
 
-Memory, when the seek network is 16 wide: the trace T <- 0.9 T + 0.1 shares of the frames
-before, so a target that has just left the view is still "on the left" for a second or
-two (an 8-wide seek network reads the shares alone).  Not the command driven the frame
-before: fed that, an imitation learns to copy it (the frames of a drive are alike) and
-drives on into walls.  What each measured: docs/learning.md.
+Memory, read by a seek network wider than 8: `lost`, 1 - 0.97^n after n frames (this one
+included) in which no pixel of the target colour was seen, 0 in a frame that sees one: a
+robot that has turned on the spot for seconds without seeing the target "knows" it (a
+memoryless network answers the empty view with one fixed command, a circle for ever).
+A 17-wide one also reads the trace T <- 0.9 T + 0.1 shares of the frames before, so a
+target that has just left the view is still "on the left" for a second or two.  Not the
+command driven the frame before: fed that, an imitation learns to copy it (the frames of
+a drive are alike) and drives on into walls.  What each measured: docs/learning.md.
 """
 from __future__ import annotations
 
@@ -35,12 +38,14 @@ from epuck_control.networks import load_layer_network, suggestion_of
 
 BINS = 8                     # the seek network's column bins
 TRACE = 0.9                  # the seek layer's memory: the trace keeps this much a frame
+LOST = 0.97                  # 1 - lost keeps this much a frame without the target (~1.5 s to 0.5)
 AVOID_INPUTS = ("ps5", "ps6", "ps7", "ps0", "ps1", "ps2")
-SEEK_INPUTS = tuple(f"bin{k}" for k in range(BINS)) + tuple(f"trace{k}" for k in range(BINS))
+SEEK_INPUTS = tuple(f"bin{k}" for k in range(BINS)) + ("lost",) + tuple(f"trace{k}" for k in range(BINS))
 FUSION_INPUTS = ("avoid left", "avoid right", "seek left", "seek right")
 OUTPUTS = ("left wheel", "right wheel")
 SIZES = {"avoid": len(AVOID_INPUTS), "seek": len(SEEK_INPUTS), "fusion": len(FUSION_INPUTS)}
-SEEK_WITHOUT_TRACE = BINS              # a seek network may read the shares alone (no memory)
+# how wide a seek network may be: what of SEEK_INPUTS it reads
+SEEK_MEMORIES = {"none": BINS, "lost": BINS + 1, "trace": len(SEEK_INPUTS)}
 LAYERS = ("report", "learned")         # a layer node's `layer`, the arbiter's `fusion`
 
 
@@ -56,11 +61,12 @@ def learned_path(name: str) -> str:
 
 def load(name: str, path: str | None = None) -> Ann:
     """Layer `name`'s network from `path` (default: the shipped one), checked for its shape
-    (a seek network: 16 inputs, or 8 without the trace)."""
+    (a seek network: 8, 9 or 17 inputs, SEEK_MEMORIES)."""
     path = path or learned_path(name)
     if name == "seek":
-        if serialize.load(path).input.size == SEEK_WITHOUT_TRACE:
-            return load_layer_network(path, SEEK_WITHOUT_TRACE, 2, "learned seek")
+        width = serialize.load(path).input.size
+        if width in SEEK_MEMORIES.values():
+            return load_layer_network(path, width, 2, "learned seek")
     return load_layer_network(path, SIZES[name], 2, f"learned {name}")
 
 
@@ -110,23 +116,26 @@ class LearnedSeek:
     def restart(self) -> None:
         """A new run: nothing seen lately."""
         self.trace = np.zeros(BINS)
+        self.lost = 0.0
         self._last_t: int | None = None
 
     def inputs(self, rgb: np.ndarray, t: int | None = None) -> np.ndarray:
-        """(16,): this image's column shares, then the trace of those before; the trace moves
-        on (call once a frame).  `t`: the frame's stamp (ns): earlier than the last, a new run."""
+        """(17,): this image's column shares, how long the target has been lost, then the
+        trace of the shares before; the memory moves on (call once a frame).  `t`: the frame's
+        stamp (ns): earlier than the last, a new run."""
         if t is not None:
             if self._last_t is not None and t < self._last_t:
                 self.restart()
             self._last_t = t
         shares = column_shares(target_value(rgb, self.weights), self.threshold)
-        x = np.concatenate([shares, self.trace])
+        self.lost = 0.0 if shares.any() else 1.0 - LOST * (1.0 - self.lost)
+        x = np.concatenate([shares, [self.lost], self.trace])
         self.trace = TRACE * self.trace + (1.0 - TRACE) * shares
         return x
 
     def answer(self, x: np.ndarray) -> tuple[float, float]:
-        """The suggestion (left, right) for inputs x (16,): the network reads the first
-        8 (the shares) or all 16 (the trace too), as wide as it is."""
+        """The suggestion (left, right) for inputs x (17,): the network reads the first
+        8 (the shares), 9 (and `lost`) or all 17 (the trace too), as wide as it is."""
         return suggestion_of(self.net.run(x[:self.net.input.size]))
 
     def suggest(self, rgb: np.ndarray, t: int | None = None) -> tuple[float, float]:

@@ -147,8 +147,8 @@ class LearnedController:
         self.arbiter = Arbiter(learned_config(), learned=self.fusion)
 
     def inputs(self, ranges: np.ndarray, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """What the layers' networks read of a frame: (6,) nearness, (16,) column shares and
-        their trace (which moves on: once a frame)."""
+        """What the layers' networks read of a frame: (6,) nearness, (17,) column shares and
+        the seek layer's memory (which moves on: once a frame)."""
         return self.avoid.inputs(np.asarray(ranges)[FRONT]), self.seek.inputs(rgb)
 
     def wheels_of(self, ir: np.ndarray, cam: np.ndarray) -> tuple[float, float]:

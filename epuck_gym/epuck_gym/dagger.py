@@ -5,7 +5,8 @@ probability `beta` each frame, by the expert), every frame labelled with what th
 A frame's row is what each learned layer sees (epuck_control/learned.py) and the label:
 
     ir (6,)     the front IR sensors' nearness                 (the avoid network's inputs)
-    cam (16,)   the target colour's column shares and their trace (the seek network's)
+    cam (17,)   the target colour's column shares, how long it has been lost, the shares'
+                trace (the seek network's, which reads the first 8, 9 or all 17)
     label (2,)  the expert's wheels, -1..1
 
 so the data covers the states the learner itself reaches, its own mistakes included: the
@@ -21,10 +22,11 @@ import numpy as np
 from epuck_common import epuck
 from epuck_eval.expert import Expert
 from epuck_eval.targets import target_color
+from epuck_control import learned
 from epuck_control.color import DEFAULT_COLOR
 from epuck_sim_node.simulation import Simulation
 
-FIELDS = {"ir": 6, "cam": 16, "label": 2}
+FIELDS = {"ir": 6, "cam": len(learned.SEEK_INPUTS), "label": 2}
 
 
 @dataclass

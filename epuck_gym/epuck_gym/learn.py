@@ -32,7 +32,7 @@ import re
 import shutil
 import sys
 import time
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, fields, replace
 from importlib import resources
 from pathlib import Path
 
@@ -69,7 +69,7 @@ class LearnConfig:
     learning_rate: float = 0.01
     max_rows: int = 30_000
     hidden: int = 24              # hidden units of each network
-    trace: bool = False           # the seek network reads the trace of what it saw (16 inputs, not 8)
+    memory: str = "none"          # what the seek network remembers (learned.SEEK_MEMORIES: 8, 9 or 17 inputs)
     families: tuple[str, ...] = TRAINING_FAMILIES    # of the training worlds (world k: families[k mod F])
     seed: int = 0
 
@@ -90,7 +90,7 @@ def script_text(name: str, config: LearnConfig) -> str:
 
 
 def seek_width(config: LearnConfig) -> int:
-    return learned.SIZES["seek"] if config.trace else learned.SEEK_WITHOUT_TRACE
+    return learned.SEEK_MEMORIES[config.memory]
 
 
 def case_text(name: str, inputs: np.ndarray, labels: np.ndarray, epochs: int) -> str:
@@ -156,7 +156,7 @@ def train(folder: Path, name: str, seed: int, progress=None, start=None, epochs:
 def read_data(folder: Path) -> Data:
     """The data set back from the case files in `folder` (resume)."""
     cases = {name: load_case(folder / f"{name}.yml").tasks[0] for name in learned.SIZES}
-    cam = cases["seek"].inputs                 # without the trace: its columns are not kept (nor read)
+    cam = cases["seek"].inputs                 # the memory it does not read: its columns are not kept
     cam = np.hstack([cam, np.zeros((len(cam), learned.SIZES["seek"] - cam.shape[1]))])
     return Data(ir=cases["avoid"].inputs, cam=cam, label=cases["avoid"].outputs)
 
@@ -330,8 +330,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--family", action="append", metavar="NAME",
                    help="a family of the training worlds (repeatable; 'hard': the harder ones; default: the "
                         f"training families, {', '.join(TRAINING_FAMILIES)})")
-    p.add_argument("--trace", action="store_true",
-                   help="the seek network reads the trace of what the camera saw lately too (16 inputs)")
+    p.add_argument("--memory", choices=tuple(learned.SEEK_MEMORIES), default=d.memory,
+                   help="what the seek network remembers: none (8 inputs), lost (9: how long the target has "
+                        f"been out of view), trace (17: that and what the camera saw lately) (default {d.memory})")
     p.add_argument("--resume", action="store_true", help="go on after the last iteration done in OUT")
     p.add_argument("--ship", action="store_true", help="copy the result into ann_core/networks/learned/ at the end "
                                                        "(OUT/best, or the last of --evolve and --reinforce run)")
@@ -363,9 +364,25 @@ def check(args) -> LearnConfig:
         raise InputError(problem, file="--family")
     if args.resume and not (Path(args.out) / "learn.json").is_file():
         raise InputError("nothing to resume: no learn.json", file=args.out)
+    if args.resume:                        # refused now, before any work, if it cannot go on
+        resumed_config(Path(args.out) / "learn.json")
     return LearnConfig(iterations=args.iterations, episodes=args.episodes, validation=args.validation,
                        budget_s=args.budget, epochs=args.epochs, max_rows=args.max_rows, hidden=args.hidden,
-                       learning_rate=args.learning_rate, trace=args.trace, families=families, seed=args.seed)
+                       learning_rate=args.learning_rate, memory=args.memory, families=families, seed=args.seed)
+
+
+def resumed_config(file: Path) -> LearnConfig:
+    """The configuration the learn.json `file` was written with; InputError for a file this
+    version cannot go on from (not JSON, or written by another version)."""
+    try:
+        doc = json.loads(file.read_text())["config"]
+        unknown = sorted(set(doc) - {f.name for f in fields(LearnConfig)})
+    except (ValueError, KeyError, TypeError) as err:
+        raise InputError(f"not a learn.json of make learn ({err})", file=str(file), path="config") from None
+    if unknown:
+        raise InputError(f"written by another version of make learn (it has {', '.join(unknown)}); "
+                         "learn afresh in another folder", file=str(file), path="config")
+    return LearnConfig(**{**doc, "families": tuple(doc["families"])})
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -381,8 +398,7 @@ def main(argv: list[str] | None = None) -> int:
     controller = untrained(config, out)
     if args.resume:
         doc = json.loads((out / "learn.json").read_text())
-        config = replace(LearnConfig(**{**doc["config"], "families": tuple(doc["config"]["families"])}),
-                         iterations=config.iterations)
+        config = replace(resumed_config(out / "learn.json"), iterations=config.iterations)
         records, data = doc["iterations"], read_data(out / "latest")
         best = max(records, key=lambda r: (r["validation_success"], r["validation_spl"]))
         controller = LearnedController(networks=str(out / "latest"))

@@ -157,7 +157,9 @@ class Lesson:
         row = Data(ir=np.array([ir]), cam=np.array([cam]), label=np.array([wheels]))
         self.data = self.data + row.rounded()
         self.added += 1
-        config = LearnConfig(epochs=self.config.epochs, trace=self.nets["seek"].input.size == learned.SIZES["seek"])
+        width = self.nets["seek"].input.size
+        memory = next(k for k, w in learned.SEEK_MEMORIES.items() if w == width)
+        config = LearnConfig(epochs=self.config.epochs, memory=memory)
         write_layer_cases(self.folder, self.data, config)
         for name in ("avoid", "seek"):
             self.nets[name], _ = train(self.folder, name, 0, start=self.nets[name], epochs=self.config.epochs)
@@ -203,9 +205,10 @@ def run_episode(cfg, seed: int, lesson: Lesson | None, nets: dict, teacher, conf
 
 
 def _carry_on(controller: LearnedController, lesson: Lesson, color: str) -> LearnedController:
-    """The retrained networks, the run's memory kept (what the camera saw lately)."""
+    """The retrained networks, the run's memory kept (what the camera saw lately, how long
+    the target has been lost)."""
     fresh = lesson.controller(color)
-    fresh.seek.trace = controller.seek.trace
+    fresh.seek.trace, fresh.seek.lost = controller.seek.trace, controller.seek.lost
     return fresh
 
 

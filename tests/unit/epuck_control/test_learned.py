@@ -3,7 +3,7 @@ shares, the fusion's memory."""
 import numpy as np
 import pytest
 
-from epuck_control.learned import BINS, TRACE, LearnedFusion, LearnedSeek, column_shares, nearness
+from epuck_control.learned import BINS, LOST, SEEK_INPUTS, TRACE, LearnedFusion, LearnedSeek, column_shares, nearness
 
 
 def test_nearness_is_one_minus_the_range_over_the_sensors_reach():
@@ -34,14 +34,27 @@ def test_the_seek_layer_remembers_what_it_saw_and_forgets_on_a_new_run():
     green = np.zeros((39, 52, 3), dtype=np.uint8)
     green[:, :7] = (0, 255, 0)                         # bin 0 (columns 0..6) all green
     blank = np.zeros_like(green)
+    lost, trace = BINS, slice(BINS + 1, None)          # where the memory is in the inputs
+    assert SEEK_INPUTS[lost] == "lost"
     first = seek.inputs(green, t=0)
-    assert first[0] == 1.0 and not first[BINS:].any()              # nothing seen before
+    assert first.shape == (17,) and first[0] == 1.0 and not first[BINS:].any()   # seen, nothing before
     second = seek.inputs(blank, t=64)
-    assert second[0] == 0.0 and second[BINS] == pytest.approx(1 - TRACE)   # the trace of the green frame
+    assert second[0] == 0.0 and second[trace][0] == pytest.approx(1 - TRACE)    # the trace of the green frame
+    assert second[lost] == pytest.approx(1 - LOST)                               # lost for one frame
     third = seek.inputs(blank, t=128)
-    assert third[BINS] == pytest.approx(TRACE * (1 - TRACE))
+    assert third[trace][0] == pytest.approx(TRACE * (1 - TRACE))
+    assert third[lost] == pytest.approx(1 - LOST ** 2)
+    assert seek.inputs(green, t=192)[lost] == 0.0                                # found again
     again = seek.inputs(blank, t=0)                     # time went back: a new run
-    assert not again.any()
+    assert not again[trace].any() and again[lost] == pytest.approx(1 - LOST)
+
+
+def test_a_blank_view_for_ever_is_lost_for_ever():
+    seek = LearnedSeek(_Echo(), "green")
+    blank = np.zeros((39, 52, 3), dtype=np.uint8)
+    lost = [seek.inputs(blank)[BINS] for _ in range(200)]
+    assert np.all(np.diff(lost) > 0) and 0.99 < lost[-1] < 1.0
+    assert lost[22] == pytest.approx(0.5, abs=0.02)          # half lost after ~1.5 s (23 frames of 64 ms)
 
 
 def test_the_fusion_clips_its_wheels():

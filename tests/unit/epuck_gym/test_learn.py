@@ -35,6 +35,22 @@ def test_learning_writes_cases_and_networks_and_is_reproducible_and_resumable(tm
     assert np.isfinite(v) and np.isfinite(w)
 
 
+@pytest.mark.parametrize("memory, width", [("lost", 9), ("trace", 17)])
+def test_a_seek_network_with_memory_reads_it_and_a_resumed_run_keeps_it(tmp_path, capsys, memory, width):
+    from ann_core import serialize
+    assert learn.main([str(tmp_path), "--iterations", "1", "--memory", memory, *TINY]) == 0
+    assert learn.main([str(tmp_path), "--iterations", "2", "--resume", *TINY]) == 0
+    assert json.loads((tmp_path / "learn.json").read_text())["config"]["memory"] == memory
+    assert serialize.load(tmp_path / "latest" / "seek.net.yml").input.size == width
+    case = (tmp_path / "latest" / "seek.yml").read_text()
+    assert "'lost'" in case and ("'trace0'" in case) == (memory == "trace")
+    controller = LearnedController(networks=str(tmp_path / "latest"))
+    blank = np.zeros((39, 52, 3), dtype=np.uint8)
+    for t in range(3):
+        assert np.all(np.isfinite(controller.command(t * 64_000_000, np.full(8, np.inf), blank)))
+    assert controller.seek.lost > 0
+
+
 def test_ctrl_c_keeps_the_best_so_far(tmp_path, monkeypatch, capsys):
     real = learn.iterate
 
@@ -59,6 +75,20 @@ def test_bad_options_are_refused(tmp_path, capsys, argv, words):
     assert learn.main([str(tmp_path / "x"), *argv]) == 2
     err = capsys.readouterr().err
     assert words in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("text, words", [
+    ('{"config": {"iterations": 10, "trace": false}}', "written by another version of make learn (it has trace)"),
+    ("{not json", "not a learn.json of make learn"),
+    ('{"iterations": []}', "not a learn.json of make learn"),
+])
+def test_a_learn_json_it_cannot_go_on_from_is_refused_before_any_work(tmp_path, capsys, text, words):
+    (tmp_path / "learn.json").write_text(text)
+    assert learn.main([str(tmp_path), "--resume", *TINY]) == 2
+    err = capsys.readouterr().err
+    assert f"{tmp_path / 'learn.json'}: config: " in err and words in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["learn.json"]          # nothing written
 
 
 def test_the_learned_fusion_fitness_scores_an_episode_and_refuses_a_bad_folder(tmp_path):

@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from ann_core import serialize
-from ann_core.case import load_case
+from ann_core.case import Task, load_case
 from ann_core.cli import main as ann_core_main
 from ann_core.network import generate
 from ann_core.script import parse_script
@@ -123,10 +123,13 @@ def write_layer_cases(folder: Path, data: Data, config: LearnConfig) -> None:
     atomic.write_text(folder / "seek.yml", case_text("seek", data.cam[:, :seek_width(config)], data.label, epochs))
 
 
-def write_fusion_case(folder: Path, data: Data, nets: dict, config: LearnConfig) -> None:
-    """The fusion network's case file: its inputs the trained `nets`' suggestions for `data`."""
+def write_fusion_case(folder: Path, data: Data, nets: dict, config: LearnConfig) -> np.ndarray:
+    """The fusion network's case file: its inputs (n, 4, returned) the trained `nets`'
+    suggestions for `data`."""
     epochs = epochs_for(config, len(data))
-    atomic.write_text(folder / "fusion.yml", case_text("fusion", fusion_inputs(nets, data), data.label, epochs))
+    inputs = fusion_inputs(nets, data)
+    atomic.write_text(folder / "fusion.yml", case_text("fusion", inputs, data.label, epochs))
+    return inputs
 
 
 def fusion_inputs(nets: dict, data: Data) -> np.ndarray:
@@ -137,20 +140,33 @@ def fusion_inputs(nets: dict, data: Data) -> np.ndarray:
     return np.hstack([a, s])
 
 
-def train(folder: Path, name: str, seed: int, progress=None, start=None, epochs: int | None = None
-          ) -> tuple[object, float]:
+def as_written(values: np.ndarray) -> np.ndarray:
+    """`values` (n, k) as a case file holds them and ann_core reads them back (4 decimals)."""
+    return np.array([float(f"{v:.4f}") for v in np.ravel(values)]).reshape(np.shape(values))
+
+
+def train(folder: Path, name: str, seed: int, progress=None, start=None, epochs: int | None = None,
+          rows: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[object, float]:
     """Network `name` trained from its case file in `folder` (ann_core's loader and
     backprop), from fresh weights drawn from `seed` or on from the network `start`, for the
     case's epochs or `epochs`; saved there as NAME.net.yml.  The network and its last total
-    error per row."""
-    case = load_case(folder / f"{name}.yml")
-    net = start if start is not None else generate(case.script, seed)
-    task = case.tasks[0] if epochs is None else replace(case.tasks[0], epochs=epochs)
+    error per row.  `rows`: the case file's (inputs, outputs) as read back (`as_written`),
+    when they are in hand (teach mode has just written them): the file is not read again,
+    and `start` and `epochs` are needed."""
+    if rows is None:
+        case = load_case(folder / f"{name}.yml")
+        net = start if start is not None else generate(case.script, seed)
+        task = case.tasks[0] if epochs is None else replace(case.tasks[0], epochs=epochs)
+    else:
+        if start is None or epochs is None:
+            raise ValueError("training from rows in hand goes on from a network, for given epochs")
+        net = start
+        task = Task(0, "training-backpropagation", epochs, 0.0, rows[0], rows[1], ("",) * len(rows[0]))
     result = train_backprop(net, task, progress)
     serialize.save(net, folder / f"{name}.net.yml", {"case": f"{name}.yml", "script": f"{name}-net", "seed": seed,
                                                      "trained_epochs": result.epochs, "input_names": list(NAMES[name]),
                                                      "output_names": ["left wheel", "right wheel"]})
-    return net, result.error / max(len(case.tasks[0].inputs), 1)
+    return net, result.error / max(len(task.inputs), 1)
 
 
 def read_data(folder: Path) -> Data:

@@ -68,3 +68,17 @@ def test_bad_options_are_refused(tmp_path, capsys, argv, words):
 def test_networks_from_a_folder_without_them_are_refused(tmp_path, capsys):
     assert teach.main(["--networks", str(tmp_path), "--out", str(tmp_path / "o")]) == 2
     assert "no avoid.yml" in capsys.readouterr().err
+
+
+
+def test_an_example_trains_the_networks_as_their_case_files_read_back_would(networks, tmp_path):
+    """Teach mode trains from the rows in hand, not the files read back: the same networks."""
+    import copy
+    import shutil
+    shutil.copytree(networks, tmp_path / "n")
+    lesson = teach.Lesson(tmp_path / "n", teach.TeachConfig(epochs=3))
+    before = copy.deepcopy(lesson.nets)
+    lesson.add(np.full(6, 0.3), np.r_[np.full(8, 0.1), np.zeros(9)], (0.5, -0.25))
+    for name in ("avoid", "seek", "fusion"):
+        oracle, _ = learn.train(tmp_path / "n", name, 0, start=before[name], epochs=3)     # from the file
+        assert all(np.array_equal(a, b) for a, b in zip(oracle.weights().values(), lesson.nets[name].weights().values()))

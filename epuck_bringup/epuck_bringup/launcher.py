@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from epuck_bringup.params_file import check_params_file, in_any_namespace, params_file_sets
-from epuck_bringup.system import CONTROLLERS, SYSTEM, RunOptions, ros_args, system_for
+from epuck_bringup.system import CONTROLLERS, SYSTEM, RunOptions, outputs_for, ros_args, system_for
 from epuck_common import topics
 from epuck_common.node_main import EXECUTOR_ENV, EXECUTORS, executor_kind, make_executor
 from epuck_common.ros_env import DEFAULT_DOMAIN, keep_dds_local
@@ -109,12 +109,16 @@ class Child:
             self._reader.join(timeout=2.0)
 
 
+def run_options(args: argparse.Namespace) -> RunOptions:
+    return RunOptions(world=args.world, seed=args.seed, rtf=args.rtf, lockstep=args.lockstep,
+                      free_run=args.free_run, cmd_vel_stamped=args.cmd_vel_stamped, reflex=args.reflex,
+                      seek_weight=args.seek_weight, start_paused=True, controller=args.controller)
+
+
 def node_commands(args: argparse.Namespace, config) -> list[Child]:
     """One child per row of the system table, with this run's parameters; in a world with
     several robots, the controller rows once per robot, in its namespace."""
-    run = RunOptions(world=args.world, seed=args.seed, rtf=args.rtf, lockstep=args.lockstep,
-                     free_run=args.free_run, cmd_vel_stamped=args.cmd_vel_stamped, reflex=args.reflex,
-                     seek_weight=args.seek_weight, start_paused=True, controller=args.controller)
+    run = run_options(args)
     params = None
     if args.params_file:
         namespaced = bool(args.namespace) or config.multi_robot
@@ -145,17 +149,17 @@ class Starter:
     """Lets the simulator run once every node is up.
 
     The simulator starts paused (`start_paused`), sending its first frame again every 0.2 s;
-    the run begins when the monitor has received that frame, the controller nodes are in the graph (someone
-    publishes each layer's suggestion and `cmd_vel`), and `sim/pause` answers.  So
-    the recorded trajectory starts at t = 0 and no node misses the first frames.
+    the run begins when the monitor has received that frame, the run's controller nodes are in
+    the graph (someone publishes each one's `outputs`, for every robot), `sim/pause` answers,
+    and a recorder has every topic and that first frame.  So the recorded trajectory starts
+    at t = 0 and no node misses the first frames.
     """
     WAIT = 30.0                  # wall s before starting anyway, with a warning
 
-    def __init__(self, monitor, also_ready=()) -> None:
+    def __init__(self, monitor, outputs: tuple[str, ...], recorder=None) -> None:
         from std_srvs.srv import SetBool
 
-        self.monitor, self.topics = monitor, topics
-        self.also_ready = list(also_ready)        # more conditions: the recorder has every topic
+        self.monitor, self.topics, self.outputs, self.recorder = monitor, topics, outputs, recorder
         self.client = monitor.create_client(SetBool, topics.SIM_PAUSE)
         self.request = SetBool.Request(data=False)
         self.reset()
@@ -170,11 +174,17 @@ class Starter:
         # every layer node and the arbiter are up: each publishes its own topic (a reader of
         # ps0 or of the camera proves little: avoid_node and wander_node both read ps0, seek_node
         # and wander_node the camera, and a recorder reads everything)
-        outputs = (t.AVOID_SUGGESTION, t.SEEK_SUGGESTION, t.WANDER_SUGGESTION, t.CMD_VEL)
+        outputs = [f"{p}{topic}" for p in prefixes for topic in self.outputs]
         return (m.last_ns is not None                 # the monitor has the first frame (sent while paused)
-                and all(m.count_publishers(f"{p}{topic}") > 0 for p in prefixes for topic in outputs)
+                and all(m.count_publishers(topic) > 0 for topic in outputs)
                 and self.client.service_is_ready()
-                and all(ready() for ready in self.also_ready))
+                and (self.recorder is None or self._recording(ns, prefixes, outputs)))
+
+    def _recording(self, ns: str, prefixes: list[str], outputs: list[str]) -> bool:
+        """The recorder has every topic of the run, and the first frame of each robot."""
+        t = self.topics
+        frame = [t.CLOCK] + [f"{p}{topic}" for p in prefixes for topic in t.ROBOT_FRAME]
+        return self.recorder.ready([*frame, f"{ns}/{t.SIM_TOPDOWN}", *outputs]) and self.recorder.heard(frame)
 
     def poll(self, sim: "Child") -> None:
         if self.started or not sim.alive():
@@ -523,10 +533,10 @@ def start_view(args: argparse.Namespace, executor):
 
 def run_children(children: list[Child], monitor, executor, args, stop: SignalStop, recorder) -> int:
     """Start every child and supervise them until the run is over (see `supervise`)."""
-    also_ready = [lambda: recorder.ready(topics.PUBLISHED)] if recorder is not None else []
     for child in children:
         child.start()
-    starter = Starter(monitor, also_ready) if children and children[0].name == SYSTEM[0].package else None
+    starter = (Starter(monitor, outputs_for(run_options(args)), recorder)
+               if children and children[0].name == SYSTEM[0].package else None)
     if starter is None:
         say("launch", f"{SYSTEM[0].name} runs elsewhere: following its run on the topics")
     return supervise(children, monitor, starter, executor, args, stop.event)

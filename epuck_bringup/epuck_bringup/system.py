@@ -10,6 +10,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, Callable
 
+from epuck_common import topics
 from epuck_control.settings import REFLEX, SEEK_WEIGHT
 from epuck_control.sweep import REFLEX_MEMORY
 
@@ -54,6 +55,7 @@ class NodeSpec:
     # its parameters for one robot of a world with several: (target colour) -> params
     robot_params: Callable[[str | None], dict[str, Any]] = lambda color: {}
     wanted: Callable[[RunOptions], bool] = lambda run: True   # started in this run
+    output: str | None = None                        # the topic it publishes (per robot): it is up
 
     def parameters(self, run: RunOptions) -> dict[str, Any]:
         p = dict(self.params(run))
@@ -92,21 +94,27 @@ def _arbiter(run: RunOptions) -> dict[str, Any]:
 
 SYSTEM: tuple[NodeSpec, ...] = (
     NodeSpec("epuck_sim", "epuck_sim_node", "epuck_sim_node.sim_node:EpuckSimNode", False, _sim),
-    NodeSpec("avoid_node", "avoid_node", "avoid_node.avoid_node:AvoidNode", True, _avoid, per_robot=True),
+    NodeSpec("avoid_node", "avoid_node", "avoid_node.avoid_node:AvoidNode", True, _avoid, per_robot=True,
+             output=topics.AVOID_SUGGESTION),
     NodeSpec("seek_node", "seek_node", "seek_node.seek_node:SeekNode", True,
              lambda run: {"layer": "learned"} if _learned(run) else {}, per_robot=True,
-             robot_params=lambda color: {"target_color": color} if color else {}),
+             robot_params=lambda color: {"target_color": color} if color else {}, output=topics.SEEK_SUGGESTION),
     NodeSpec("wander_node", "wander_node", "wander_node.wander_node:WanderNode", True, lambda run: {}, per_robot=True,
              robot_params=lambda color: {"target_color": color} if color else {},
-             wanted=lambda run: not _learned(run)),
+             wanted=lambda run: not _learned(run), output=topics.WANDER_SUGGESTION),
     NodeSpec("arbiter_node", "arbiter_node", "arbiter_node.arbiter_node:ArbiterNode", True, _arbiter,
-             per_robot=True),
+             per_robot=True, output=topics.CMD_VEL),
 )
 
 
 def system_for(run: RunOptions) -> tuple[NodeSpec, ...]:
     """The rows of SYSTEM this run starts (the learned controller has no wander layer)."""
     return tuple(spec for spec in SYSTEM if spec.wanted(run))
+
+
+def outputs_for(run: RunOptions) -> tuple[str, ...]:
+    """The topics the controller nodes of this run publish, each robot's (relative names)."""
+    return tuple(spec.output for spec in system_for(run) if spec.output)
 
 
 def yaml_value(value: Any) -> str:

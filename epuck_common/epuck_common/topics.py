@@ -26,7 +26,11 @@ AVOID_SUGGESTION = "avoid/wheels"
 SEEK_SUGGESTION = "seek/wheels"
 WANDER_SUGGESTION = "wander/wheels"
 
+# What the simulator publishes for each robot every frame (and again while it is paused), and
+# once a run (/clock is absolute; the top view is in the run's namespace, not a robot's).
+ROBOT_FRAME = (*IR.values(), CAMERA_IMAGE, CAMERA_INFO, ODOM, SIM_GROUND_TRUTH, SIM_COLLISIONS,
+               SIM_TARGET_DISTANCE, SIM_TARGET_REACHED)
+RUN = (CLOCK, SIM_TOPDOWN)
 # Every topic the system publishes (besides /rosout and /parameter_events): what a recording
-# of a run must hold before the run starts.
-PUBLISHED = (CLOCK, *IR.values(), CAMERA_IMAGE, CAMERA_INFO, ODOM, SIM_GROUND_TRUTH, SIM_COLLISIONS,
-             SIM_TARGET_DISTANCE, SIM_TARGET_REACHED, SIM_TOPDOWN, AVOID_SUGGESTION, SEEK_SUGGESTION, WANDER_SUGGESTION, CMD_VEL)
+# of a run must hold before the run starts (a run without a wander layer has no wander/wheels).
+PUBLISHED = (CLOCK, *ROBOT_FRAME, SIM_TOPDOWN, AVOID_SUGGESTION, SEEK_SUGGESTION, WANDER_SUGGESTION, CMD_VEL)

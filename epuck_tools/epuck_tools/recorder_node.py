@@ -122,7 +122,13 @@ class Recorder(Node):
         self.bag.write_tf(t, tf_tree.dynamic_transforms(odom[1], truth[1], prefix))
 
     def ready(self, topic_names: Iterable[str]) -> bool:
+        """Every one of `topic_names` subscribed and matched with its publishers."""
         return self.tap.ready(topic_names)
+
+    def heard(self, topic_names: Iterable[str]) -> bool:
+        """A message of every one of `topic_names` written (a match seen from this side does
+        not yet mean the publisher sends here)."""
+        return all(self.bag.counts.get(self.tap.resolve(t), 0) > 0 for t in topic_names)
 
     def close(self) -> Path | None:
         """Finish the bag; returns its folder (None if it was closed before)."""

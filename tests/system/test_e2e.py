@@ -191,3 +191,14 @@ def test_two_identical_lockstep_runs_give_byte_identical_trajectories(tmp_path):
     assert files[0] == files[1]
     rows = json.loads(files[0])["rows"]
     assert rows[-1][0] == pytest.approx(5.056) and len(rows) == 80        # frames 0 .. 79 at 64 ms
+
+
+def test_the_learned_controller_starts_at_once_and_drives(tmp_path):
+    """Its run has no wander node: the launcher must not wait for one."""
+    run = Launched("--controller", "learned", "--rtf", "0", "--duration", "3", "--report", str(tmp_path),
+                   domain=fresh_domain())
+    assert run.wait_exit(timeout=60) == 0, "\n".join(run.lines[-20:])
+    assert any("every node is up" in line for line in run.lines)
+    assert not any("starting anyway" in line for line in run.lines), "\n".join(run.lines[-20:])
+    assert not any("wander_node" in line and "started" in line for line in run.lines)
+    assert json.loads((tmp_path / "metrics.json").read_text())["path_length_m"] > 0.02

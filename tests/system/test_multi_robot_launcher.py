@@ -32,6 +32,7 @@ def test_a_recording_of_two_robots_has_each_robots_transform_tree(tmp_path):
                    env={"TMPDIR": str(scratch)})
     assert run.wait_exit(timeout=120) == 0, "\n".join(run.lines[-30:])
     assert not any(scratch.iterdir())                       # the generated world went with the run
+    assert not any("starting anyway" in line for line in run.lines)      # it waited for what it records
     store = bag.typestore()
     static = [store.deserialize_cdr(m.raw, m.msgtype) for m in bag.read_bag(folder, ["/tf_static"])]
     children = {t.child_frame_id for msg in static for t in msg.transforms}

@@ -95,3 +95,16 @@ def test_the_learned_controller_is_the_layer_nodes_with_learned_networks_and_no_
     assert launcher.controller == "learned"
     with pytest.raises(InputError, match=r"controller:=handmade: must be one of full, learned"):
         nodes("epuck", {"controller": "handmade"})
+
+
+def test_the_launcher_waits_for_the_topics_of_the_nodes_the_run_has():
+    """Its starter waits until someone publishes each of these (per robot): a node the run
+    does not start must not be waited for (the learned controller has no wander layer)."""
+    from epuck_bringup.system import RunOptions, outputs_for
+    from epuck_common import topics
+    full = (topics.AVOID_SUGGESTION, topics.SEEK_SUGGESTION, topics.WANDER_SUGGESTION, topics.CMD_VEL)
+    assert outputs_for(RunOptions()) == full
+    assert outputs_for(RunOptions(controller="learned")) == (topics.AVOID_SUGGESTION, topics.SEEK_SUGGESTION,
+                                                             topics.CMD_VEL)
+    # every node of the controller says what it publishes, and the recorder waits for all of it
+    assert {spec.output for spec in SYSTEM if spec.per_robot} == set(full) <= set(topics.PUBLISHED)

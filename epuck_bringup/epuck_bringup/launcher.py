@@ -183,8 +183,9 @@ class Starter:
     def _recording(self, ns: str, prefixes: list[str], outputs: list[str]) -> bool:
         """The recorder has every topic of the run, and the first frame of each robot."""
         t = self.topics
+        once = [topic if topic.startswith("/") else f"{ns}/{topic}" for topic in t.RUN]     # /clock, the top view
         frame = [t.CLOCK] + [f"{p}{topic}" for p in prefixes for topic in t.ROBOT_FRAME]
-        return self.recorder.ready([*frame, f"{ns}/{t.SIM_TOPDOWN}", *outputs]) and self.recorder.heard(frame)
+        return self.recorder.ready([*once, *frame, *outputs]) and self.recorder.heard(frame)
 
     def poll(self, sim: "Child") -> None:
         if self.started or not sim.alive():

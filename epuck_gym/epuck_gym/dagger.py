@@ -29,6 +29,11 @@ from epuck_sim_node.simulation import Simulation
 FIELDS = {"ir": 6, "cam": len(learned.SEEK_INPUTS), "label": 2}
 
 
+def as_written(values: np.ndarray) -> np.ndarray:
+    """`values` (n, k) as a case file holds them (4 decimals) and ann_core reads them back."""
+    return np.array([float(f"{v:.4f}") for v in np.ravel(values)]).reshape(np.shape(values))
+
+
 @dataclass
 class Data:
     """Rows of DAgger's data set, as arrays (n, width) of FIELDS."""
@@ -46,9 +51,9 @@ class Data:
     def __add__(self, other: "Data") -> "Data":
         return Data(*(np.vstack([getattr(self, f), getattr(other, f)]) for f in FIELDS))
 
-    def rounded(self, decimals: int = 4) -> "Data":
-        """To the case files' precision, so that data read back from them is the same."""
-        return Data(*(np.round(getattr(self, f), decimals) for f in FIELDS))
+    def rounded(self) -> "Data":
+        """As the case files hold the rows, so that data read back from them is the same."""
+        return Data(*(as_written(getattr(self, f)) for f in FIELDS))
 
     def capped(self, n: int, rng: np.random.Generator) -> "Data":
         """At most n rows, a uniform sample of them (in their order) when there are more."""

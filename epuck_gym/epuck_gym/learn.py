@@ -140,11 +140,6 @@ def fusion_inputs(nets: dict, data: Data) -> np.ndarray:
     return np.hstack([a, s])
 
 
-def as_written(values: np.ndarray) -> np.ndarray:
-    """`values` (n, k) as a case file holds them and ann_core reads them back (4 decimals)."""
-    return np.array([float(f"{v:.4f}") for v in np.ravel(values)]).reshape(np.shape(values))
-
-
 def train(folder: Path, name: str, seed: int, progress=None, start=None, epochs: int | None = None,
           rows: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[object, float]:
     """Network `name` trained from its case file in `folder` (ann_core's loader and

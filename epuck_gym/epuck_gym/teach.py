@@ -42,8 +42,8 @@ from epuck_eval.expert import Expert
 from epuck_eval.shortest_path import DistanceField
 from epuck_eval.targets import target_color
 from epuck_control.color import DEFAULT_COLOR
-from epuck_gym.dagger import Data
-from epuck_gym.learn import LearnConfig, as_written, read_data, train, write_fusion_case, write_layer_cases
+from epuck_gym.dagger import Data, as_written
+from epuck_gym.learn import LearnConfig, read_data, train, write_fusion_case, write_layer_cases
 from epuck_gym.worlds import TRAINING_FAMILIES, world_set
 from epuck_sim_node import topdown
 from epuck_sim_node.simulation import Simulation
@@ -161,14 +161,14 @@ class Lesson:
         memory = next(k for k, w in learned.SEEK_MEMORIES.items() if w == width)
         config = LearnConfig(epochs=self.config.epochs, memory=memory)
         write_layer_cases(self.folder, self.data, config)
-        # trained from the rows as the case files now hold them, without reading 2 MB of YAML back
-        labels = as_written(self.data.label)
+        # trained from the rows in hand (read back or rounded as the case files hold them), without
+        # reading 2 MB of YAML back
         for name, inputs in (("avoid", self.data.ir), ("seek", self.data.cam[:, :width])):
             self.nets[name], _ = train(self.folder, name, 0, start=self.nets[name], epochs=self.config.epochs,
-                                       rows=(as_written(inputs), labels))
+                                       rows=(inputs, self.data.label))
         fused = write_fusion_case(self.folder, self.data, self.nets, config)
         self.nets["fusion"], _ = train(self.folder, "fusion", 0, start=self.nets["fusion"], epochs=self.config.epochs,
-                                       rows=(as_written(fused), labels))
+                                       rows=(as_written(fused), self.data.label))
 
 
 def run_episode(cfg, seed: int, lesson: Lesson | None, nets: dict, teacher, config: TeachConfig,
